@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(teleop VERSION 0.1.0 LANGUAGES CXX
+  DESCRIPTION "Teleoperation of an electric vehicle from a Stewart-platform driving simulator")
+
+# Options: each one is a real build choice, not a feature switch in the code.
+option(TELEOP_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
+option(TELEOP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TELEOP_BUILD_TESTS "Build the GoogleTest suites and register them with CTest" ON)
+option(TELEOP_BUILD_BENCHMARKS "Build the Google Benchmark executables (never run by ctest)" ON)
+
+set(CMAKE_CXX_STANDARD 23)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(cmake/TeleopWarnings.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Where the binaries look for their default configuration: the source tree when run from a
+# build, the installed copy otherwise (see common/core/src/default_paths.cpp).
+set(TELEOP_SOURCE_CONFIG_DIR "${PROJECT_SOURCE_DIR}/deploy/config")
+set(TELEOP_INSTALLED_CONFIG_DIR "${CMAKE_INSTALL_FULL_SYSCONFDIR}/teleop")
+
+if(TELEOP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+endif()
+
+add_subdirectory(common)
+add_subdirectory(master)
+
+if(TELEOP_BUILD_TESTS OR TELEOP_BUILD_BENCHMARKS)
+  add_subdirectory(tests)
+endif()
+
+install(FILES deploy/config/platform.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/teleop)

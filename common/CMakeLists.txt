@@ -1,0 +1,4 @@
+# One library per folder, each with a teleop:: alias. Order follows the layering: a folder may
+# link only to folders listed above it.
+add_subdirectory(core)
+add_subdirectory(kinematics)

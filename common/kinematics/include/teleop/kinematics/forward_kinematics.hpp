@@ -1,0 +1,53 @@
+#pragma once
+/// @file
+/// Forward kinematics by Newton-Raphson (thesis section 3.2, eq. (4) and steps 1-7): the pose
+/// whose leg lengths are the measured ones. Pure: no IO, no allocation, real-time safe.
+
+#include <string_view>
+
+#include "teleop/kinematics/hexapod.hpp"
+
+namespace teleop::kinematics {
+
+/// How a forward-kinematics solve ended.
+enum class FkStatus {
+  kConverged,              ///< sum|f| or sum|delta| fell below its tolerance.
+  kIterationLimit,         ///< max_iterations reached without converging.
+  kSingularJacobian,       ///< the Newton matrix A could not be solved reliably.
+  kInconsistentLengths,    ///< no pose near the guess has these lengths (residual stalls).
+  kLengthOutOfRange,       ///< a length is outside the hexapod's [min, max] range.
+  kInvalidInput,           ///< a length or the guess is NaN, infinite, or a length <= 0.
+};
+
+/// A short, stable, human-readable name of a status ("converged", "iteration limit", ...).
+[[nodiscard]] std::string_view ToString(FkStatus status) noexcept;
+
+/// Tolerances of the Newton-Raphson iteration (the thesis' two stopping tests, step 5 and 6).
+struct FkOptions {
+  /// Stop when sum_i |f_i| < this, with f_i = |d_i|^2 - l_i^2 (m^2).
+  double residual_tolerance_m2 = 1e-13;
+  /// Stop when sum_j |delta_j| < this (m and rad mixed, as in the thesis).
+  double step_tolerance = 1e-12;
+  /// Give up after this many Newton steps.
+  int max_iterations = 30;
+  /// Lengths may exceed the hexapod's range by this much (m) before kLengthOutOfRange.
+  double range_tolerance_m = 1e-6;
+};
+
+/// The result of one solve. `pose` is always finite: on failure it is the last finite
+/// iterate (or the guess), to be ignored by the caller.
+struct FkResult {
+  PoseVector pose = PoseVector::Zero();
+  int iterations = 0;
+  /// sum_i |f_i| at `pose` (m^2).
+  double residual_m2 = 0.0;
+  FkStatus status = FkStatus::kInvalidInput;
+  [[nodiscard]] bool converged() const noexcept { return status == FkStatus::kConverged; }
+};
+
+/// Solves forward kinematics from `guess` (warm start: the previous pose). Real-time safe.
+[[nodiscard]] FkResult SolveForwardKinematics(const Hexapod& hexapod, const LegLengths& lengths_m,
+                                              const PoseVector& guess,
+                                              const FkOptions& options = {}) noexcept;
+
+}  // namespace teleop::kinematics

@@ -1,0 +1,63 @@
+#include "teleop/kinematics/inverse_kinematics.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <Eigen/SVD>
+
+namespace teleop::kinematics {
+
+void SolveInverseKinematics(const Hexapod& hexapod, const PoseVector& X_AB,
+                            LegSolution& out) noexcept {
+  const Eigen::Matrix3d R_AB = RotationAB(X_AB);
+  const Eigen::Vector3d p_AoBo_A = X_AB.head<3>();
+  out.reachable = true;
+  for (int i = 0; i < kLegCount; ++i) {
+    const auto leg = static_cast<std::size_t>(i);
+    // Thesis eq. (5)-(7): a_i + d_i s_i = p + R b_i.
+    out.p_BoBi_A[leg] = R_AB * hexapod.p_BoBi_B[leg];
+    out.d_AiBi_A[leg] = p_AoBo_A + out.p_BoBi_A[leg] - hexapod.p_AoAi_A[leg];
+    const double length = out.d_AiBi_A[leg].norm();
+    out.lengths_m[i] = length;
+    out.s_i_A[leg] = out.d_AiBi_A[leg] / length;
+    out.within_limits[leg] = length >= hexapod.min_length_m && length <= hexapod.max_length_m;
+    out.reachable = out.reachable && out.within_limits[leg];
+  }
+}
+
+LegLengths LegLengthsAt(const Hexapod& hexapod, const PoseVector& X_AB) noexcept {
+  const Eigen::Matrix3d R_AB = RotationAB(X_AB);
+  const Eigen::Vector3d p_AoBo_A = X_AB.head<3>();
+  LegLengths lengths;
+  for (int i = 0; i < kLegCount; ++i) {
+    const auto leg = static_cast<std::size_t>(i);
+    lengths[i] = (p_AoBo_A + R_AB * hexapod.p_BoBi_B[leg] - hexapod.p_AoAi_A[leg]).norm();
+  }
+  return lengths;
+}
+
+void LegJacobian(const LegSolution& legs, Matrix6d& J_out) noexcept {
+  // The rate of leg i is the velocity of B_i along s_i: s_i . (v + w x R b_i)
+  // = s_i . v + (R b_i x s_i) . w.
+  for (int i = 0; i < kLegCount; ++i) {
+    const auto leg = static_cast<std::size_t>(i);
+    J_out.block<1, 3>(i, 0) = legs.s_i_A[leg].transpose();
+    J_out.block<1, 3>(i, 3) = legs.p_BoBi_A[leg].cross(legs.s_i_A[leg]).transpose();
+  }
+}
+
+double ConditionNumber(const Matrix6d& J) noexcept {
+  const Eigen::JacobiSVD<Matrix6d> svd(J);
+  const Vector6d& singular_values = svd.singularValues();
+  const double smallest = singular_values[kLegCount - 1];
+  if (!(smallest > 0.0)) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return singular_values[0] / smallest;
+}
+
+bool IsSingular(const Matrix6d& J) noexcept {
+  return !(ConditionNumber(J) < kSingularConditionNumber);
+}
+
+}  // namespace teleop::kinematics

@@ -1,0 +1,15 @@
+# The master: a library with everything but main() (so tests reach it), and the executable.
+add_library(teleop_master_lib
+  src/platform_config.cpp)
+add_library(teleop::master_lib ALIAS teleop_master_lib)
+target_include_directories(teleop_master_lib PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(teleop_master_lib
+  PUBLIC teleop::core teleop::kinematics
+  PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11)
+teleop_set_warnings(teleop_master_lib)
+
+add_executable(teleop-master src/main.cpp)
+target_link_libraries(teleop-master PRIVATE teleop::master_lib CLI11::CLI11)
+teleop_set_warnings(teleop-master)
+install(TARGETS teleop-master RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,106 @@
+#pragma once
+/// @file
+/// The platform configuration (`deploy/config/platform.yaml`), loaded once into typed,
+/// validated structs. All values SI; the file's degrees and g are converted on loading.
+
+#include <array>
+#include <filesystem>
+
+#include "teleop/kinematics/hexapod.hpp"
+
+namespace teleop::master {
+
+/// Mass properties of the moving platform (thesis Table 1).
+struct PlatformBody {
+  double mass_kg = 0.0;
+  /// Principal moments of inertia about the centre of mass, in B (kg m^2).
+  Eigen::Vector3d inertia_B_kgm2 = Eigen::Vector3d::Zero();
+  /// Centre of mass in B (m).
+  Eigen::Vector3d p_BoBcm_B = Eigen::Vector3d::Zero();
+};
+
+/// Mass properties of one actuated leg: a cylinder on a universal joint at the base and a
+/// piston on a spherical joint at the platform (thesis section 3.3, after Tsai).
+struct LegBody {
+  double cylinder_mass_kg = 0.0;
+  double piston_mass_kg = 0.0;
+  /// e1: the cylinder's centre of mass from the base joint, along the leg (m).
+  double cylinder_com_from_base_m = 0.0;
+  /// e2: the piston's centre of mass from the platform joint, along the leg (m).
+  double piston_com_from_platform_m = 0.0;
+  /// Inertia about an axis through the centre of mass, across the leg (kg m^2).
+  double cylinder_transverse_inertia_kgm2 = 0.0;
+  double piston_transverse_inertia_kgm2 = 0.0;
+};
+
+/// The servo drive and ball screw of each leg.
+struct Drive {
+  double rated_speed_rpm = 0.0;
+  double rated_torque_Nm = 0.0;
+  double peak_torque_factor = 0.0;  ///< peak torque / rated torque
+  double screw_lead_m = 0.0;        ///< leg travel per motor revolution
+  double screw_efficiency = 0.0;
+  double top_leg_speed_mps = 0.0;
+  /// Thrust along the leg at rated torque: 2 pi T eta / lead (N).
+  [[nodiscard]] double RatedThrust_N() const noexcept;
+  [[nodiscard]] double PeakThrust_N() const noexcept;
+};
+
+/// The motor encoder of each leg.
+struct Encoder {
+  int pulses_per_rev = 0;
+  int counts_per_pulse = 0;  ///< 4 for quadrature decoding
+  /// Leg travel per count: lead / (pulses * counts per pulse) (m).
+  [[nodiscard]] double LegResolution_m(const Drive& drive) const noexcept;
+};
+
+/// The six linear potentiometers' electrical side and their imperfections (thesis 4.3.1).
+struct PotentiometerSensing {
+  int adc_bits = 0;  ///< quantisation over the hexapod's [min, max] length range
+  double noise_sigma_m = 0.0;
+  double hysteresis_m = 0.0;
+  double dead_band_m = 0.0;
+  bool noise_enabled = false;
+  bool hysteresis_enabled = false;
+  bool dead_band_enabled = false;
+};
+
+/// Limits of one pose axis (thesis Table 2).
+struct AxisLimits {
+  double displacement = 0.0;  ///< m or rad, symmetric about home
+  double velocity = 0.0;      ///< m/s or rad/s
+  double acceleration = 0.0;  ///< m/s^2 or rad/s^2
+};
+
+/// The motion envelope: Table 2 per axis [x, y, z, roll, pitch, yaw], and the Table 3 minimum
+/// working space for continuous motion.
+struct MotionEnvelope {
+  std::array<AxisLimits, 6> axes{};
+  double continuous_translation_m = 0.0;
+  double continuous_rotation_rad = 0.0;
+};
+
+struct PlatformConfig {
+  kinematics::Hexapod actuators;
+  kinematics::Hexapod potentiometers;
+  /// Home pose: level, centred, every actuated leg at mid-stroke (derived on loading).
+  kinematics::PoseVector home = kinematics::PoseVector::Zero();
+  PlatformBody platform;
+  LegBody leg;
+  Drive drive;
+  Encoder encoder;
+  PotentiometerSensing potentiometer_sensing;
+  MotionEnvelope envelope;
+};
+
+/// Loads and validates a platform configuration. Throws ConfigError naming the file, line
+/// and key of the first problem: an unknown, missing or mistyped key, a non-finite or
+/// out-of-range value, or values that contradict each other (duplicate joint angles, a
+/// minimum length not below the maximum, a home pose outside a hexapod's range, ...).
+[[nodiscard]] PlatformConfig LoadPlatformConfig(const std::filesystem::path& path);
+
+/// The same from text in memory (for tests); `source_name` names it in errors.
+[[nodiscard]] PlatformConfig ParsePlatformConfig(std::string_view yaml_text,
+                                                 const std::string& source_name);
+
+}  // namespace teleop::master

@@ -1,0 +1,2 @@
+#include <cstdio>
+int main() { std::puts("teleop-master"); return 0; }

@@ -1,0 +1,201 @@
+#include "teleop/master/platform_config.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "teleop/core/config_reader.hpp"
+#include "teleop/core/units.hpp"
+#include "teleop/kinematics/inverse_kinematics.hpp"
+
+namespace teleop::master {
+namespace {
+
+using kinematics::kLegCount;
+
+std::array<double, kLegCount> JointAnglesRad(ConfigMap& map, std::string_view key) {
+  const std::vector<double> degrees = map.Numbers(key, kLegCount, NumberRange::Closed(-360, 360));
+  std::array<double, kLegCount> radians{};
+  for (std::size_t i = 0; i < degrees.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      // Two joints at the same angle of one circle would sit on top of each other.
+      const double apart = std::remainder(degrees[i] - degrees[j], 360.0);
+      if (std::abs(apart) < 1e-6) {
+        map.Fail(key, "joints " + std::to_string(j + 1) + " and " + std::to_string(i + 1) +
+                          " are at the same angle");
+      }
+    }
+    radians[i] = DegToRad(degrees[i]);
+  }
+  return radians;
+}
+
+kinematics::Hexapod ReadHexapod(ConfigMap& map) {
+  const double base_radius_m = map.Number("base_radius_m", NumberRange::Positive());
+  const auto base_angles_rad = JointAnglesRad(map, "base_angles_deg");
+  const double platform_radius_m = map.Number("platform_radius_m", NumberRange::Positive());
+  const auto platform_angles_rad = JointAnglesRad(map, "platform_angles_deg");
+  const double min_length_m = map.Number("min_length_m", NumberRange::Positive());
+  const double max_length_m = map.Number("max_length_m", NumberRange::Positive());
+  if (!(min_length_m < max_length_m)) {
+    map.Fail("max_length_m", "must be greater than min_length_m");
+  }
+  return kinematics::MakeCircularHexapod(base_radius_m, base_angles_rad, platform_radius_m,
+                                         platform_angles_rad, min_length_m, max_length_m);
+}
+
+Eigen::Vector3d ReadVector3(ConfigMap& map, std::string_view key, NumberRange range) {
+  const std::vector<double> values = map.Numbers(key, 3, range);
+  return {values[0], values[1], values[2]};
+}
+
+// The level, centred pose at which the legs are at mid-stroke. With the usual symmetric layout
+// every leg has the same horizontal span, so all six are at mid-stroke exactly; otherwise the
+// height is the one that puts their mean squared length at mid-stroke.
+double MidStrokeHeight(ConfigMap& actuators_map, const kinematics::Hexapod& hexapod) {
+  const double mid_length_m = 0.5 * (hexapod.min_length_m + hexapod.max_length_m);
+  double mean_span_squared = 0.0;
+  for (std::size_t i = 0; i < kLegCount; ++i) {
+    mean_span_squared += (hexapod.p_BoBi_B[i] - hexapod.p_AoAi_A[i]).head<2>().squaredNorm();
+  }
+  mean_span_squared /= kLegCount;
+  const double height_squared = mid_length_m * mid_length_m - mean_span_squared;
+  if (!(height_squared > 0.0)) {
+    actuators_map.Fail("max_length_m",
+                       "the legs at mid-stroke are shorter than the joint circles are apart: "
+                       "no level home pose exists");
+  }
+  return std::sqrt(height_squared);
+}
+
+void CheckHomeWithinRange(ConfigMap& map, const kinematics::Hexapod& hexapod,
+                          const kinematics::PoseVector& home, std::string_view what) {
+  const kinematics::LegLengths lengths = kinematics::LegLengthsAt(hexapod, home);
+  for (int i = 0; i < kLegCount; ++i) {
+    if (lengths[i] < hexapod.min_length_m || lengths[i] > hexapod.max_length_m) {
+      map.Fail(lengths[i] < hexapod.min_length_m ? "min_length_m" : "max_length_m",
+               std::string{what} + " leg " + std::to_string(i + 1) + " is " +
+                   std::to_string(lengths[i]) + " m long at the home pose, outside its range");
+    }
+  }
+}
+
+AxisLimits ReadTranslationAxis(ConfigMap& envelope, std::string_view key) {
+  ConfigMap axis = envelope.Map(key);
+  AxisLimits limits;
+  limits.displacement = axis.Number("displacement_m", NumberRange::Positive());
+  limits.velocity = axis.Number("velocity_mps", NumberRange::Positive());
+  limits.acceleration = axis.Number("acceleration_g", NumberRange::Positive()) *
+                        kStandardGravity_mps2;
+  axis.Finish();
+  return limits;
+}
+
+AxisLimits ReadRotationAxis(ConfigMap& envelope, std::string_view key) {
+  ConfigMap axis = envelope.Map(key);
+  AxisLimits limits;
+  limits.displacement =
+      DegToRad(axis.Number("displacement_deg", {0.0, 90.0, true, true}));
+  limits.velocity = DegToRad(axis.Number("velocity_dps", NumberRange::Positive()));
+  limits.acceleration = DegToRad(axis.Number("acceleration_dps2", NumberRange::Positive()));
+  axis.Finish();
+  return limits;
+}
+
+PlatformConfig ReadPlatformConfig(ConfigMap& root) {
+  PlatformConfig config;
+
+  ConfigMap actuators = root.Map("actuators");
+  config.actuators = ReadHexapod(actuators);
+  config.home[2] = MidStrokeHeight(actuators, config.actuators);
+  CheckHomeWithinRange(actuators, config.actuators, config.home, "actuator");
+  actuators.Finish();
+
+  ConfigMap potentiometers = root.Map("potentiometers");
+  config.potentiometers = ReadHexapod(potentiometers);
+  CheckHomeWithinRange(potentiometers, config.potentiometers, config.home, "potentiometer");
+  PotentiometerSensing& sensing = config.potentiometer_sensing;
+  sensing.adc_bits = static_cast<int>(potentiometers.Integer("adc_bits", 1, 24));
+  sensing.noise_sigma_m = potentiometers.Number("noise_sigma_m", NumberRange::NonNegative());
+  sensing.hysteresis_m = potentiometers.Number("hysteresis_m", NumberRange::NonNegative());
+  sensing.dead_band_m = potentiometers.Number("dead_band_m", NumberRange::NonNegative());
+  sensing.noise_enabled = potentiometers.Boolean("noise_enabled");
+  sensing.hysteresis_enabled = potentiometers.Boolean("hysteresis_enabled");
+  sensing.dead_band_enabled = potentiometers.Boolean("dead_band_enabled");
+  potentiometers.Finish();
+
+  ConfigMap platform = root.Map("platform");
+  config.platform.mass_kg = platform.Number("mass_kg", NumberRange::Positive());
+  config.platform.inertia_B_kgm2 =
+      ReadVector3(platform, "inertia_kgm2", NumberRange::Positive());
+  config.platform.p_BoBcm_B = ReadVector3(platform, "center_of_mass_m", NumberRange::Any());
+  platform.Finish();
+
+  ConfigMap leg = root.Map("leg");
+  const double min_length_m = config.actuators.min_length_m;
+  const NumberRange within_leg{0.0, min_length_m, false, true};
+  config.leg.cylinder_mass_kg = leg.Number("cylinder_mass_kg", NumberRange::NonNegative());
+  config.leg.piston_mass_kg = leg.Number("piston_mass_kg", NumberRange::NonNegative());
+  config.leg.cylinder_com_from_base_m = leg.Number("cylinder_com_from_base_m", within_leg);
+  config.leg.piston_com_from_platform_m = leg.Number("piston_com_from_platform_m", within_leg);
+  config.leg.cylinder_transverse_inertia_kgm2 =
+      leg.Number("cylinder_transverse_inertia_kgm2", NumberRange::NonNegative());
+  config.leg.piston_transverse_inertia_kgm2 =
+      leg.Number("piston_transverse_inertia_kgm2", NumberRange::NonNegative());
+  leg.Finish();
+
+  ConfigMap drive = root.Map("drive");
+  config.drive.rated_speed_rpm = drive.Number("rated_speed_rpm", NumberRange::Positive());
+  config.drive.rated_torque_Nm = drive.Number("rated_torque_Nm", NumberRange::Positive());
+  config.drive.peak_torque_factor = drive.Number("peak_torque_factor", {1.0, 100.0});
+  config.drive.screw_lead_m = drive.Number("screw_lead_m", NumberRange::Positive());
+  config.drive.screw_efficiency = drive.Number("screw_efficiency", {0.0, 1.0, true, false});
+  config.drive.top_leg_speed_mps = drive.Number("top_leg_speed_mps", NumberRange::Positive());
+  drive.Finish();
+
+  ConfigMap encoder = root.Map("encoder");
+  config.encoder.pulses_per_rev = static_cast<int>(encoder.Integer("pulses_per_rev", 1, 1 << 24));
+  config.encoder.counts_per_pulse = static_cast<int>(encoder.Integer("counts_per_pulse", 1, 4));
+  encoder.Finish();
+
+  ConfigMap envelope = root.Map("envelope");
+  config.envelope.axes[0] = ReadTranslationAxis(envelope, "x");
+  config.envelope.axes[1] = ReadTranslationAxis(envelope, "y");
+  config.envelope.axes[2] = ReadTranslationAxis(envelope, "z");
+  config.envelope.axes[3] = ReadRotationAxis(envelope, "roll");
+  config.envelope.axes[4] = ReadRotationAxis(envelope, "pitch");
+  config.envelope.axes[5] = ReadRotationAxis(envelope, "yaw");
+  config.envelope.continuous_translation_m =
+      envelope.Number("continuous_translation_m", NumberRange::Positive());
+  config.envelope.continuous_rotation_rad =
+      DegToRad(envelope.Number("continuous_rotation_deg", NumberRange::Positive()));
+  envelope.Finish();
+
+  root.Finish();
+  return config;
+}
+
+}  // namespace
+
+double Drive::RatedThrust_N() const noexcept {
+  return 2.0 * std::numbers::pi * rated_torque_Nm * screw_efficiency / screw_lead_m;
+}
+
+double Drive::PeakThrust_N() const noexcept { return RatedThrust_N() * peak_torque_factor; }
+
+double Encoder::LegResolution_m(const Drive& drive) const noexcept {
+  return drive.screw_lead_m / (static_cast<double>(pulses_per_rev) * counts_per_pulse);
+}
+
+PlatformConfig LoadPlatformConfig(const std::filesystem::path& path) {
+  ConfigMap root = ConfigMap::LoadFile(path);
+  return ReadPlatformConfig(root);
+}
+
+PlatformConfig ParsePlatformConfig(std::string_view yaml_text, const std::string& source_name) {
+  ConfigMap root = ConfigMap::LoadString(yaml_text, source_name);
+  return ReadPlatformConfig(root);
+}
+
+}  // namespace teleop::master

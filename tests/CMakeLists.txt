@@ -1,0 +1,33 @@
+# Tests mirror the source tree: tests/<folder>/ holds the tests of <folder>/.
+# teleop_add_gtest(NAME SOURCES a.cpp ... LIBS teleop::x ...): one GoogleTest executable,
+# its cases registered with CTest one by one.
+include(GoogleTest)
+function(teleop_add_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  teleop_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+# teleop_add_benchmark(NAME SOURCES a.cpp ... LIBS ...): a Google Benchmark executable, built
+# with the project but never run by ctest (benchmarks are run on purpose, see the README).
+function(teleop_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark)
+  teleop_set_warnings(${name})
+endfunction()
+
+if(TELEOP_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+if(TELEOP_BUILD_TESTS)
+  add_subdirectory(core)
+  add_subdirectory(kinematics)
+  add_subdirectory(master)
+endif()
+if(TELEOP_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,1 @@
+teleop_add_gtest(core_tests SOURCES config_reader_test.cpp LIBS teleop::core)
