@@ -1,5 +1,7 @@
 # The master: a library with everything but main() (so tests reach it), and the executable.
 add_library(teleop_master_lib
+  src/json_lines.cpp
+  src/kinematics_commands.cpp
   src/platform_config.cpp)
 add_library(teleop::master_lib ALIAS teleop_master_lib)
 target_include_directories(teleop_master_lib PUBLIC

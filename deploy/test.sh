@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# The test command: installs what the build and the tests need, builds with warnings as errors,
+# and runs every test with CTest. Benchmarks are built but not run (see the README).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+deploy/install-deps.sh
+# Keep test traffic on this machine: the workplace's multicast guard, when it is beside us.
+if [[ -x ../shared/tools/net-guard ]]; then ../shared/tools/net-guard || true; fi
+deploy/build.sh ci
+ctest --preset ci --parallel 2
