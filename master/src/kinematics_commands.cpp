@@ -64,7 +64,8 @@ void PrintWorkspaceTable(const PlatformConfig& config,
                    std::to_string(excursion.limit.leg + 1) +
                    (excursion.limit.at_max_length ? " at max length" : " at min length");
     } else {
-      limited_by = excursion.limit.singular ? "singular pose" : "search bound";
+      limited_by = excursion.limit.singular ? "a singular pose"
+                                          : "nothing up to the search bound";
     }
     char row[160];
     std::snprintf(row, sizeof row, "%-6s %-3s %8.2f %-3s %6.1f %-3s  %-5s   %s\n",

@@ -1,3 +1,9 @@
 teleop_add_gtest(master_config_tests SOURCES platform_config_test.cpp LIBS teleop::master_lib)
 target_compile_definitions(master_config_tests PRIVATE
   TELEOP_DEFAULT_PLATFORM_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml")
+
+teleop_add_gtest(master_cli_tests SOURCES kinematics_cli_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(master_cli_tests PRIVATE
+  TELEOP_MASTER_BINARY="$<TARGET_FILE:teleop-master>")
+add_dependencies(master_cli_tests teleop-master)
