@@ -1,6 +1,8 @@
 add_library(teleop_kinematics
   src/hexapod.cpp
-  src/inverse_kinematics.cpp)
+  src/inverse_kinematics.cpp
+  src/forward_kinematics.cpp
+  src/workspace.cpp)
 add_library(teleop::kinematics ALIAS teleop_kinematics)
 target_include_directories(teleop_kinematics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -14,7 +14,10 @@ enum class FkStatus {
   kConverged,              ///< sum|f| or sum|delta| fell below its tolerance.
   kIterationLimit,         ///< max_iterations reached without converging.
   kSingularJacobian,       ///< the Newton matrix A could not be solved reliably.
-  kInconsistentLengths,    ///< no pose near the guess has these lengths (residual stalls).
+  /// No pose near the guess has these lengths: the residual stalls (the safeguarded step
+  /// no longer reduces sum f^2, or only by a few percent several steps in a row, or A turns
+  /// singular while steps were being shortened).
+  kInconsistentLengths,
   kLengthOutOfRange,       ///< a length is outside the hexapod's [min, max] range.
   kInvalidInput,           ///< a length or the guess is NaN, infinite, or a length <= 0.
 };
@@ -39,13 +42,16 @@ struct FkOptions {
 struct FkResult {
   PoseVector pose = PoseVector::Zero();
   int iterations = 0;
-  /// sum_i |f_i| at `pose` (m^2).
+  /// sum_i |f_i| at `pose` (m^2); +infinity when the input was invalid (never NaN).
   double residual_m2 = 0.0;
   FkStatus status = FkStatus::kInvalidInput;
   [[nodiscard]] bool converged() const noexcept { return status == FkStatus::kConverged; }
 };
 
-/// Solves forward kinematics from `guess` (warm start: the previous pose). Real-time safe.
+/// Solves forward kinematics from `guess` (warm start: the previous pose). kConverged means
+/// the final sum |f| is below `residual_tolerance_m2`, whichever stopping test ended it. The
+/// full Newton step is taken whenever it reduces sum f^2; otherwise it is halved (up to 10
+/// times). Real-time safe: no allocation, no exceptions, bounded work.
 [[nodiscard]] FkResult SolveForwardKinematics(const Hexapod& hexapod, const LegLengths& lengths_m,
                                               const PoseVector& guess,
                                               const FkOptions& options = {}) noexcept;

@@ -44,7 +44,9 @@ void LegJacobian(const LegSolution& legs, Matrix6d& J_out) noexcept;
 
 /// Above this condition number the pose is treated as singular: the leg rates no longer
 /// determine the twist to better than about 1e-6 relative accuracy in double precision with
-/// 1e-10 of noise. The thesis platform stays below about 30 inside its Table 2 envelope.
+/// 1e-10 of noise. The thesis platform (J mixing m and rad) is at about 37 at home and stays
+/// below about 50 at the poses of its Table 2 envelope that it can reach; its potentiometer
+/// hexapod is at about 44 at home.
 inline constexpr double kSingularConditionNumber = 1.0e6;
 
 /// Whether a Jacobian is singular by kSingularConditionNumber.

@@ -1,0 +1,261 @@
+#include "teleop/kinematics/forward_kinematics.hpp"
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include <Eigen/Geometry>
+
+namespace teleop::kinematics {
+namespace {
+
+// A pivot of the Newton matrix below this fraction of its largest entry means the matrix is
+// singular or so ill-conditioned that the step would be noise. The thesis platform's A has
+// pivot ratios around 0.05 inside its Table 2 envelope.
+constexpr double kSingularPivotRatio = 1e-11;
+
+// Backtracking halves a Newton step at most this many times (down to 1/1024 of it). A
+// residual that still does not fall has stalled: Newton with a line search is then being drawn
+// to a singular pose that does not have these lengths, creeping ever more slowly (its steps
+// grow, the accepted fractions shrink). Lengths that a pose has are met with full steps.
+constexpr int kMaxStepHalvings = 10;
+
+// The other face of a stall: steps that each take off less than 10 % of sum f^2, several in a
+// row. Newton on lengths a pose has cuts sum f^2 at least in half per step from home to
+// anywhere in the Table 2 envelope (and by orders of magnitude once close); on inconsistent
+// lengths it creeps at 0.99 per step.
+constexpr double kSlowStepRatio = 0.9;
+constexpr int kMaxSlowSteps = 3;
+
+// Everything the iteration needs at one pose: f, the leg vectors, and the pieces of the
+// Newton matrix, with sin and cos computed once.
+struct Evaluation {
+  std::array<Eigen::Vector3d, kLegCount> d_AiBi_A;
+  std::array<Eigen::Vector3d, kLegCount> p_BoBi_A;
+  // Rotation axes of roll, pitch and yaw, expressed in A: dR/dtheta_k b = axis_k x (R b).
+  Eigen::Vector3d roll_axis_A;
+  Eigen::Vector3d pitch_axis_A;
+  Vector6d f_m2;
+  double sum_abs_m2 = 0.0;
+  double sum_squares_m4 = 0.0;
+};
+
+void Evaluate(const Hexapod& hexapod, const LegLengths& lengths_m, const PoseVector& a,
+              Evaluation& out) noexcept {
+  const double cr = std::cos(a[3]);
+  const double sr = std::sin(a[3]);
+  const double cp = std::cos(a[4]);
+  const double sp = std::sin(a[4]);
+  const double cy = std::cos(a[5]);
+  const double sy = std::sin(a[5]);
+  Eigen::Matrix3d R_AB;
+  // Rz(yaw) * Ry(pitch) * Rx(roll), as RotationAB, reusing the sines and cosines.
+  R_AB << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
+      sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,      //
+      -sp, cp * sr, cp * cr;
+  // Roll turns about B's x axis (R's first column), pitch about Rz(yaw) y, yaw about A's z.
+  out.roll_axis_A = R_AB.col(0);
+  out.pitch_axis_A = {-sy, cy, 0.0};
+  const Eigen::Vector3d p_AoBo_A = a.head<3>();
+  out.sum_abs_m2 = 0.0;
+  out.sum_squares_m4 = 0.0;
+  for (int i = 0; i < kLegCount; ++i) {
+    const auto leg = static_cast<std::size_t>(i);
+    out.p_BoBi_A[leg] = R_AB * hexapod.p_BoBi_B[leg];
+    out.d_AiBi_A[leg] = p_AoBo_A + out.p_BoBi_A[leg] - hexapod.p_AoAi_A[leg];
+    // Thesis eq. (4): f_i = d_ix^2 + d_iy^2 + d_iz^2 - l_i^2.
+    const double f = out.d_AiBi_A[leg].squaredNorm() - lengths_m[i] * lengths_m[i];
+    out.f_m2[i] = f;
+    out.sum_abs_m2 += std::abs(f);
+    out.sum_squares_m4 += f * f;
+  }
+}
+
+// The thesis' A_ij = df_i/da_j. df_i/dp = 2 d_i; df_i/dtheta_k = 2 d_i . (dR/dtheta_k b_i)
+// = 2 d_i . (axis_k x R b_i) = 2 axis_k . (R b_i x d_i).
+void NewtonMatrix(const Evaluation& e, Matrix6d& A) noexcept {
+  for (int i = 0; i < kLegCount; ++i) {
+    const auto leg = static_cast<std::size_t>(i);
+    const Eigen::Vector3d& d = e.d_AiBi_A[leg];
+    const Eigen::Vector3d m = e.p_BoBi_A[leg].cross(d);
+    A(i, 0) = 2.0 * d.x();
+    A(i, 1) = 2.0 * d.y();
+    A(i, 2) = 2.0 * d.z();
+    A(i, 3) = 2.0 * e.roll_axis_A.dot(m);
+    A(i, 4) = 2.0 * e.pitch_axis_A.dot(m);
+    A(i, 5) = 2.0 * m.z();
+  }
+}
+
+// Solves A x = b in place by Gaussian elimination with partial pivoting (A is destroyed, b
+// becomes x). Returns false when a pivot is below kSingularPivotRatio of A's largest entry or
+// is not finite. Fixed size, no allocation.
+bool SolveInPlace(Matrix6d& A, Vector6d& b) noexcept {
+  const double scale = A.cwiseAbs().maxCoeff();
+  if (!(scale > 0.0) || !std::isfinite(scale)) {
+    return false;
+  }
+  const double smallest_pivot = kSingularPivotRatio * scale;
+  for (int k = 0; k < kLegCount; ++k) {
+    int pivot_row = k;
+    double pivot_abs = std::abs(A(k, k));
+    for (int r = k + 1; r < kLegCount; ++r) {
+      const double candidate = std::abs(A(r, k));
+      if (candidate > pivot_abs) {
+        pivot_abs = candidate;
+        pivot_row = r;
+      }
+    }
+    if (!(pivot_abs >= smallest_pivot)) {
+      return false;
+    }
+    if (pivot_row != k) {
+      A.row(k).swap(A.row(pivot_row));
+      std::swap(b[k], b[pivot_row]);
+    }
+    const double inverse_pivot = 1.0 / A(k, k);
+    for (int r = k + 1; r < kLegCount; ++r) {
+      const double factor = A(r, k) * inverse_pivot;
+      for (int c = k + 1; c < kLegCount; ++c) {
+        A(r, c) -= factor * A(k, c);
+      }
+      b[r] -= factor * b[k];
+    }
+  }
+  for (int k = kLegCount - 1; k >= 0; --k) {
+    double sum = b[k];
+    for (int c = k + 1; c < kLegCount; ++c) {
+      sum -= A(k, c) * b[c];
+    }
+    b[k] = sum / A(k, k);
+  }
+  return true;
+}
+
+bool AllFinite(const Vector6d& v) noexcept {
+  for (int i = 0; i < 6; ++i) {
+    if (!std::isfinite(v[i])) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string_view ToString(FkStatus status) noexcept {
+  switch (status) {
+    case FkStatus::kConverged:
+      return "converged";
+    case FkStatus::kIterationLimit:
+      return "iteration limit";
+    case FkStatus::kSingularJacobian:
+      return "singular jacobian";
+    case FkStatus::kInconsistentLengths:
+      return "inconsistent lengths";
+    case FkStatus::kLengthOutOfRange:
+      return "length out of range";
+    case FkStatus::kInvalidInput:
+      return "invalid input";
+  }
+  return "unknown";
+}
+
+FkResult SolveForwardKinematics(const Hexapod& hexapod, const LegLengths& lengths_m,
+                                const PoseVector& guess, const FkOptions& options) noexcept {
+  FkResult result;
+  result.residual_m2 = std::numeric_limits<double>::infinity();
+  if (!AllFinite(guess)) {
+    result.status = FkStatus::kInvalidInput;
+    return result;
+  }
+  result.pose = guess;
+  for (int i = 0; i < kLegCount; ++i) {
+    if (!std::isfinite(lengths_m[i]) || !(lengths_m[i] > 0.0)) {
+      result.status = FkStatus::kInvalidInput;
+      return result;
+    }
+  }
+
+  Evaluation current;
+  Evaluate(hexapod, lengths_m, guess, current);
+  result.residual_m2 = current.sum_abs_m2;
+  for (int i = 0; i < kLegCount; ++i) {
+    if (lengths_m[i] < hexapod.min_length_m - options.range_tolerance_m ||
+        lengths_m[i] > hexapod.max_length_m + options.range_tolerance_m) {
+      result.status = FkStatus::kLengthOutOfRange;
+      return result;
+    }
+  }
+
+  PoseVector a = guess;
+  Evaluation trial;
+  Matrix6d A;
+  bool shortened_steps = false;
+  int slow_steps = 0;
+  for (int iteration = 0;; ++iteration) {
+    // Step 5: C = -f; stop when sum |C| is below the tolerance.
+    if (current.sum_abs_m2 < options.residual_tolerance_m2) {
+      result.status = FkStatus::kConverged;
+      break;
+    }
+    if (iteration >= options.max_iterations) {
+      result.status = FkStatus::kIterationLimit;
+      break;
+    }
+    // Steps 4 and 6: A delta = C.
+    NewtonMatrix(current, A);
+    Vector6d delta = -current.f_m2;
+    Matrix6d lu = A;
+    if (!SolveInPlace(lu, delta)) {
+      // A singular A at the guess, or reached by full steps, is a singular pose; reached while
+      // the safeguard was shortening steps, it is where a stalled residual was heading.
+      result.status = shortened_steps ? FkStatus::kInconsistentLengths
+                                      : FkStatus::kSingularJacobian;
+      break;
+    }
+    result.iterations = iteration + 1;
+
+    // Step 7 with a safeguard: the full Newton step whenever it reduces sum f^2 (the usual
+    // case, so the fast path costs one evaluation per iteration), else halve it. The Newton
+    // direction always descends sum f^2 when A is regular, so a step that cannot be made to
+    // descend means the residual has stalled: no pose near here has these lengths.
+    double step_fraction = 1.0;
+    bool descended = false;
+    for (int halving = 0; halving <= kMaxStepHalvings; ++halving) {
+      Evaluate(hexapod, lengths_m, a + step_fraction * delta, trial);
+      if (trial.sum_squares_m4 < current.sum_squares_m4) {
+        descended = true;
+        break;
+      }
+      step_fraction *= 0.5;
+    }
+    if (!descended) {
+      result.status = FkStatus::kInconsistentLengths;
+      break;
+    }
+    shortened_steps = shortened_steps || step_fraction < 1.0;
+    slow_steps = trial.sum_squares_m4 > kSlowStepRatio * current.sum_squares_m4 ? slow_steps + 1 : 0;
+    a += step_fraction * delta;
+    std::swap(current, trial);
+    if (slow_steps >= kMaxSlowSteps && !(current.sum_abs_m2 < options.residual_tolerance_m2)) {
+      result.status = FkStatus::kInconsistentLengths;
+      break;
+    }
+
+    // Step 6's second test: a vanishing step ends the iteration; it has converged only if
+    // the residual agrees, otherwise the steps died out on a residual that will not fall.
+    if (step_fraction * delta.cwiseAbs().sum() < options.step_tolerance) {
+      result.status = current.sum_abs_m2 < options.residual_tolerance_m2
+                          ? FkStatus::kConverged
+                          : FkStatus::kInconsistentLengths;
+      break;
+    }
+  }
+  result.pose = a;
+  result.residual_m2 = current.sum_abs_m2;
+  return result;
+}
+
+}  // namespace teleop::kinematics
