@@ -37,6 +37,7 @@ endif()
 
 add_subdirectory(common)
 add_subdirectory(master)
+add_subdirectory(slave)
 
 if(TELEOP_BUILD_TESTS OR TELEOP_BUILD_BENCHMARKS)
   add_subdirectory(tests)

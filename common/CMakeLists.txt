@@ -2,3 +2,4 @@
 # link only to folders listed above it.
 add_subdirectory(core)
 add_subdirectory(kinematics)
+add_subdirectory(control)

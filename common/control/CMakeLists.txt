@@ -1,0 +1,11 @@
+# Pure control laws: the PID of the leg and actuator loops and the pose-setpoint motion
+# limiter. No IO, no threads, no allocation in the per-cycle functions.
+add_library(teleop_control
+  src/motion_limiter.cpp
+  src/pid.cpp)
+add_library(teleop::control ALIAS teleop_control)
+target_include_directories(teleop_control PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+# Eigen is PUBLIC: motion_limiter.hpp takes and returns Eigen vectors.
+target_link_libraries(teleop_control PUBLIC Eigen3::Eigen PRIVATE teleop::core)
+teleop_set_warnings(teleop_control)

@@ -1,0 +1,273 @@
+#pragma once
+/// @file
+/// The slave's safety supervisor: a small pure state machine with latched faults between the
+/// operator's driver commands and the vehicle's actuators (issue 6).
+///
+/// Rules (each one a Given/When/Then test in tests/slave/safety_supervisor_test.cpp):
+/// - It boots in standby with the brake held and drives only after a *safe first command*:
+///   a valid command that arrives in that very step with enable set, the throttle released
+///   and the brake pressed. It never resumes driving by itself after any stop.
+/// - Link loss (no valid command for `link_loss_timeout_s`) or a released dead-man switch
+///   while driving: throttle to zero, steering held, a controlled stop at
+///   `controlled_stop_deceleration_mps2`, then hold. Re-arming needs a fresh safe first
+///   command; no reset is needed (the stop is not a fault).
+/// - Emergency stop (from the master's command, the master's emergency-stop topic, or the
+///   local input): maximum brake at once, latched.
+/// - Obstacle: a valid range facing the direction of travel shorter than the stopping
+///   distance at the current speed plus a margin -> maximum brake whatever the throttle,
+///   until the way is clear and the throttle has been released.
+/// - CAN faults (a feedback timeout, `max_consecutive_e2e_errors` counter/CRC errors in a row,
+///   bus-off, an actuator not following its setpoint), a non-finite speed or a clock going
+///   backwards -> fault stop with maximum brake, latched.
+/// - Latched stops (emergency, fault) clear only on an explicit reset request at standstill
+///   with every cause gone; that leads to standby, from which a safe first command arriving
+///   after the reset re-arms.
+/// - A command that is not finite, out of range, replayed, out of order, too old or from the
+///   future is rejected and counted by reason; it neither drives nor refreshes the link. An
+///   emergency-stop flag is honoured even in a rejected command: stopping is always safe.
+///
+/// Brake demand semantics (see BrakeDemand): the supervisor asks either for a brake fraction
+/// (the operator's pedal, the standstill hold, or maximum), which the brake loop turns into a
+/// cable position directly, or for a target deceleration (the controlled stop), which the
+/// brake loop closes on the measured deceleration. At standstill a deceleration demand turns
+/// into the hold fraction, so "stop at 2.5 m/s^2, then hold" needs no extra logic downstream.
+///
+/// Real-time safety: Step() is `noexcept`, allocation-free, reads no clock (time is an input)
+/// and does no IO. Construction and the config check are not real-time safe.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace teleop::slave {
+
+/// Gear, in the order of the DriverControls IDL enum.
+enum class Gear : std::uint8_t { kPark, kReverse, kNeutral, kDrive };
+
+/// One driver command as received (validated here, not before).
+struct DriverCommand {
+  std::uint64_t sequence_number = 0;  ///< +1 per sample from the master
+  /// When the master made the command, in the time base of SupervisorInput::now_s (s). The
+  /// DDS adapter converts the sample's UTC source stamp with the offset between the slave's
+  /// realtime and monotonic clocks at reception; the hosts must be time-synchronised.
+  double source_time_s = 0.0;
+  double throttle_fraction = 0.0;   ///< accelerator pedal, [0, 1]
+  double brake_fraction = 0.0;      ///< brake pedal, [0, 1]
+  double steering_angle_rad = 0.0;  ///< road-wheel angle, positive left
+  Gear gear = Gear::kPark;
+  bool enable = false;          ///< dead-man switch held
+  bool emergency_stop = false;  ///< the operator's emergency stop
+};
+
+/// One range reading; `valid` false means no reading (no echo, out of the sensor's range).
+struct RangeReading {
+  double range_m = 0.0;
+  bool valid = false;
+};
+
+/// Index of each ultrasonic sensor, as in the Ranges message.
+enum class Ultrasonic : std::size_t { kFrontLeft, kFrontRight, kRearLeft, kRearRight };
+inline constexpr std::size_t kUltrasonicCount = 4;
+
+struct RangeInputs {
+  RangeReading laser;  ///< faces forward
+  std::array<RangeReading, kUltrasonicCount> ultrasonic{};
+};
+
+/// The ECUs on the vehicle's CAN bus whose health the supervisor watches.
+enum class Ecu : std::size_t { kAccelerator, kBrake, kSteering, kRanging, kMotion };
+inline constexpr std::size_t kEcuCount = 5;
+
+struct EcuHealth {
+  bool feedback_timeout = false;  ///< its feedback frame is overdue beyond its timeout
+  std::uint32_t consecutive_e2e_errors = 0;  ///< counter or CRC errors in a row, 0 after a good frame
+  bool tracking_error = false;  ///< an actuator that does not follow its setpoint
+};
+
+struct CanHealth {
+  std::array<EcuHealth, kEcuCount> ecus{};
+  bool bus_off = false;
+};
+
+/// Everything the supervisor sees in one step (200 Hz).
+struct SupervisorInput {
+  /// Monotonic time of this step (s). Must not go backwards (that latches a fault).
+  double now_s = 0.0;
+  /// The latest driver command, if a new one arrived since the last step.
+  std::optional<DriverCommand> command;
+  /// The master's emergency-stop topic: engaged (its last sample). Independent of commands.
+  bool remote_emergency_stop = false;
+  /// The local emergency-stop input on the vehicle.
+  bool local_emergency_stop = false;
+  /// A request to clear latched faults (a local button or the master's reset).
+  bool reset_request = false;
+  double speed_mps = 0.0;  ///< longitudinal speed, positive forward
+  RangeInputs ranges;
+  CanHealth can;
+};
+
+enum class SupervisorMode : std::uint8_t {
+  kStandby,        ///< booted or reset: brake held, waiting for a safe first command
+  kDriving,        ///< the operator's commands are applied
+  kStopping,       ///< link loss or dead-man released: controlled stop, then hold
+  kObstacleStop,   ///< an obstacle within the stopping distance: maximum brake, then hold
+  kEmergencyStop,  ///< latched: maximum brake
+  kFaultStop,      ///< latched: maximum brake
+};
+
+[[nodiscard]] const char* ToString(SupervisorMode mode) noexcept;
+
+/// Why the vehicle is in SupervisorMode::kStopping.
+enum class StopCause : std::uint8_t { kNone, kLinkLoss, kDeadManReleased };
+
+/// Latched fault bits (SupervisorOutput::latched_faults), fitting the Health message's
+/// 32-bit `latched_faults`. Per-ECU faults are the base bit shifted by the Ecu index.
+namespace fault {
+inline constexpr std::uint32_t kEmergencyStopCommand = 1U << 0;  ///< in a driver command
+inline constexpr std::uint32_t kEmergencyStopRemote = 1U << 1;   ///< the e-stop topic
+inline constexpr std::uint32_t kEmergencyStopLocal = 1U << 2;
+inline constexpr std::uint32_t kBusOff = 1U << 3;
+inline constexpr std::uint32_t kSpeedInvalid = 1U << 4;
+inline constexpr std::uint32_t kClockInvalid = 1U << 5;
+inline constexpr std::uint32_t kFeedbackTimeoutBase = 1U << 8;
+inline constexpr std::uint32_t kE2eErrorsBase = 1U << 16;
+inline constexpr std::uint32_t kTrackingErrorBase = 1U << 24;
+inline constexpr std::uint32_t kAnyEmergencyStop =
+    kEmergencyStopCommand | kEmergencyStopRemote | kEmergencyStopLocal;
+[[nodiscard]] constexpr std::uint32_t FeedbackTimeout(Ecu ecu) noexcept {
+  return kFeedbackTimeoutBase << static_cast<std::size_t>(ecu);
+}
+[[nodiscard]] constexpr std::uint32_t E2eErrors(Ecu ecu) noexcept {
+  return kE2eErrorsBase << static_cast<std::size_t>(ecu);
+}
+[[nodiscard]] constexpr std::uint32_t TrackingError(Ecu ecu) noexcept {
+  return kTrackingErrorBase << static_cast<std::size_t>(ecu);
+}
+}  // namespace fault
+
+/// How the brake is to be applied.
+enum class BrakeMode : std::uint8_t {
+  kFraction,      ///< `fraction` of full brake (the operator's pedal, the hold, or 1 = maximum)
+  kDeceleration,  ///< close the loop on the measured deceleration to `deceleration_mps2`
+};
+
+/// The brake demand. With kFraction the brake loop maps `fraction` to a cable position; with
+/// kDeceleration it adjusts the cable until the vehicle decelerates at `deceleration_mps2`
+/// (> 0), and the supervisor switches to the hold fraction once the vehicle stands still.
+struct BrakeDemand {
+  BrakeMode mode = BrakeMode::kFraction;
+  double fraction = 0.0;           ///< [0, 1], with kFraction
+  double deceleration_mps2 = 0.0;  ///< > 0, with kDeceleration
+};
+
+/// What the actuators are to do this step.
+struct ActuatorDemand {
+  double throttle_fraction = 0.0;  ///< [0, 1]; non-zero only while driving
+  BrakeDemand brake;
+  /// Road-wheel angle (rad). On any stop it is held at the last applied command's angle.
+  double steering_angle_rad = 0.0;
+  /// False until the first command is applied: the steering loop then holds where it is.
+  bool steering_active = false;
+  Gear gear = Gear::kPark;  ///< the last applied command's gear; park until then
+};
+
+/// Why commands were rejected, counted since construction.
+enum class Rejection : std::size_t {
+  kNotFinite,     ///< a NaN or infinite field
+  kOutOfRange,    ///< throttle or brake outside [0, 1], steering beyond its limit, bad gear
+  kReplayed,      ///< the same sequence number as the last accepted command
+  kOutOfOrder,    ///< a sequence number below the last accepted one
+  kTooOld,        ///< older than `max_command_age_s`
+  kFromTheFuture, ///< newer than now by more than `max_command_lead_s` (clock skew)
+};
+inline constexpr std::size_t kRejectionCount = 6;
+
+struct SupervisorOutput {
+  SupervisorMode mode = SupervisorMode::kStandby;
+  StopCause stop_cause = StopCause::kNone;
+  std::uint32_t latched_faults = 0;
+  ActuatorDemand demand;
+  /// This step's command, if any, was accepted / rejected (and why).
+  bool command_accepted = false;
+  std::optional<Rejection> command_rejection;
+  bool link_ok = false;            ///< a valid command within `link_loss_timeout_s`
+  bool obstacle_in_path = false;   ///< a facing range is within the stopping distance
+  std::uint64_t refused_arm_count = 0;    ///< enable requests that were not safe first commands
+  std::uint64_t refused_reset_count = 0;  ///< reset requests while a cause remained or moving
+  std::array<std::uint64_t, kRejectionCount> rejected_counts{};  ///< by Rejection
+
+  [[nodiscard]] std::uint64_t Rejected(Rejection reason) const noexcept {
+    return rejected_counts[static_cast<std::size_t>(reason)];
+  }
+};
+
+/// Configuration (part of the slave's YAML), SI units. Defaults are issue 6's.
+struct SafetySupervisorConfig {
+  double link_loss_timeout_s = 0.100;
+  double controlled_stop_deceleration_mps2 = 2.5;
+  /// Deceleration that maximum braking is assumed to reach at least (for the stopping
+  /// distance); an assumption for the thesis vehicle (350 kg, cable-pulled drum brakes).
+  double max_brake_deceleration_mps2 = 3.0;
+  double obstacle_margin_m = 0.5;
+  /// From a range reading to the brake biting: sensor, CAN, this loop, the cable actuator.
+  double obstacle_reaction_time_s = 0.2;
+  /// A blocked path counts as clear only at this much beyond the stopping distance.
+  double obstacle_clear_hysteresis_m = 0.1;
+  double max_command_age_s = 0.100;
+  /// How far a command's source time may lie ahead of now (clock offset tolerance).
+  double max_command_lead_s = 0.020;
+  std::uint32_t max_consecutive_e2e_errors = 3;
+  /// A safe first command has throttle at most this and brake at least that.
+  double arm_max_throttle_fraction = 0.02;
+  double arm_min_brake_fraction = 0.2;
+  /// Brake fraction that holds the vehicle at standstill (booted, after a stop).
+  double hold_brake_fraction = 0.6;
+  /// Below this speed magnitude the vehicle counts as standing still.
+  double standstill_speed_mps = 0.05;
+  /// Largest steering command accepted (the thesis vehicle's ~30.7 deg road-wheel angle).
+  double max_steering_angle_rad = 0.536;
+};
+
+/// An empty string when `config` is usable, otherwise one sentence naming the first bad field.
+/// Not real-time safe.
+[[nodiscard]] std::string SafetySupervisorConfigError(const SafetySupervisorConfig& config);
+
+/// The supervisor. Holds its state; Step() is the only thing a control loop calls.
+class SafetySupervisor {
+ public:
+  /// `config` must have passed SafetySupervisorConfigError() (a violated precondition aborts).
+  explicit SafetySupervisor(const SafetySupervisorConfig& config);
+
+  /// One step: validate the command, update latches and mode, return the demands.
+  /// Real-time safe.
+  [[nodiscard]] SupervisorOutput Step(const SupervisorInput& input) noexcept;
+
+  [[nodiscard]] const SafetySupervisorConfig& config() const noexcept { return config_; }
+
+ private:
+  [[nodiscard]] std::optional<Rejection> Validate(const DriverCommand& command,
+                                                  double now_s) const noexcept;
+  [[nodiscard]] bool IsSafeFirstCommand(const DriverCommand& command) const noexcept;
+  [[nodiscard]] bool ObstacleInPath(const SupervisorInput& input, Gear gear,
+                                    double clearance_m) const noexcept;
+  [[nodiscard]] std::uint32_t ActiveFaults(const SupervisorInput& input) const noexcept;
+  [[nodiscard]] ActuatorDemand Demand(double speed_mps, bool obstacle_in_path) const noexcept;
+
+  SafetySupervisorConfig config_;
+  SupervisorMode mode_ = SupervisorMode::kStandby;
+  StopCause stop_cause_ = StopCause::kNone;
+  std::uint32_t latched_faults_ = 0;
+  std::optional<std::uint64_t> last_sequence_;
+  std::optional<double> last_valid_command_time_s_;
+  std::optional<double> last_now_s_;
+  /// The last accepted command and the last one applied while driving.
+  std::optional<DriverCommand> latest_;
+  std::optional<DriverCommand> applied_;
+  std::uint64_t refused_arm_count_ = 0;
+  std::uint64_t refused_reset_count_ = 0;
+  std::array<std::uint64_t, kRejectionCount> rejected_counts_{};
+};
+
+}  // namespace teleop::slave

@@ -1,0 +1,316 @@
+#include "teleop/slave/safety_supervisor.hpp"
+
+#include <cmath>
+
+#include "teleop/core/demand.hpp"
+
+namespace teleop::slave {
+namespace {
+
+bool IsFinitePositive(double value) noexcept { return std::isfinite(value) && value > 0.0; }
+bool IsFiniteNonNegative(double value) noexcept { return std::isfinite(value) && value >= 0.0; }
+bool IsFraction(double value) noexcept { return value >= 0.0 && value <= 1.0; }
+
+constexpr BrakeDemand FractionBrake(double fraction) noexcept {
+  return BrakeDemand{BrakeMode::kFraction, fraction, 0.0};
+}
+
+}  // namespace
+
+const char* ToString(SupervisorMode mode) noexcept {
+  switch (mode) {
+    case SupervisorMode::kStandby:
+      return "standby";
+    case SupervisorMode::kDriving:
+      return "driving";
+    case SupervisorMode::kStopping:
+      return "stopping";
+    case SupervisorMode::kObstacleStop:
+      return "obstacle_stop";
+    case SupervisorMode::kEmergencyStop:
+      return "emergency_stop";
+    case SupervisorMode::kFaultStop:
+      return "fault_stop";
+  }
+  return "unknown";
+}
+
+std::string SafetySupervisorConfigError(const SafetySupervisorConfig& config) {
+  if (!IsFinitePositive(config.link_loss_timeout_s)) {
+    return "link_loss_timeout_s must be finite and > 0";
+  }
+  if (!IsFinitePositive(config.controlled_stop_deceleration_mps2)) {
+    return "controlled_stop_deceleration_mps2 must be finite and > 0";
+  }
+  if (!IsFinitePositive(config.max_brake_deceleration_mps2)) {
+    return "max_brake_deceleration_mps2 must be finite and > 0";
+  }
+  if (!IsFiniteNonNegative(config.obstacle_margin_m)) {
+    return "obstacle_margin_m must be finite and >= 0";
+  }
+  if (!IsFiniteNonNegative(config.obstacle_reaction_time_s)) {
+    return "obstacle_reaction_time_s must be finite and >= 0";
+  }
+  if (!IsFiniteNonNegative(config.obstacle_clear_hysteresis_m)) {
+    return "obstacle_clear_hysteresis_m must be finite and >= 0";
+  }
+  if (!IsFinitePositive(config.max_command_age_s)) {
+    return "max_command_age_s must be finite and > 0";
+  }
+  if (!IsFiniteNonNegative(config.max_command_lead_s)) {
+    return "max_command_lead_s must be finite and >= 0";
+  }
+  if (config.max_consecutive_e2e_errors == 0) {
+    return "max_consecutive_e2e_errors must be at least 1";
+  }
+  if (!IsFraction(config.arm_max_throttle_fraction)) {
+    return "arm_max_throttle_fraction must lie in [0, 1]";
+  }
+  if (!IsFraction(config.arm_min_brake_fraction) || config.arm_min_brake_fraction == 0.0) {
+    return "arm_min_brake_fraction must lie in (0, 1]";
+  }
+  if (!IsFraction(config.hold_brake_fraction) || config.hold_brake_fraction == 0.0) {
+    return "hold_brake_fraction must lie in (0, 1]";
+  }
+  if (!IsFinitePositive(config.standstill_speed_mps)) {
+    return "standstill_speed_mps must be finite and > 0";
+  }
+  if (!IsFinitePositive(config.max_steering_angle_rad)) {
+    return "max_steering_angle_rad must be finite and > 0";
+  }
+  return {};
+}
+
+SafetySupervisor::SafetySupervisor(const SafetySupervisorConfig& config) : config_(config) {
+  TELEOP_DEMAND(SafetySupervisorConfigError(config).empty(),
+                "SafetySupervisor needs a validated config (SafetySupervisorConfigError)");
+}
+
+std::optional<Rejection> SafetySupervisor::Validate(const DriverCommand& command,
+                                                    double now_s) const noexcept {
+  if (!std::isfinite(command.source_time_s) || !std::isfinite(command.throttle_fraction) ||
+      !std::isfinite(command.brake_fraction) || !std::isfinite(command.steering_angle_rad)) {
+    return Rejection::kNotFinite;
+  }
+  if (!IsFraction(command.throttle_fraction) || !IsFraction(command.brake_fraction) ||
+      std::abs(command.steering_angle_rad) > config_.max_steering_angle_rad ||
+      static_cast<std::uint8_t>(command.gear) > static_cast<std::uint8_t>(Gear::kDrive)) {
+    return Rejection::kOutOfRange;
+  }
+  if (last_sequence_) {
+    if (command.sequence_number == *last_sequence_) return Rejection::kReplayed;
+    if (command.sequence_number < *last_sequence_) return Rejection::kOutOfOrder;
+  }
+  const double age_s = now_s - command.source_time_s;
+  if (age_s > config_.max_command_age_s) return Rejection::kTooOld;
+  if (age_s < -config_.max_command_lead_s) return Rejection::kFromTheFuture;
+  return std::nullopt;
+}
+
+bool SafetySupervisor::IsSafeFirstCommand(const DriverCommand& command) const noexcept {
+  return command.enable && !command.emergency_stop &&
+         command.throttle_fraction <= config_.arm_max_throttle_fraction &&
+         command.brake_fraction >= config_.arm_min_brake_fraction;
+}
+
+bool SafetySupervisor::ObstacleInPath(const SupervisorInput& input, Gear gear,
+                                      double clearance_m) const noexcept {
+  // The direction of travel is what the gear asks for and what the wheels do: a car rolling
+  // back in drive needs its rear sensors as much as one reversing.
+  const double speed_mps = input.speed_mps;
+  const bool forward = gear == Gear::kDrive || speed_mps > config_.standstill_speed_mps;
+  const bool rearward = gear == Gear::kReverse || speed_mps < -config_.standstill_speed_mps;
+  // A NaN speed is a latched fault already; here it counts as fast, never as slow.
+  const double v = std::isfinite(speed_mps) ? std::abs(speed_mps) : 1.0e3;
+  const double stopping_distance_m = v * config_.obstacle_reaction_time_s +
+                                     v * v / (2.0 * config_.max_brake_deceleration_mps2) +
+                                     config_.obstacle_margin_m + clearance_m;
+  // A valid reading that is NaN is a broken sensor claiming a reading: treat it as blocked.
+  auto blocks = [stopping_distance_m](const RangeReading& reading) noexcept {
+    return reading.valid && (std::isnan(reading.range_m) || reading.range_m < stopping_distance_m);
+  };
+  const auto& us = input.ranges.ultrasonic;
+  if (forward && (blocks(input.ranges.laser) ||
+                  blocks(us[static_cast<std::size_t>(Ultrasonic::kFrontLeft)]) ||
+                  blocks(us[static_cast<std::size_t>(Ultrasonic::kFrontRight)]))) {
+    return true;
+  }
+  if (rearward && (blocks(us[static_cast<std::size_t>(Ultrasonic::kRearLeft)]) ||
+                   blocks(us[static_cast<std::size_t>(Ultrasonic::kRearRight)]))) {
+    return true;
+  }
+  return false;
+}
+
+std::uint32_t SafetySupervisor::ActiveFaults(const SupervisorInput& input) const noexcept {
+  std::uint32_t faults = 0;
+  for (std::size_t i = 0; i < kEcuCount; ++i) {
+    const EcuHealth& ecu = input.can.ecus[i];
+    const Ecu id = static_cast<Ecu>(i);
+    if (ecu.feedback_timeout) faults |= fault::FeedbackTimeout(id);
+    if (ecu.consecutive_e2e_errors >= config_.max_consecutive_e2e_errors) {
+      faults |= fault::E2eErrors(id);
+    }
+    if (ecu.tracking_error) faults |= fault::TrackingError(id);
+  }
+  if (input.can.bus_off) faults |= fault::kBusOff;
+  if (!std::isfinite(input.speed_mps)) faults |= fault::kSpeedInvalid;
+  return faults;
+}
+
+ActuatorDemand SafetySupervisor::Demand(double speed_mps, bool obstacle_in_path) const noexcept {
+  ActuatorDemand demand;
+  if (applied_) {
+    demand.steering_angle_rad = applied_->steering_angle_rad;
+    demand.steering_active = true;
+    demand.gear = applied_->gear;
+  }
+  // Not finite counts as moving: keep braking.
+  const bool moving = !(std::abs(speed_mps) <= config_.standstill_speed_mps);
+  const BrakeDemand hold = FractionBrake(config_.hold_brake_fraction);
+  const BrakeDemand maximum = FractionBrake(1.0);
+  switch (mode_) {
+    case SupervisorMode::kStandby:
+      demand.brake = hold;
+      break;
+    case SupervisorMode::kDriving:
+      demand.throttle_fraction = applied_->throttle_fraction;
+      demand.brake = FractionBrake(applied_->brake_fraction);
+      break;
+    case SupervisorMode::kStopping:
+      if (!moving) {
+        demand.brake = hold;
+      } else if (obstacle_in_path) {
+        demand.brake = maximum;  // a link-loss stop that meets an obstacle brakes hard
+      } else {
+        demand.brake = BrakeDemand{BrakeMode::kDeceleration, 0.0,
+                                   config_.controlled_stop_deceleration_mps2};
+      }
+      break;
+    case SupervisorMode::kObstacleStop:
+      demand.brake = moving ? maximum : hold;
+      break;
+    case SupervisorMode::kEmergencyStop:
+    case SupervisorMode::kFaultStop:
+      demand.brake = maximum;
+      break;
+  }
+  return demand;
+}
+
+SupervisorOutput SafetySupervisor::Step(const SupervisorInput& input) noexcept {
+  SupervisorOutput out;
+
+  // Time: a clock that is not finite or runs backwards makes every timer meaningless.
+  double now_s = input.now_s;
+  if (!std::isfinite(now_s)) {
+    latched_faults_ |= fault::kClockInvalid;
+    now_s = last_now_s_.value_or(0.0);
+  } else {
+    if (last_now_s_ && now_s < *last_now_s_) latched_faults_ |= fault::kClockInvalid;
+    last_now_s_ = now_s;  // resynchronise, so that a reset can clear the fault
+  }
+
+  // The command.
+  bool accepted = false;
+  bool command_estop = false;
+  if (input.command) {
+    const DriverCommand& command = *input.command;
+    command_estop = command.emergency_stop;
+    const std::optional<Rejection> rejection = Validate(command, now_s);
+    if (rejection) {
+      ++rejected_counts_[static_cast<std::size_t>(*rejection)];
+      out.command_rejection = rejection;
+    } else {
+      accepted = true;
+      last_sequence_ = command.sequence_number;
+      last_valid_command_time_s_ = now_s;
+      latest_ = command;
+    }
+  }
+  const bool link_ok =
+      last_valid_command_time_s_ && now_s - *last_valid_command_time_s_ <= config_.link_loss_timeout_s;
+
+  // Latches. An emergency stop is honoured even from a rejected command: stopping is always
+  // safe, and a garbled sample that carries one is more likely real than not.
+  if (command_estop) latched_faults_ |= fault::kEmergencyStopCommand;
+  if (input.remote_emergency_stop) latched_faults_ |= fault::kEmergencyStopRemote;
+  if (input.local_emergency_stop) latched_faults_ |= fault::kEmergencyStopLocal;
+  const std::uint32_t active_faults = ActiveFaults(input);
+  latched_faults_ |= active_faults;
+
+  // Reset: only at standstill with every cause gone. It also forgets the sequence number, so
+  // that a restarted master (counting from zero again) can be accepted; replays of older
+  // traffic stay out through the age check.
+  bool just_reset = false;
+  if (input.reset_request && latched_faults_ != 0) {
+    const bool estop_engaged = command_estop || input.remote_emergency_stop ||
+                               input.local_emergency_stop || (latest_ && latest_->emergency_stop);
+    const bool clock_ok = std::isfinite(input.now_s);
+    const bool standstill = std::abs(input.speed_mps) <= config_.standstill_speed_mps;
+    if (active_faults == 0 && !estop_engaged && clock_ok && standstill) {
+      latched_faults_ = 0;
+      mode_ = SupervisorMode::kStandby;
+      stop_cause_ = StopCause::kNone;
+      last_sequence_.reset();
+      just_reset = true;
+    } else {
+      ++refused_reset_count_;
+    }
+  }
+
+  const Gear travel_gear = latest_ ? latest_->gear : Gear::kPark;
+  const bool obstacle = ObstacleInPath(input, travel_gear, 0.0);
+  const bool way_clear = !ObstacleInPath(input, travel_gear, config_.obstacle_clear_hysteresis_m);
+
+  if ((latched_faults_ & fault::kAnyEmergencyStop) != 0) {
+    mode_ = SupervisorMode::kEmergencyStop;
+  } else if (latched_faults_ != 0) {
+    mode_ = SupervisorMode::kFaultStop;
+  } else {
+    // Arming: only from a command that arrived in this step (so it is fresh by construction)
+    // and not in the step of a reset (the first command must follow the reset).
+    if ((mode_ == SupervisorMode::kStandby || mode_ == SupervisorMode::kStopping) && accepted &&
+        !just_reset && latest_->enable) {
+      if (IsSafeFirstCommand(*latest_)) {
+        mode_ = SupervisorMode::kDriving;
+        stop_cause_ = StopCause::kNone;
+      } else {
+        ++refused_arm_count_;
+      }
+    }
+    if (mode_ == SupervisorMode::kDriving || mode_ == SupervisorMode::kObstacleStop) {
+      if (!link_ok) {
+        mode_ = SupervisorMode::kStopping;
+        stop_cause_ = StopCause::kLinkLoss;
+      } else if (!latest_->enable) {
+        mode_ = SupervisorMode::kStopping;
+        stop_cause_ = StopCause::kDeadManReleased;
+      } else if (mode_ == SupervisorMode::kDriving) {
+        if (obstacle) mode_ = SupervisorMode::kObstacleStop;
+      } else if (way_clear && latest_->throttle_fraction <= config_.arm_max_throttle_fraction) {
+        mode_ = SupervisorMode::kDriving;
+      }
+      // While driving, and during an obstacle stop (the link is sound, so the operator may
+      // steer or select reverse to get away), the operator's steering and gear apply; the
+      // obstacle stop ignores the throttle.
+      if (mode_ == SupervisorMode::kDriving || mode_ == SupervisorMode::kObstacleStop) {
+        applied_ = latest_;
+      }
+    }
+  }
+
+  out.mode = mode_;
+  out.stop_cause = mode_ == SupervisorMode::kStopping ? stop_cause_ : StopCause::kNone;
+  out.latched_faults = latched_faults_;
+  out.demand = Demand(input.speed_mps, obstacle);
+  out.command_accepted = accepted;
+  out.link_ok = link_ok;
+  out.obstacle_in_path = obstacle;
+  out.refused_arm_count = refused_arm_count_;
+  out.refused_reset_count = refused_reset_count_;
+  out.rejected_counts = rejected_counts_;
+  return out;
+}
+
+}  // namespace teleop::slave
