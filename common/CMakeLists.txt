@@ -2,4 +2,5 @@
 # link only to folders listed above it.
 add_subdirectory(core)
 add_subdirectory(kinematics)
+add_subdirectory(can)
 add_subdirectory(control)

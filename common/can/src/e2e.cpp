@@ -1,0 +1,104 @@
+#include "teleop/can/e2e.hpp"
+
+#include <array>
+
+#include "teleop/core/demand.hpp"
+
+namespace teleop::can {
+
+namespace {
+constexpr std::uint8_t kPolynomial = 0x1D;
+
+constexpr std::array<std::uint8_t, 256> MakeTable() noexcept {
+  std::array<std::uint8_t, 256> table{};
+  for (unsigned value = 0; value < 256; ++value) {
+    unsigned crc = value;
+    for (int bit = 0; bit < 8; ++bit) {
+      crc = (crc & 0x80U) != 0U ? ((crc << 1U) ^ kPolynomial) : (crc << 1U);
+    }
+    table[value] = static_cast<std::uint8_t>(crc & 0xFFU);
+  }
+  return table;
+}
+constexpr std::array<std::uint8_t, 256> kTable = MakeTable();
+}  // namespace
+
+std::uint8_t Crc8SaeJ1850Update(std::uint8_t start, std::span<const std::uint8_t> bytes) noexcept {
+  std::uint8_t crc = start;
+  for (const std::uint8_t byte : bytes) {
+    crc = kTable[static_cast<std::uint8_t>(crc ^ byte)];
+  }
+  return crc;
+}
+
+std::uint8_t Crc8SaeJ1850(std::span<const std::uint8_t> bytes) noexcept {
+  return static_cast<std::uint8_t>(Crc8SaeJ1850Update(0xFF, bytes) ^ 0xFFU);
+}
+
+std::uint8_t E2eCrc(std::uint16_t data_id, std::span<const std::uint8_t> payload) noexcept {
+  TELEOP_DEMAND(payload.size() >= 2, "an E2E-protected frame has at least a CRC and a counter");
+  const std::array<std::uint8_t, 2> id_bytes{static_cast<std::uint8_t>(data_id & 0xFFU),
+                                             static_cast<std::uint8_t>(data_id >> 8U)};
+  std::uint8_t crc = Crc8SaeJ1850Update(0xFF, id_bytes);
+  crc = Crc8SaeJ1850Update(crc, payload.subspan(1));
+  return static_cast<std::uint8_t>(crc ^ 0xFFU);
+}
+
+std::string_view ToString(E2eStatus status) noexcept {
+  switch (status) {
+    case E2eStatus::kInitial: return "initial";
+    case E2eStatus::kOk: return "ok";
+    case E2eStatus::kOkSomeLost: return "ok-some-lost";
+    case E2eStatus::kRepeated: return "repeated";
+    case E2eStatus::kWrongSequence: return "wrong-sequence";
+    case E2eStatus::kError: return "error";
+  }
+  return "unknown";
+}
+
+E2eReceiver::E2eReceiver(std::uint8_t max_delta_counter) noexcept
+    : max_delta_counter_(max_delta_counter) {
+  TELEOP_DEMAND(max_delta_counter >= 1 && max_delta_counter < kAliveCounterModulo,
+                "max_delta_counter must be in 1..14");
+}
+
+E2eStatus E2eReceiver::Check(std::uint8_t counter) noexcept {
+  if (counter > kAliveCounterMax) {
+    return RecordError();
+  }
+  errors_in_a_row_ = 0;
+  if (!has_reference_) {
+    has_reference_ = true;
+    last_counter_ = counter;
+    repeated_in_a_row_ = 0;
+    return E2eStatus::kInitial;
+  }
+  const auto delta = static_cast<std::uint8_t>(
+      (counter + kAliveCounterModulo - last_counter_) % kAliveCounterModulo);
+  if (delta == 0) {
+    ++repeated_in_a_row_;
+    return E2eStatus::kRepeated;
+  }
+  repeated_in_a_row_ = 0;
+  last_counter_ = counter;
+  if (delta == 1) {
+    return E2eStatus::kOk;
+  }
+  if (delta <= max_delta_counter_) {
+    return E2eStatus::kOkSomeLost;
+  }
+  return E2eStatus::kWrongSequence;
+}
+
+E2eStatus E2eReceiver::RecordError() noexcept {
+  ++errors_in_a_row_;
+  return E2eStatus::kError;
+}
+
+void E2eReceiver::Reset() noexcept {
+  has_reference_ = false;
+  repeated_in_a_row_ = 0;
+  errors_in_a_row_ = 0;
+}
+
+}  // namespace teleop::can

@@ -1,0 +1,65 @@
+// teleop-can-dbc: prints the vehicle bus's DBC, generated from the protocol table in code.
+//   teleop-can-dbc                 print to standard output
+//   teleop-can-dbc --output FILE   write FILE
+//   teleop-can-dbc --check FILE    exit 1 (saying how to regenerate) when FILE differs
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <string_view>
+
+#include "teleop/can/dbc_writer.hpp"
+#include "teleop/can/vehicle_protocol.hpp"
+
+namespace {
+
+int Usage() {
+  std::cerr << "usage: teleop-can-dbc [--output FILE | --check FILE]\n";
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string dbc = teleop::can::WriteDbc(teleop::can::VehicleMessages());
+  if (argc == 1) {
+    std::cout << dbc;
+    return std::cout.good() ? 0 : 1;
+  }
+  if (argc != 3) {
+    return Usage();
+  }
+  const std::string_view mode = argv[1];
+  const std::string path = argv[2];
+  if (mode == "--output") {
+    std::ofstream file(path, std::ios::binary | std::ios::trunc);
+    file << dbc;
+    if (!file.good()) {
+      std::cerr << "teleop-can-dbc: cannot write " << path << "\n";
+      return 1;
+    }
+    return 0;
+  }
+  if (mode == "--check") {
+    std::ifstream file(path, std::ios::binary);
+    if (!file) {
+      std::cerr << "teleop-can-dbc: cannot read " << path << "\n";
+      return 1;
+    }
+    const std::string committed((std::istreambuf_iterator<char>(file)),
+                                std::istreambuf_iterator<char>());
+    if (committed != dbc) {
+      std::cerr << "teleop-can-dbc: " << path
+                << " does not match the protocol table in common/can/src/vehicle_protocol.cpp.\n"
+                   "Regenerate it from the build directory with:\n"
+                   "  ./common/can/teleop-can-dbc --output "
+                << path << "\nand commit it with the change to the table.\n";
+      return 1;
+    }
+    std::cout << "teleop-can-dbc: " << path << " matches the protocol table\n";
+    return 0;
+  }
+  return Usage();
+}

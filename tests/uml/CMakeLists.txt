@@ -1,0 +1,38 @@
+# Tests that need a Linux kernel with SocketCAN: run inside user-mode Linux by run-in-uml.sh,
+# which boots Debian's linux.uml on the host filesystem (about 4 s on an idle machine). Each is
+# skipped (exit 77) only where linux.uml is not installed; deploy/debian-packages.txt lists it,
+# so CI runs them. They carry the label "uml".
+set(TELEOP_RUN_IN_UML ${CMAKE_CURRENT_SOURCE_DIR}/run-in-uml.sh)
+
+# teleop_add_uml_test(NAME [VCAN n] [TIMEOUT s] COMMAND cmd args...): registers `cmd` to run
+# inside user-mode Linux with n vcan interfaces (default 1), bounded by s seconds (default 120).
+function(teleop_add_uml_test name)
+  cmake_parse_arguments(ARG "" "VCAN;TIMEOUT" "COMMAND" ${ARGN})
+  if(NOT ARG_VCAN)
+    set(ARG_VCAN 1)
+  endif()
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  add_test(NAME ${name}
+    COMMAND bash ${TELEOP_RUN_IN_UML} --vcan ${ARG_VCAN} --timeout ${ARG_TIMEOUT} -- ${ARG_COMMAND}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  math(EXPR ctest_timeout "${ARG_TIMEOUT} + 30")
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${ctest_timeout}
+    LABELS uml)
+endfunction()
+
+add_test(NAME uml.harness_selftest
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/harness_selftest.sh ${TELEOP_RUN_IN_UML})
+set_tests_properties(uml.harness_selftest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 150 LABELS uml)
+
+# SocketCanPort against the kernel: vcan0 and vcan1.
+teleop_add_uml_test(uml.can_socketcan VCAN 2
+  COMMAND $<TARGET_FILE:can_socketcan_tests> --gtest_brief=1)
+
+# SocketCanPort beside can-utils (cansend, candump).
+add_executable(can_port_probe can_port_probe.cpp)
+target_link_libraries(can_port_probe PRIVATE teleop::can)
+teleop_set_warnings(can_port_probe)
+teleop_add_uml_test(uml.can_utils
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can_utils_test.sh $<TARGET_FILE:can_port_probe>)

@@ -1,0 +1,91 @@
+// can_port_probe: a small command-line user of SocketCanPort for the shell-level tests that
+// run it beside can-utils inside user-mode Linux.
+//   can_port_probe receive IFACE COUNT TIMEOUT_MS   print "ready", then COUNT events, one a
+//                                                   line: "ID#DATA" for a frame, "status S" for
+//                                                   a bus-off / error-passive report; exit 1 on
+//                                                   a timeout or an error
+//   can_port_probe send IFACE ID#DATA...            send each frame (candump's compact form)
+#include <chrono>
+#include <cstdint>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <string_view>
+
+#include "teleop/can/socket_can_port.hpp"
+
+namespace {
+
+using teleop::can::CanFrame;
+using teleop::can::CanStatus;
+
+bool ParseFrame(std::string_view text, CanFrame& frame) {
+  const std::size_t hash = text.find('#');
+  if (hash == std::string_view::npos || hash == 0) {
+    return false;
+  }
+  const std::string id(text.substr(0, hash));
+  const std::string_view data = text.substr(hash + 1);
+  if (data.size() % 2 != 0 || data.size() > 16) {
+    return false;
+  }
+  frame = CanFrame{};
+  frame.extended = id.size() == 8;
+  frame.id = static_cast<std::uint32_t>(std::stoul(id, nullptr, 16));
+  frame.dlc = static_cast<std::uint8_t>(data.size() / 2);
+  for (std::size_t i = 0; i < frame.dlc; ++i) {
+    frame.data[i] =
+        static_cast<std::uint8_t>(std::stoul(std::string(data.substr(2 * i, 2)), nullptr, 16));
+  }
+  return frame.IsValid();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const std::string_view mode = argc > 1 ? argv[1] : "";
+    if (mode == "receive" && argc == 5) {
+      teleop::can::SocketCanPort port(argv[2]);
+      const int count = std::stoi(argv[3]);
+      const std::chrono::milliseconds timeout{std::stol(argv[4])};
+      std::cout << "ready" << std::endl;
+      for (int i = 0; i < count;) {
+        CanFrame frame;
+        const CanStatus status = port.Receive(frame, timeout);
+        if (status == CanStatus::kOk) {
+          std::cout << teleop::can::ToCandumpString(frame) << std::endl;
+          ++i;
+        } else if (status == CanStatus::kBusOff || status == CanStatus::kErrorPassive) {
+          std::cout << "status " << teleop::can::ToString(status) << std::endl;
+          ++i;
+        } else {
+          std::cerr << "can_port_probe: " << teleop::can::ToString(status) << "\n";
+          return 1;
+        }
+      }
+      return 0;
+    }
+    if (mode == "send" && argc >= 4) {
+      teleop::can::SocketCanPort port(argv[2]);
+      for (int i = 3; i < argc; ++i) {
+        CanFrame frame;
+        if (!ParseFrame(argv[i], frame)) {
+          std::cerr << "can_port_probe: not a frame: " << argv[i] << "\n";
+          return 2;
+        }
+        const CanStatus status = port.Send(frame);
+        if (status != CanStatus::kOk) {
+          std::cerr << "can_port_probe: send: " << teleop::can::ToString(status) << "\n";
+          return 1;
+        }
+      }
+      return 0;
+    }
+    std::cerr << "usage: can_port_probe receive IFACE COUNT TIMEOUT_MS | send IFACE ID#DATA...\n";
+    return 2;
+  } catch (const std::exception& error) {
+    std::cerr << "can_port_probe: " << error.what() << "\n";
+    return 1;
+  }
+}

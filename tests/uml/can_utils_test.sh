@@ -1,0 +1,60 @@
+#!/bin/bash
+# Runs inside user-mode Linux (see CMakeLists.txt): SocketCanPort and can-utils on one vcan0.
+# cansend -> our port (data frames, an extended frame, an injected bus-off error frame);
+# our port -> candump's log.
+#   can_utils_test.sh PATH/TO/can_port_probe
+set -euo pipefail
+probe=$1
+bus=vcan0
+work=$(mktemp -d)
+trap 'kill "${candump_pid:-}" 2> /dev/null || true; rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+# Waits (bounded) until FILE has a line containing TEXT; each try re-sends nothing.
+wait_for_line() {
+  local file=$1 text=$2
+  for _ in $(seq 1 400); do
+    grep -qF -- "$text" "$file" && return 0
+    sleep 0.025
+  done
+  return 1
+}
+
+# candump in the background; it is ready once it logged a marker frame we keep sending.
+candump -L "$bus" > "$work/candump.log" &
+candump_pid=$!
+ready=0
+for _ in $(seq 1 400); do
+  cansend "$bus" 7FF#A5
+  if grep -qF "7FF#A5" "$work/candump.log"; then ready=1; break; fi
+  sleep 0.025
+done
+[[ $ready == 1 ]] || fail "candump never logged the marker frame"
+
+# Our port receives what cansend sends. The coprocess prints "ready" once its socket is bound.
+coproc PROBE { "$probe" receive "$bus" 3 10000; }
+# Bash forgets PROBE once the coprocess exits: keep its output and pid.
+exec {probe_out}<&"${PROBE[0]}"
+probe_pid=$PROBE_PID
+read -r -t 30 line <&"$probe_out" || fail "the probe did not start"
+[[ $line == ready ]] || fail "probe said '$line'"
+cansend "$bus" 123#DEADBEEF
+cansend "$bus" 12345678#0102
+cansend "$bus" 20000040#0000000000000000   # error frame: CAN_ERR_BUSOFF
+expected=("123#DEADBEEF" "12345678#0102" "status bus-off")
+for want in "${expected[@]}"; do
+  read -r -t 30 line <&"$probe_out" || fail "the probe gave no line for '$want'"
+  [[ $line == "$want" ]] || fail "probe received '$line', expected '$want'"
+  echo "cansend -> SocketCanPort: $line"
+done
+wait "$probe_pid" || fail "the probe exited non-zero"
+
+# candump sees what our port sends.
+"$probe" send "$bus" 456#0102AB 1ABCDEF0#FF 000#
+wait_for_line "$work/candump.log" "$bus 456#0102AB" || fail "candump did not log 456#0102AB"
+wait_for_line "$work/candump.log" "$bus 1ABCDEF0#FF" || fail "candump did not log 1ABCDEF0#FF"
+wait_for_line "$work/candump.log" "$bus 000#" || fail "candump did not log 000#"
+echo "SocketCanPort -> candump: 456#0102AB 1ABCDEF0#FF 000#"
+# The error frame never reaches a plain candump (no error mask), data frames from cansend do.
+grep -qF "$bus 123#DEADBEEF" "$work/candump.log" || fail "candump missed cansend's frame"
+echo "can-utils interop: ok"
