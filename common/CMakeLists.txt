@@ -2,5 +2,6 @@
 # link only to folders listed above it.
 add_subdirectory(core)
 add_subdirectory(kinematics)
+add_subdirectory(dynamics)
 add_subdirectory(can)
 add_subdirectory(control)
