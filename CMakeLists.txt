@@ -24,23 +24,31 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
 
 # Where the binaries look for their default configuration: the source tree when run from a
 # build, the installed copy otherwise (see common/core/src/default_paths.cpp).
 set(TELEOP_SOURCE_CONFIG_DIR "${PROJECT_SOURCE_DIR}/deploy/config")
 set(TELEOP_INSTALLED_CONFIG_DIR "${CMAKE_INSTALL_FULL_SYSCONFDIR}/teleop")
+# Likewise for the DDS profiles (see common/dds/src/default_profiles_path.cpp).
+set(TELEOP_SOURCE_DDS_DIR "${PROJECT_SOURCE_DIR}/deploy/dds")
+set(TELEOP_INSTALLED_DDS_DIR "${CMAKE_INSTALL_FULL_SYSCONFDIR}/teleop/dds")
 
 if(TELEOP_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
 endif()
 
+add_subdirectory(idl)
 add_subdirectory(common)
 add_subdirectory(master)
 add_subdirectory(slave)
+add_subdirectory(spy)
 
 if(TELEOP_BUILD_TESTS OR TELEOP_BUILD_BENCHMARKS)
   add_subdirectory(tests)
 endif()
 
 install(FILES deploy/config/platform.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/teleop)
+install(FILES deploy/dds/teleop_profiles.xml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/teleop/dds)

@@ -1,1 +1,2 @@
 # Benchmarks: one executable per topic.
+teleop_add_benchmark(dds_bench SOURCES dds_bench.cpp LIBS teleop::dds teleop::idl fastrtps Threads::Threads)

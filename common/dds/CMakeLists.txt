@@ -1,0 +1,24 @@
+# The DDS adapter: participants from the XML profiles, typed writers and readers that convert
+# between the generated wire types (teleop::idl) and the plain message structs
+# (teleop::messages). Only this library and the apps' wiring see Fast DDS.
+add_library(teleop_dds
+  src/clock.cpp
+  src/default_profiles_path.cpp
+  src/participant.cpp
+  src/reader.cpp
+  src/register_types.cpp
+  src/status.cpp
+  src/topics.cpp
+  src/writer.cpp)
+add_library(teleop::dds ALIAS teleop_dds)
+target_include_directories(teleop_dds PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+# The public headers name Fast DDS types only by forward declaration; users that reach for
+# Participant::Native() (the spy) link fastrtps themselves.
+target_link_libraries(teleop_dds
+  PUBLIC teleop::messages
+  PRIVATE teleop::idl teleop::core fastrtps fastcdr Threads::Threads)
+target_compile_definitions(teleop_dds PRIVATE
+  TELEOP_SOURCE_DDS_DIR="${TELEOP_SOURCE_DDS_DIR}"
+  TELEOP_INSTALLED_DDS_DIR="${TELEOP_INSTALLED_DDS_DIR}")
+teleop_set_warnings(teleop_dds)

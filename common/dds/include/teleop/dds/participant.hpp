@@ -1,0 +1,72 @@
+#pragma once
+/// @file
+/// A DDS participant created from a named profile of the project's XML profiles file.
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "teleop/dds/default_profiles_path.hpp"
+
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+class DomainParticipantListener;
+}  // namespace eprosima::fastdds::dds
+
+namespace teleop::dds {
+
+/// Bad DDS setup: missing or broken profiles file, unknown profile, entity creation refused.
+/// The second error tier: thrown at startup, caught in main(), which exits non-zero.
+class SetupError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The project's default DDS domain: not 0, so that our tests and demos stay apart from
+/// anything else that uses DDS with its defaults.
+inline constexpr std::uint32_t kDefaultDomainId = 42;
+
+struct ParticipantOptions {
+  std::filesystem::path profiles_file = DefaultProfilesPath();
+  /// A participant profile of that file: "loopback" (the default: nothing leaves the host),
+  /// "lan" or "discovery-client".
+  std::string profile = "loopback";
+  std::uint32_t domain_id = kDefaultDomainId;
+  /// The participant name others see (teleop-spy shows it): say the role, e.g. "teleop-slave".
+  std::string name = "teleop";
+  /// Optional listener for discovery callbacks (the spy). Not owned; must outlive this.
+  eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr;
+};
+
+/// Owns one DomainParticipant. Move-only; deleting it deletes the participant and every
+/// entity that Writers and Readers made in it (destroy those first).
+class Participant {
+ public:
+  /// Loads `options.profiles_file` (checking the result), then creates the participant from
+  /// `options.profile`. Throws SetupError naming the file and profile when either fails;
+  /// never falls back to Fast DDS's built-in defaults.
+  explicit Participant(const ParticipantOptions& options);
+  ~Participant();
+  Participant(Participant&&) noexcept;
+  Participant& operator=(Participant&&) noexcept;
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  [[nodiscard]] const ParticipantOptions& Options() const noexcept;
+  /// The Fast DDS participant, for the apps' wiring and the spy only.
+  [[nodiscard]] eprosima::fastdds::dds::DomainParticipant& Native() noexcept;
+
+  class Impl;
+  [[nodiscard]] Impl& GetImpl() noexcept { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Loads a profiles file into Fast DDS (once per path and process). Throws SetupError if the
+/// file is missing or does not parse. Participant calls it; exposed for tools and tests.
+void LoadProfilesFile(const std::filesystem::path& profiles_file);
+
+}  // namespace teleop::dds

@@ -1,0 +1,251 @@
+#include "teleop/dds/reader.hpp"
+
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include <algorithm>
+#include <array>
+#include <map>
+#include <mutex>
+#include <utility>
+
+#include "participant_impl.hpp"
+#include "register_types.hpp"
+#include "spsc_queue.hpp"
+#include "wire.hpp"
+
+namespace teleop::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+std::chrono::nanoseconds DefaultMaxAge(TopicId topic) noexcept {
+  switch (topic) {
+    case TopicId::kEmergencyStop:
+    case TopicId::kHealth:
+      return std::chrono::nanoseconds{0};
+    case TopicId::kRanges:
+      return std::chrono::milliseconds{500};
+    default:
+      return std::chrono::milliseconds{250};
+  }
+}
+
+template <class Msg>
+class Reader<Msg>::Impl final : public fdds::DataReaderListener {
+ public:
+  using WireT = internal::Wire<Msg>;
+
+  Impl(Participant& participant, ReaderOptions options, Callback on_sample)
+      : participant_{participant.GetImpl()},
+        options_{std::move(options)},
+        on_sample_{std::move(on_sample)},
+        queue_{options_.queue_capacity},
+        max_age_ns_{static_cast<std::uint64_t>(
+            options_.max_age.value_or(DefaultMaxAge(TopicOf<Msg>::kId)).count())},
+        max_future_ns_{static_cast<std::uint64_t>(options_.max_future.count())} {
+    internal::RegisterWireTypes();
+    const TopicInfo& info = Info(TopicOf<Msg>::kId);
+    const std::string profile =
+        options_.profile.empty() ? std::string{info.reader_profile} : options_.profile;
+    fdds::Topic& topic = participant_.GetTopic(std::string{info.topic_name},
+                                               fdds::TypeSupport{new typename WireT::PubSub()});
+    fdds::Subscriber& subscriber = participant_.GetSubscriber();
+    fdds::DataReaderQos qos;
+    if (subscriber.get_datareader_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      throw SetupError{"no data_reader profile \"" + profile + "\" in " +
+                       participant_.Options().profiles_file.string()};
+    }
+    reader_ = subscriber.create_datareader(&topic, qos, this, fdds::StatusMask::all());
+    if (reader_ == nullptr) {
+      throw SetupError{"cannot create the DDS reader of " + std::string{info.topic_name} +
+                       " from " + participant_.Where(profile)};
+    }
+  }
+
+  ~Impl() override {
+    if (reader_ != nullptr) {
+      reader_->set_listener(nullptr);
+      participant_.GetSubscriber().delete_datareader(reader_);
+    }
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  bool TryTake(Received<Msg>& out) noexcept { return queue_.TryPop(out); }
+  bool TryTakeLatest(Received<Msg>& out) noexcept {
+    bool any = false;
+    while (queue_.TryPop(out)) any = true;
+    return any;
+  }
+  ReaderStatus Status() const noexcept {
+    const std::lock_guard lock{mutex_};
+    return status_;
+  }
+
+  void on_data_available(fdds::DataReader* reader) override {
+    fdds::SampleInfo info;
+    // One thread at a time converts into the shared wire buffer and feeds the queue.
+    std::unique_lock lock{mutex_};
+    while (reader->take_next_sample(&wire_, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) {
+        continue;  // a dispose or unregister notification, no data
+      }
+      Received<Msg> received;
+      received.reception_stamp_ns = options_.clock();
+      received.verdict = WireT::FromWire(wire_, received.message);
+      ++status_.received;
+      if (options_.key.has_value() && received.message.header.key != *options_.key) {
+        ++status_.filtered_by_key;
+        continue;
+      }
+      CheckSequence(info, received);
+      CheckAge(received);
+      ++status_.by_verdict[static_cast<std::size_t>(received.verdict)];
+      const bool valid = received.verdict == SampleVerdict::kValid;
+      if (valid) ++status_.accepted;
+      if (!valid && !options_.deliver_invalid) {
+        continue;
+      }
+      if (queue_.Enabled() && !queue_.TryPush(received)) {
+        ++status_.dropped_queue_full;
+      }
+      if (on_sample_) {
+        lock.unlock();
+        on_sample_(received);
+        lock.lock();
+      }
+    }
+  }
+
+  void on_subscription_matched(fdds::DataReader*,
+                               const fdds::SubscriptionMatchedStatus& info) override {
+    Report({info.current_count_change >= 0 ? EventKind::kMatched : EventKind::kUnmatched,
+            info.current_count, 0},
+           [&](ReaderStatus& s) { s.matched_writers = info.current_count; });
+  }
+  void on_requested_deadline_missed(fdds::DataReader*,
+                                    const fdds::RequestedDeadlineMissedStatus& info) override {
+    Report({EventKind::kDeadlineMissed, static_cast<std::int32_t>(info.total_count), 0}, [&](ReaderStatus& s) {
+      s.deadline_missed = static_cast<std::uint64_t>(info.total_count);
+    });
+  }
+  void on_liveliness_changed(fdds::DataReader*,
+                             const fdds::LivelinessChangedStatus& info) override {
+    if (info.not_alive_count_change > 0) {
+      Report({EventKind::kLivelinessLost, info.alive_count, 0}, [&](ReaderStatus& s) {
+        s.alive_writers = info.alive_count;
+        s.liveliness_lost += static_cast<std::uint64_t>(info.not_alive_count_change);
+      });
+    } else if (info.alive_count_change > 0) {
+      Report({EventKind::kLivelinessRegained, info.alive_count, 0},
+             [&](ReaderStatus& s) { s.alive_writers = info.alive_count; });
+    } else {
+      const std::lock_guard lock{mutex_};
+      status_.alive_writers = info.alive_count;
+    }
+  }
+  void on_requested_incompatible_qos(fdds::DataReader*,
+                                     const fdds::RequestedIncompatibleQosStatus& info) override {
+    const auto policy = static_cast<std::uint32_t>(info.last_policy_id);
+    Report({EventKind::kIncompatibleQos, static_cast<std::int32_t>(info.total_count), policy}, [&](ReaderStatus& s) {
+      s.incompatible_qos = static_cast<std::uint64_t>(info.total_count);
+      s.last_incompatible_policy = policy;
+    });
+  }
+  void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& info) override {
+    Report({EventKind::kSampleLost, static_cast<std::int32_t>(info.total_count), 0}, [&](ReaderStatus& s) {
+      s.samples_lost = static_cast<std::uint64_t>(info.total_count);
+    });
+  }
+
+ private:
+  using WriterKey = std::pair<std::array<std::uint8_t, 16>, std::uint32_t>;
+
+  // Per writer and key, sequence numbers must increase. A restarted writer is a new writer
+  // (new GUID), so its numbering may start again from 1.
+  void CheckSequence(const fdds::SampleInfo& info, Received<Msg>& received) {
+    WriterKey key;
+    const eprosima::fastrtps::rtps::octet* handle = info.publication_handle.value;
+    std::copy_n(handle, key.first.size(), key.first.begin());
+    key.second = WireT::Key(wire_);
+    if (last_sequence_.size() > 1024) {
+      last_sequence_.clear();  // bounded: stale writers are forgotten
+    }
+    auto [it, inserted] = last_sequence_.try_emplace(key, 0);
+    const std::uint64_t sequence = received.message.header.sequence_number;
+    if (!inserted && sequence <= it->second) {
+      if (received.verdict == SampleVerdict::kValid) {
+        received.verdict = SampleVerdict::kSequenceNotIncreasing;
+      }
+      return;
+    }
+    it->second = sequence;
+  }
+
+  void CheckAge(Received<Msg>& received) const {
+    if (max_age_ns_ == 0 || received.verdict != SampleVerdict::kValid) {
+      return;
+    }
+    const std::uint64_t stamp = received.message.header.source_stamp_ns;
+    const std::uint64_t now = received.reception_stamp_ns;
+    if (stamp > now + max_future_ns_) {
+      received.verdict = SampleVerdict::kFromFuture;
+    } else if (stamp + max_age_ns_ < now) {
+      received.verdict = SampleVerdict::kStale;
+    }
+  }
+
+  template <class Update>
+  void Report(const Event& event, Update update) {
+    {
+      const std::lock_guard lock{mutex_};
+      update(status_);
+    }
+    if (options_.on_event) options_.on_event(event);
+  }
+
+  Participant::Impl& participant_;
+  ReaderOptions options_;
+  Callback on_sample_;
+  internal::SpscQueue<Received<Msg>> queue_;
+  std::uint64_t max_age_ns_;
+  std::uint64_t max_future_ns_;
+  fdds::DataReader* reader_ = nullptr;
+  mutable std::mutex mutex_;
+  typename WireT::Type wire_;
+  std::map<WriterKey, std::uint64_t> last_sequence_;
+  ReaderStatus status_;
+};
+
+template <class Msg>
+Reader<Msg>::Reader(Participant& participant, ReaderOptions options, Callback on_sample)
+    : impl_{std::make_unique<Impl>(participant, std::move(options), std::move(on_sample))} {}
+template <class Msg>
+Reader<Msg>::~Reader() = default;
+template <class Msg>
+Reader<Msg>::Reader(Reader&&) noexcept = default;
+template <class Msg>
+Reader<Msg>& Reader<Msg>::operator=(Reader&&) noexcept = default;
+template <class Msg>
+bool Reader<Msg>::TryTake(Received<Msg>& out) noexcept {
+  return impl_->TryTake(out);
+}
+template <class Msg>
+bool Reader<Msg>::TryTakeLatest(Received<Msg>& out) noexcept {
+  return impl_->TryTakeLatest(out);
+}
+template <class Msg>
+ReaderStatus Reader<Msg>::Status() const noexcept {
+  return impl_->Status();
+}
+
+template class Reader<messages::DriverControls>;
+template class Reader<messages::EmergencyStop>;
+template class Reader<messages::VehicleState>;
+template class Reader<messages::Ranges>;
+template class Reader<messages::PlatformState>;
+template class Reader<messages::Health>;
+
+}  // namespace teleop::dds

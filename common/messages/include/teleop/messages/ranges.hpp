@@ -1,0 +1,27 @@
+#pragma once
+/// @file
+/// Range sensors (slave -> master): a forward laser and four ultrasonic sensors.
+
+#include <array>
+#include <cstddef>
+
+#include "teleop/messages/sample_header.hpp"
+
+namespace teleop::messages {
+
+/// Index of each ultrasonic sensor in the arrays below.
+enum class Ultrasonic : std::size_t { kFrontLeft, kFrontRight, kRearLeft, kRearRight };
+inline constexpr std::size_t kUltrasonicCount = 4;
+
+/// `header.key` is the vehicle id. A range whose `_valid` flag is false carries no meaning.
+struct Ranges {
+  SampleHeader header;
+  double laser_range_m = 0.0;
+  bool laser_valid = false;
+  std::array<double, kUltrasonicCount> ultrasonic_range_m{};
+  std::array<bool, kUltrasonicCount> ultrasonic_valid{};
+
+  constexpr bool operator==(const Ranges&) const noexcept = default;
+};
+
+}  // namespace teleop::messages

@@ -1,0 +1,42 @@
+# The wire contract: IDL files generated at build time by fastddsgen into one static library.
+# Generated code is never committed; it lives in the build tree under generated/.
+set(TELEOP_IDL_FILES
+  driver_controls.idl
+  vehicle_state.idl
+  ranges.idl
+  platform_state.idl
+  health.idl)
+
+find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
+
+set(generated_dir "${CMAKE_CURRENT_BINARY_DIR}/generated")
+set(generated_sources "")
+set(idl_paths "")
+foreach(idl IN LISTS TELEOP_IDL_FILES)
+  get_filename_component(stem "${idl}" NAME_WE)
+  list(APPEND idl_paths "${CMAKE_CURRENT_SOURCE_DIR}/${idl}")
+  foreach(suffix "" PubSubTypes TypeObject)
+    list(APPEND generated_sources
+      "${generated_dir}/${stem}${suffix}.cxx"
+      "${generated_dir}/${stem}${suffix}.h")
+  endforeach()
+endforeach()
+
+# One fastddsgen run for all files. -replace: otherwise a second run keeps stale files and
+# still succeeds. -t: its preprocessor scratch file would otherwise be shared in /tmp between
+# parallel builds. -d must exist beforehand.
+add_custom_command(
+  OUTPUT ${generated_sources}
+  COMMAND ${CMAKE_COMMAND} -E make_directory "${generated_dir}" "${generated_dir}/tmp"
+  COMMAND ${FASTDDSGEN_EXECUTABLE} -replace -cs -typeobject
+          -t "${generated_dir}/tmp" -d "${generated_dir}" ${idl_paths}
+  DEPENDS ${idl_paths}
+  COMMENT "fastddsgen: generating the teleop wire types"
+  VERBATIM)
+
+add_library(teleop_idl STATIC ${generated_sources})
+add_library(teleop::idl ALIAS teleop_idl)
+# SYSTEM: the generated code trips -Wold-style-cast, which is not ours to fix.
+target_include_directories(teleop_idl SYSTEM PUBLIC $<BUILD_INTERFACE:${generated_dir}>)
+target_link_libraries(teleop_idl PUBLIC fastcdr fastrtps)
+set_target_properties(teleop_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,17 @@
+# teleop-spy: the debugging tool. The project's types are compiled in (dynamic type discovery
+# is fragile in Fast DDS 2.9.1).
+add_library(teleop_spy_lib STATIC
+  src/discovery.cpp
+  src/message_json.cpp
+  src/stream_stats.cpp)
+target_include_directories(teleop_spy_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(teleop_spy_lib
+  PUBLIC teleop::dds teleop::messages nlohmann_json::nlohmann_json
+  PRIVATE fastrtps fastcdr)
+teleop_set_warnings(teleop_spy_lib)
+
+add_executable(teleop-spy src/main.cpp)
+target_link_libraries(teleop-spy PRIVATE teleop_spy_lib teleop::dds CLI11::CLI11 fastrtps
+  Threads::Threads)
+teleop_set_warnings(teleop-spy)
+install(TARGETS teleop-spy RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

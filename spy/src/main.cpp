@@ -1,0 +1,274 @@
+// teleop-spy: what is on the teleop DDS domain, and what it says.
+//   teleop-spy participants | topics [--json]
+//   teleop-spy echo TOPIC [--json] [--count N] [--key ID]
+//   teleop-spy hz TOPIC | latency TOPIC [--json] [--duration S]
+
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <thread>
+#include <type_traits>
+
+#include "discovery.hpp"
+#include "message_json.hpp"
+#include "stream_stats.hpp"
+#include "teleop/dds/participant.hpp"
+#include "teleop/dds/reader.hpp"
+#include "teleop/dds/topics.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+namespace tdds = teleop::dds;
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnSignal(int) { g_stop.store(true); }
+
+struct CommonOptions {
+  std::string profile = "loopback";
+  std::string profiles_file = tdds::DefaultProfilesPath().string();
+  std::uint32_t domain = tdds::kDefaultDomainId;
+  double wait_s = 2.0;
+};
+
+struct StreamOptions {
+  std::string topic;
+  bool json = false;
+  std::uint64_t count = 0;          // echo: stop after this many samples (0: never)
+  std::optional<std::uint32_t> key;
+  double duration_s = 0.0;          // stop after this long (0: never)
+  double timeout_s = 0.0;           // fail when no sample arrived for this long (0: never)
+  double window_s = 1.0;            // hz/latency refresh period
+};
+
+tdds::ParticipantOptions MakeParticipantOptions(const CommonOptions& common) {
+  tdds::ParticipantOptions options;
+  options.profiles_file = common.profiles_file;
+  options.profile = common.profile;
+  options.domain_id = common.domain;
+  options.name = "teleop-spy";
+  return options;
+}
+
+std::string Where(const CommonOptions& common) {
+  return "domain " + std::to_string(common.domain) + " with profile \"" + common.profile + "\"";
+}
+
+// Sleeps up to `duration`, returning early on Ctrl-C. Not synchronisation: the tool's pace.
+void Pause(std::chrono::duration<double> duration) {
+  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(duration);
+  while (!g_stop.load() && Clock::now() < until) {
+    std::this_thread::sleep_for(std::min<Clock::duration>(until - Clock::now(), 20ms));
+  }
+}
+
+int RunDiscovery(const CommonOptions& common, bool topics, bool json) {
+  teleop::spy::DiscoveryTable table;
+  auto options = MakeParticipantOptions(common);
+  options.listener = table.Listener();
+  tdds::Participant participant{options};
+  Pause(std::chrono::duration<double>{common.wait_s});
+  const auto result = topics ? table.TopicsJson() : table.ParticipantsJson();
+  if (result.empty()) {
+    std::cerr << "teleop-spy: no " << (topics ? "topics" : "participants") << " found on "
+              << Where(common) << " after " << common.wait_s
+              << " s (is anything running on this domain and profile?)\n";
+    return 1;
+  }
+  if (json) {
+    std::cout << result.dump() << std::endl;
+  } else {
+    std::cout << (topics ? teleop::spy::TopicsText(result)
+                         : teleop::spy::ParticipantsText(result));
+  }
+  return 0;
+}
+
+// Calls fn(std::type_identity<Msg>{}) for the message type of `id`.
+template <class Fn>
+int WithMessageType(tdds::TopicId id, Fn&& fn) {
+  namespace m = teleop::messages;
+  switch (id) {
+    case tdds::TopicId::kDriverControls: return fn(std::type_identity<m::DriverControls>{});
+    case tdds::TopicId::kEmergencyStop: return fn(std::type_identity<m::EmergencyStop>{});
+    case tdds::TopicId::kVehicleState: return fn(std::type_identity<m::VehicleState>{});
+    case tdds::TopicId::kRanges: return fn(std::type_identity<m::Ranges>{});
+    case tdds::TopicId::kPlatformState: return fn(std::type_identity<m::PlatformState>{});
+    case tdds::TopicId::kHealth: return fn(std::type_identity<m::Health>{});
+  }
+  return 2;
+}
+
+enum class StreamMode { kEcho, kHz, kLatency };
+
+template <class Msg>
+int RunStream(const CommonOptions& common, const StreamOptions& stream, StreamMode mode) {
+  const tdds::TopicId id = tdds::TopicOf<Msg>::kId;
+  const tdds::TopicInfo& info = tdds::Info(id);
+  tdds::Participant participant{MakeParticipantOptions(common)};
+  tdds::ReaderOptions options;
+  const bool reliable = id == tdds::TopicId::kEmergencyStop || id == tdds::TopicId::kHealth;
+  options.profile = reliable ? "spy.reliable.reader" : "spy.besteffort.reader";
+  options.key = stream.key;
+  options.max_age = std::chrono::nanoseconds{0};
+  options.deliver_invalid = true;
+  options.queue_capacity = 4096;
+  tdds::Reader<Msg> reader{participant, options};
+
+  const auto start = Clock::now();
+  auto last_sample = start;
+  auto last_report = start;
+  bool warned = false;
+  std::uint64_t count = 0;
+  teleop::spy::StreamStats stats;
+  tdds::Received<Msg> received;
+  while (!g_stop.load()) {
+    const auto now = Clock::now();
+    bool any = false;
+    while (reader.TryTake(received)) {
+      any = true;
+      ++count;
+      if (mode == StreamMode::kEcho) {
+        const auto j = teleop::spy::ToJson(info.topic_name, received);
+        if (stream.json) {
+          std::cout << j.dump() << '\n';
+        } else {
+          std::cout << "--- " << info.topic_name << " (" << j["verdict"].template get<std::string>()
+                    << ")\n"
+                    << teleop::spy::ToText(j["sample"]);
+        }
+        if (stream.count != 0 && count >= stream.count) {
+          std::cout.flush();
+          return 0;
+        }
+      } else {
+        stats.Add(received.message.header.key, received.message.header.sequence_number,
+                  received.message.header.source_stamp_ns, received.reception_stamp_ns);
+      }
+    }
+    if (any) {
+      std::cout.flush();
+      last_sample = now;
+    }
+    if (!warned && count == 0 && now - start > std::chrono::duration<double>{common.wait_s}) {
+      const auto status = reader.Status();
+      std::cerr << "teleop-spy: " << (status.matched_writers == 0 ? "no writer of " : "no samples on ")
+                << info.topic_name << " on " << Where(common) << " after " << common.wait_s
+                << " s; still waiting\n";
+      warned = true;
+    }
+    if (stream.timeout_s > 0.0 && now - last_sample > std::chrono::duration<double>{stream.timeout_s}) {
+      std::cerr << "teleop-spy: no sample of " << info.topic_name << " for " << stream.timeout_s
+                << " s on " << Where(common) << "\n";
+      return 3;
+    }
+    if (mode != StreamMode::kEcho &&
+        now - last_report >= std::chrono::duration<double>{stream.window_s}) {
+      const double window = std::chrono::duration<double>(now - last_report).count();
+      last_report = now;
+      const auto r = stats.TakeReport(window);
+      if (stream.json) {
+        nlohmann::json j = {{"topic", info.topic_name}, {"window_s", r.window_s},
+                            {"rate_hz", r.rate_hz}, {"samples", r.samples_in_window},
+                            {"total", r.total}, {"gaps", r.gaps},
+                            {"reorderings", r.reorderings}, {"duplicates", r.duplicates}};
+        if (mode == StreamMode::kLatency) {
+          j["latency_p50_ms"] = r.latency_p50_ms;
+          j["latency_p99_ms"] = r.latency_p99_ms;
+          j["latency_max_ms"] = r.latency_max_ms;
+        }
+        std::cout << j.dump() << std::endl;
+      } else if (mode == StreamMode::kHz) {
+        std::printf("%s: %.1f Hz  (%llu in %.2f s)  total %llu  gaps %llu  reorderings %llu\n",
+                    std::string{info.topic_name}.c_str(), r.rate_hz,
+                    static_cast<unsigned long long>(r.samples_in_window), r.window_s,
+                    static_cast<unsigned long long>(r.total),
+                    static_cast<unsigned long long>(r.gaps),
+                    static_cast<unsigned long long>(r.reorderings));
+        std::fflush(stdout);
+      } else {
+        std::printf("%s: latency p50 %.3f ms  p99 %.3f ms  max %.3f ms  (%llu samples)\n",
+                    std::string{info.topic_name}.c_str(), r.latency_p50_ms, r.latency_p99_ms,
+                    r.latency_max_ms, static_cast<unsigned long long>(r.samples_in_window));
+        std::fflush(stdout);
+      }
+    }
+    if (stream.duration_s > 0.0 && now - start >= std::chrono::duration<double>{stream.duration_s}) {
+      return count > 0 ? 0 : 3;
+    }
+    // The tool's polling pace; samples queue meanwhile (4096 deep).
+    std::this_thread::sleep_for(2ms);
+  }
+  return 0;
+}
+
+void AddStreamOptions(CLI::App& sub, StreamOptions& stream, bool echo) {
+  std::string names;
+  for (const auto& t : tdds::kTopics) names += std::string{names.empty() ? "" : ", "} + std::string{t.short_name};
+  sub.add_option("topic", stream.topic, "topic: " + names)->required();
+  sub.add_flag("--json", stream.json, "one JSON object per line");
+  sub.add_option("--key", stream.key, "only samples of this vehicle/platform id");
+  sub.add_option("--duration", stream.duration_s, "stop after this many seconds");
+  sub.add_option("--timeout", stream.timeout_s,
+                 "fail (exit 3) when no sample arrives for this many seconds");
+  if (echo) {
+    sub.add_option("--count", stream.count, "stop after this many samples");
+  } else {
+    sub.add_option("--window", stream.window_s, "refresh period, s")->check(CLI::PositiveNumber);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"teleop-spy: participants, topics and samples on the teleop DDS domain"};
+  app.require_subcommand(1);
+  CommonOptions common;
+  app.add_option("--profile", common.profile,
+                 "participant profile: loopback (default), lan, discovery-client");
+  app.add_option("--dds-profiles", common.profiles_file, "DDS profiles file");
+  app.add_option("--domain", common.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--wait", common.wait_s, "discovery wait, s")->check(CLI::NonNegativeNumber);
+
+  bool json = false;
+  auto* participants = app.add_subcommand("participants", "participants on the domain");
+  participants->add_flag("--json", json, "JSON output");
+  auto* topics = app.add_subcommand("topics", "topics, their writers and readers, QoS mismatches");
+  topics->add_flag("--json", json, "JSON output");
+  StreamOptions stream;
+  auto* echo = app.add_subcommand("echo", "print decoded samples");
+  AddStreamOptions(*echo, stream, true);
+  auto* hz = app.add_subcommand("hz", "rate, gaps and reorderings");
+  AddStreamOptions(*hz, stream, false);
+  auto* latency = app.add_subcommand("latency", "one-way latency from the source stamps");
+  AddStreamOptions(*latency, stream, false);
+  CLI11_PARSE(app, argc, argv);
+
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  try {
+    if (participants->parsed()) return RunDiscovery(common, false, json);
+    if (topics->parsed()) return RunDiscovery(common, true, json);
+    const auto id = tdds::FindTopic(stream.topic);
+    if (!id) {
+      std::cerr << "teleop-spy: unknown topic \"" << stream.topic << "\"\n";
+      return 2;
+    }
+    const StreamMode mode = echo->parsed() ? StreamMode::kEcho
+                            : hz->parsed() ? StreamMode::kHz
+                                           : StreamMode::kLatency;
+    return WithMessageType(*id, [&]<class Msg>(std::type_identity<Msg>) {
+      return RunStream<Msg>(common, stream, mode);
+    });
+  } catch (const std::exception& error) {
+    std::cerr << "teleop-spy: " << error.what() << '\n';
+    return 1;
+  }
+}

@@ -1,0 +1,165 @@
+// Each type round-trips through a real writer and reader (two participants, loopback profile)
+// with every field compared; the reader's validation rejects bad samples with the right verdict.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "sample_messages.hpp"
+#include "subprocess.hpp"
+#include "teleop/dds/participant.hpp"
+#include "teleop/dds/reader.hpp"
+#include "teleop/dds/writer.hpp"
+
+namespace teleop::dds {
+namespace {
+
+using namespace std::chrono_literals;
+namespace m = teleop::messages;
+
+ParticipantOptions Loopback(std::uint32_t domain, const char* name) {
+  ParticipantOptions options;
+  options.domain_id = domain;
+  options.name = name;
+  return options;
+}
+
+template <class Msg>
+class RoundTripTest : public ::testing::Test {};
+
+using MessageTypes = ::testing::Types<m::DriverControls, m::EmergencyStop, m::VehicleState,
+                                      m::Ranges, m::PlatformState, m::Health>;
+TYPED_TEST_SUITE(RoundTripTest, MessageTypes);
+
+TYPED_TEST(RoundTripTest, EveryFieldArrivesUnchanged) {
+  using Msg = TypeParam;
+  const auto domain = static_cast<std::uint32_t>(110 + static_cast<int>(TopicOf<Msg>::kId));
+  Participant publisher{Loopback(domain, "roundtrip-writer")};
+  Participant subscriber{Loopback(domain, "roundtrip-reader")};
+  ReaderOptions reader_options;
+  reader_options.max_age = 0ns;  // the sample's stamp is fixed in the past on purpose
+  Reader<Msg> reader{subscriber, reader_options};
+  Writer<Msg> writer{publisher};
+
+  const Msg sent = test::SampleMessage<Msg>();
+  ASSERT_NE(sent, Msg{});
+  ASSERT_TRUE(test::WaitFor([&] { return writer.MatchedReaders() > 0; }, 10s));
+  // Best-effort topics may lose the first sample while the reader's side still matches; the
+  // same sample is repeated (the reader drops the repeats as not newer).
+  Received<Msg> received;
+  const bool arrived = test::WaitFor(
+      [&] {
+        writer.Write(sent);
+        return reader.TryTake(received);
+      },
+      10s);
+  ASSERT_TRUE(arrived);
+  EXPECT_EQ(received.verdict, SampleVerdict::kValid);
+  EXPECT_EQ(received.message, sent);
+  EXPECT_GT(received.reception_stamp_ns, 0U);
+  EXPECT_EQ(reader.Status().accepted, 1U);
+}
+
+class ValidationTest : public ::testing::Test {
+ protected:
+  static constexpr std::uint64_t kNow = 2'000'000'000'000'000'000ULL;
+  ValidationTest()
+      : publisher_{Loopback(120, "validation-writer")},
+        subscriber_{Loopback(120, "validation-reader")},
+        reader_{subscriber_, [] {
+                  ReaderOptions o;
+                  o.deliver_invalid = true;
+                  o.max_age = 100ms;
+                  o.max_future = 10ms;
+                  o.queue_capacity = 64;
+                  o.clock = [] { return kNow; };
+                  return o;
+                }()},
+        writer_{publisher_} {}
+
+  // Writes `message` until the reader delivers it (best effort) and returns the verdict.
+  SampleVerdict Verdict(const m::DriverControls& message) {
+    Received<m::DriverControls> received;
+    const std::uint64_t before = reader_.Status().received;
+    const bool arrived = test::WaitFor(
+        [&] {
+          if (reader_.Status().received == before) writer_.Write(message);
+          return reader_.TryTake(received);
+        },
+        10s);
+    EXPECT_TRUE(arrived);
+    return received.verdict;
+  }
+  m::DriverControls Next() {
+    m::DriverControls c = test::SampleMessage<m::DriverControls>();
+    c.header.sequence_number = ++sequence_;
+    c.header.source_stamp_ns = kNow - 1'000'000;  // 1 ms old
+    return c;
+  }
+
+  Participant publisher_;
+  Participant subscriber_;
+  Reader<m::DriverControls> reader_;
+  Writer<m::DriverControls> writer_;
+  std::uint64_t sequence_ = 100;
+};
+
+TEST_F(ValidationTest, RejectsEachKindOfBadSample) {
+  ASSERT_TRUE(test::WaitFor([&] { return writer_.MatchedReaders() > 0; }, 10s));
+  EXPECT_EQ(Verdict(Next()), SampleVerdict::kValid);
+
+  auto nan = Next();
+  nan.steering_angle_rad = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(Verdict(nan), SampleVerdict::kNonFinite);
+
+  auto range = Next();
+  range.throttle_fraction = 1.5;
+  EXPECT_EQ(Verdict(range), SampleVerdict::kOutOfRange);
+
+  auto old_sequence = Next();
+  old_sequence.header.sequence_number = 50;
+  EXPECT_EQ(Verdict(old_sequence), SampleVerdict::kSequenceNotIncreasing);
+
+  auto stale = Next();
+  stale.header.source_stamp_ns = kNow - 200'000'000;  // 200 ms > 100 ms
+  EXPECT_EQ(Verdict(stale), SampleVerdict::kStale);
+
+  auto future = Next();
+  future.header.source_stamp_ns = kNow + 50'000'000;  // 50 ms > 10 ms skew allowance
+  EXPECT_EQ(Verdict(future), SampleVerdict::kFromFuture);
+
+  EXPECT_EQ(Verdict(Next()), SampleVerdict::kValid);
+  const ReaderStatus status = reader_.Status();
+  EXPECT_EQ(status.accepted, 2U);
+  EXPECT_EQ(status.by_verdict[static_cast<std::size_t>(SampleVerdict::kNonFinite)], 1U);
+  EXPECT_EQ(status.by_verdict[static_cast<std::size_t>(SampleVerdict::kStale)], 1U);
+}
+
+TEST(ReaderKeyFilter, DropsOtherVehicles) {
+  Participant publisher{Loopback(121, "key-writer")};
+  Participant subscriber{Loopback(121, "key-reader")};
+  ReaderOptions options;
+  options.key = 2;
+  Reader<m::VehicleState> reader{subscriber, options};
+  Writer<m::VehicleState> writer{publisher};
+  ASSERT_TRUE(test::WaitFor([&] { return writer.MatchedReaders() > 0; }, 10s));
+  m::VehicleState state = test::SampleMessage<m::VehicleState>();
+  Received<m::VehicleState> received;
+  const bool arrived = test::WaitFor(
+      [&] {
+        state.header.key = 1;
+        writer.Publish(state);
+        state.header.key = 2;
+        writer.Publish(state);
+        return reader.TryTake(received);
+      },
+      10s);
+  ASSERT_TRUE(arrived);
+  EXPECT_EQ(received.message.header.key, 2U);
+  EXPECT_GT(reader.Status().filtered_by_key, 0U);
+}
+
+}  // namespace
+}  // namespace teleop::dds

@@ -1,0 +1,131 @@
+#pragma once
+// A child process for tests: spawned with posix_spawn, stdout (and stderr) captured through
+// pipes, waited for or killed with bounded timeouts. Killed (SIGKILL) on destruction.
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+extern char** environ;
+
+namespace teleop::test {
+
+class Subprocess {
+ public:
+  explicit Subprocess(std::vector<std::string> argv) {
+    int out_pipe[2];
+    int err_pipe[2];
+    if (pipe2(out_pipe, O_CLOEXEC) != 0 || pipe2(err_pipe, O_CLOEXEC) != 0) {
+      throw std::runtime_error{"pipe failed"};
+    }
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, out_pipe[1], STDOUT_FILENO);
+    posix_spawn_file_actions_adddup2(&actions, err_pipe[1], STDERR_FILENO);
+    std::vector<char*> args;
+    for (auto& a : argv) args.push_back(a.data());
+    args.push_back(nullptr);
+    const int rc = posix_spawnp(&pid_, args[0], &actions, nullptr, args.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    close(out_pipe[1]);
+    close(err_pipe[1]);
+    out_fd_ = out_pipe[0];
+    err_fd_ = err_pipe[0];
+    if (rc != 0) {
+      throw std::runtime_error{"cannot spawn " + argv[0]};
+    }
+  }
+  ~Subprocess() {
+    if (!exited_) {
+      Kill();
+    }
+    close(out_fd_);
+    close(err_fd_);
+  }
+  Subprocess(const Subprocess&) = delete;
+  Subprocess& operator=(const Subprocess&) = delete;
+
+  [[nodiscard]] pid_t Pid() const { return pid_; }
+
+  /// SIGKILL, then reap.
+  void Kill() {
+    if (exited_) return;
+    ::kill(pid_, SIGKILL);
+    Wait(std::chrono::seconds{10});
+  }
+
+  /// Waits up to `timeout` for the child to exit; returns its exit code (or 128 + signal), or
+  /// nullopt if it is still running. Drains its output meanwhile.
+  std::optional<int> Wait(std::chrono::milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (!exited_) {
+      int status = 0;
+      const pid_t r = waitpid(pid_, &status, WNOHANG);
+      if (r == pid_) {
+        exited_ = true;
+        code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        break;
+      }
+      if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
+      Drain(std::chrono::milliseconds{10});
+    }
+    Drain(std::chrono::milliseconds{0});
+    return code_;
+  }
+
+  /// Reads what the child wrote, for up to `timeout` (returns early when something came).
+  void Drain(std::chrono::milliseconds timeout) {
+    pollfd fds[2] = {{out_fd_, POLLIN, 0}, {err_fd_, POLLIN, 0}};
+    if (poll(fds, 2, static_cast<int>(timeout.count())) <= 0) return;
+    char buffer[4096];
+    for (int i = 0; i < 2; ++i) {
+      if ((fds[i].revents & (POLLIN | POLLHUP)) == 0) continue;
+      const ssize_t n = read(fds[i].fd, buffer, sizeof buffer);
+      if (n > 0) (i == 0 ? out_ : err_).append(buffer, static_cast<std::size_t>(n));
+    }
+  }
+
+  /// Waits until stdout contains `text`, up to `timeout`.
+  bool WaitForOutput(const std::string& text, std::chrono::milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (out_.find(text) == std::string::npos) {
+      if (std::chrono::steady_clock::now() >= deadline) return false;
+      Drain(std::chrono::milliseconds{20});
+    }
+    return true;
+  }
+
+  [[nodiscard]] const std::string& Out() const { return out_; }
+  [[nodiscard]] const std::string& Err() const { return err_; }
+
+ private:
+  pid_t pid_ = -1;
+  int out_fd_ = -1;
+  int err_fd_ = -1;
+  bool exited_ = false;
+  int code_ = -1;
+  std::string out_;
+  std::string err_;
+};
+
+/// Polls `condition` until it holds or `timeout` passes.
+template <class Condition>
+bool WaitFor(Condition condition, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!condition()) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    usleep(2000);
+  }
+  return true;
+}
+
+}  // namespace teleop::test
