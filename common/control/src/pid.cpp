@@ -23,8 +23,8 @@ std::string PidGainsError(const PidGains& gains) {
     return "output_min and output_max must not be NaN";
   }
   if (!(gains.output_min < gains.output_max)) return "output_min must be below output_max";
-  // An infinite bound on both sides of zero is fine, but a limit pair that excludes every
-  // finite value (both +inf or both -inf) is caught by the check above only in part.
+  // Infinite limits are allowed (no limit on that side), but not a pair such as
+  // [+inf, +inf] or [-inf, -inf] that no finite output satisfies.
   if (gains.output_min == std::numeric_limits<double>::infinity() ||
       gains.output_max == -std::numeric_limits<double>::infinity()) {
     return "output limits must admit finite outputs";

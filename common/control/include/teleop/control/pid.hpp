@@ -48,7 +48,8 @@ struct PidGains {
   double output_min = -std::numeric_limits<double>::infinity();
   double output_max = std::numeric_limits<double>::infinity();
   AntiWindup anti_windup = AntiWindup::kBackCalculation;
-  /// Kt of back-calculation (1/s); used only with AntiWindup::kBackCalculation.
+  /// Kt of back-calculation (1/s); used only with AntiWindup::kBackCalculation. Keep
+  /// Kt * dt well below 1: the bleed is integrated by forward Euler and over-corrects beyond.
   double back_calculation_gain_per_s = 0.0;
 };
 

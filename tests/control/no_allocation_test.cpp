@@ -1,0 +1,79 @@
+// The per-cycle functions must not allocate (DESIGN: pure math, no allocation per cycle).
+// This binary replaces the global operator new with a counting one, and each test counts the
+// allocations made while a loop of cycles runs (Drake's LimitMalloc, in miniature).
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "teleop/control/motion_limiter.hpp"
+#include "teleop/control/pid.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// g++ 12 sees malloc inside the replaced operator new and then flags the free in operator
+// delete as mismatched; for a replacement pair that is exactly right, so silence it here.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+
+namespace teleop::control {
+namespace {
+
+// The counter itself works (else the tests below would pass for nothing).
+TEST(NoAllocation, CounterSeesAnAllocation) {
+  const long before = g_allocations.load();
+  std::vector<double> buffer(100, 1.0);
+  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_EQ(buffer[99], 1.0);
+}
+
+TEST(NoAllocation, PidUpdateDoesNotAllocate) {
+  PidGains gains;
+  gains.kp = 1.0;
+  gains.ki = 1.0;
+  gains.kd = 0.1;
+  gains.derivative_filter_time_constant_s = 0.01;
+  gains.output_min = -1.0;
+  gains.output_max = 1.0;
+  gains.back_calculation_gain_per_s = 1.0;
+  ASSERT_EQ(PidGainsError(gains), "");
+  PidState state;
+  const long before = g_allocations.load();
+  PidEnable(gains, state, 1.0, 0.0, 0.0);
+  double sum = 0.0;
+  for (int k = 0; k < 1000; ++k) sum += PidUpdate(gains, state, 1.0, 0.001 * k, 0.001).output;
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(std::isfinite(sum));
+}
+
+TEST(NoAllocation, LimitMotionDoesNotAllocate) {
+  MotionLimiterConfig config;
+  for (AxisLimits& axis : config.axes) axis = {0.1, 0.3, 3.0};
+  config.period_s = 0.001;
+  ASSERT_EQ(MotionLimiterConfigError(config), "");
+  PoseVector request = PoseVector::Constant(0.05);
+  const long before = g_allocations.load();
+  MotionLimiterState state = MotionLimiterStartAt(config, PoseVector::Zero());
+  for (int k = 0; k < 1000; ++k) {
+    request[k % 6] = -request[k % 6];
+    (void)LimitMotion(config, state, request);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
+}  // namespace
+}  // namespace teleop::control

@@ -1,0 +1,70 @@
+// SafetySupervisor::Step() must not allocate (it runs on the slave's real-time loop). This
+// binary replaces the global operator new with a counting one.
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "teleop/slave/safety_supervisor.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// g++ 12 sees malloc inside the replaced operator new and then flags the free in operator
+// delete as mismatched; for a replacement pair that is exactly right, so silence it here.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+
+namespace teleop::slave {
+namespace {
+
+TEST(NoAllocation, CounterSeesAnAllocation) {
+  const long before = g_allocations.load();
+  std::vector<double> buffer(100, 1.0);
+  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_EQ(buffer[99], 1.0);
+}
+
+TEST(NoAllocation, StepDoesNotAllocate) {
+  SafetySupervisor supervisor{SafetySupervisorConfig{}};
+  SupervisorInput input;
+  int driving = 0;
+  const long before = g_allocations.load();
+  for (int k = 0; k < 2000; ++k) {
+    input.now_s = 0.005 * k;
+    input.command.reset();
+    if (k % 2 == 0) {
+      DriverCommand command;
+      command.sequence_number = static_cast<std::uint64_t>(k);
+      command.source_time_s = input.now_s;
+      command.throttle_fraction = k < 2 ? 0.0 : 0.3;
+      command.brake_fraction = k < 2 ? 0.5 : 0.0;
+      command.gear = Gear::kDrive;
+      command.enable = true;
+      command.emergency_stop = k == 1500;
+      input.command = command;
+    }
+    input.speed_mps = 2.0;
+    input.ranges.laser = {k > 1000 && k < 1100 ? 1.0 : 10.0, true};
+    input.reset_request = k == 1800;
+    const SupervisorOutput out = supervisor.Step(input);
+    if (out.mode == SupervisorMode::kDriving) ++driving;
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_GT(driving, 100);  // it did go through the driving path
+}
+
+}  // namespace
+}  // namespace teleop::slave
