@@ -152,6 +152,7 @@ std::uint32_t SafetySupervisor::ActiveFaults(const SupervisorInput& input) const
       faults |= fault::E2eErrors(id);
     }
     if (ecu.tracking_error) faults |= fault::TrackingError(id);
+    if (ecu.reports_fault) faults |= fault::EcuReported(id);
   }
   if (input.can.bus_off) faults |= fault::kBusOff;
   if (!std::isfinite(input.speed_mps)) faults |= fault::kSpeedInvalid;

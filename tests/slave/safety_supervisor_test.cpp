@@ -547,9 +547,30 @@ TEST_F(Supervisor, GivenDriving_WhenBusOff_ThenFaultStop) {
 
 TEST_F(Supervisor, GivenDriving_WhenActuatorDoesNotFollow_ThenFaultStop) {
   GivenDriving();
-  input_.can.ecus[static_cast<std::size_t>(Ecu::kAccelerator)].tracking_error = true;
+  input_.can.ecus[static_cast<std::size_t>(Ecu::kDrive)].tracking_error = true;
   EXPECT_EQ(StepWith().mode, SupervisorMode::kFaultStop);
-  EXPECT_EQ(last_.latched_faults, fault::TrackingError(Ecu::kAccelerator));
+  EXPECT_EQ(last_.latched_faults, fault::TrackingError(Ecu::kDrive));
+}
+
+TEST_F(Supervisor, GivenDriving_WhenEcuReportsFatalFault_ThenFaultStop) {
+  GivenDriving();
+  input_.can.ecus[static_cast<std::size_t>(Ecu::kBrake)].reports_fault = true;
+  EXPECT_EQ(StepWith().mode, SupervisorMode::kFaultStop);
+  EXPECT_EQ(last_.latched_faults, fault::EcuReported(Ecu::kBrake));
+}
+
+TEST(SupervisorFaultBits, AreDistinctAndFitInThirtyTwoBits) {
+  std::uint32_t seen = fault::kAnyEmergencyStop | fault::kBusOff | fault::kSpeedInvalid |
+                       fault::kClockInvalid;
+  for (std::size_t i = 0; i < kEcuCount; ++i) {
+    const Ecu ecu = static_cast<Ecu>(i);
+    for (std::uint32_t bit : {fault::FeedbackTimeout(ecu), fault::E2eErrors(ecu),
+                              fault::TrackingError(ecu), fault::EcuReported(ecu)}) {
+      EXPECT_NE(bit, 0U);
+      EXPECT_EQ(seen & bit, 0U) << "bit reused: " << bit;
+      seen |= bit;
+    }
+  }
 }
 
 TEST_F(Supervisor, GivenDriving_WhenSpeedIsNaN_ThenFaultStop) {

@@ -17,8 +17,8 @@
 ///   distance at the current speed plus a margin -> maximum brake whatever the throttle,
 ///   until the way is clear and the throttle has been released.
 /// - CAN faults (a feedback timeout, `max_consecutive_e2e_errors` counter/CRC errors in a row,
-///   bus-off, an actuator not following its setpoint), a non-finite speed or a clock going
-///   backwards -> fault stop with maximum brake, latched.
+///   bus-off, an actuator not following its setpoint, an ECU reporting a fatal fault), a
+///   non-finite speed or a clock going backwards -> fault stop with maximum brake, latched.
 /// - Latched stops (emergency, fault) clear only on an explicit reset request at standstill
 ///   with every cause gone; that leads to standby, from which a safe first command arriving
 ///   after the reset re-arms.
@@ -76,14 +76,20 @@ struct RangeInputs {
   std::array<RangeReading, kUltrasonicCount> ultrasonic{};
 };
 
-/// The ECUs on the vehicle's CAN bus whose health the supervisor watches.
-enum class Ecu : std::size_t { kAccelerator, kBrake, kSteering, kRanging, kMotion };
+/// The ECUs on the vehicle's CAN bus whose health the supervisor watches: the nodes of
+/// can::Ecu other than the slave itself, in the same order.
+enum class Ecu : std::size_t { kSteering, kBrake, kDrive, kSensor, kImu };
 inline constexpr std::size_t kEcuCount = 5;
 
+/// One ECU's health as the slave's CAN layer sees it.
 struct EcuHealth {
-  bool feedback_timeout = false;  ///< its feedback frame is overdue beyond its timeout
+  bool feedback_timeout = false;  ///< one of its frames is overdue beyond its timeout
   std::uint32_t consecutive_e2e_errors = 0;  ///< counter or CRC errors in a row, 0 after a good frame
-  bool tracking_error = false;  ///< an actuator that does not follow its setpoint
+  /// An actuator (steering, brake, drive) does not follow its setpoint; the actuator loop
+  /// that compares setpoint and feedback sets it.
+  bool tracking_error = false;
+  /// The ECU itself reports a fatal fault (its FaultReport or a heartbeat in state kFault).
+  bool reports_fault = false;
 };
 
 struct CanHealth {
@@ -131,9 +137,10 @@ inline constexpr std::uint32_t kEmergencyStopLocal = 1U << 2;
 inline constexpr std::uint32_t kBusOff = 1U << 3;
 inline constexpr std::uint32_t kSpeedInvalid = 1U << 4;
 inline constexpr std::uint32_t kClockInvalid = 1U << 5;
-inline constexpr std::uint32_t kFeedbackTimeoutBase = 1U << 8;
-inline constexpr std::uint32_t kE2eErrorsBase = 1U << 16;
-inline constexpr std::uint32_t kTrackingErrorBase = 1U << 24;
+inline constexpr std::uint32_t kFeedbackTimeoutBase = 1U << 8;   ///< bits 8..12
+inline constexpr std::uint32_t kE2eErrorsBase = 1U << 13;        ///< bits 13..17
+inline constexpr std::uint32_t kTrackingErrorBase = 1U << 18;    ///< bits 18..22
+inline constexpr std::uint32_t kEcuReportedBase = 1U << 23;      ///< bits 23..27
 inline constexpr std::uint32_t kAnyEmergencyStop =
     kEmergencyStopCommand | kEmergencyStopRemote | kEmergencyStopLocal;
 [[nodiscard]] constexpr std::uint32_t FeedbackTimeout(Ecu ecu) noexcept {
@@ -144,6 +151,9 @@ inline constexpr std::uint32_t kAnyEmergencyStop =
 }
 [[nodiscard]] constexpr std::uint32_t TrackingError(Ecu ecu) noexcept {
   return kTrackingErrorBase << static_cast<std::size_t>(ecu);
+}
+[[nodiscard]] constexpr std::uint32_t EcuReported(Ecu ecu) noexcept {
+  return kEcuReportedBase << static_cast<std::size_t>(ecu);
 }
 }  // namespace fault
 
