@@ -178,9 +178,12 @@ FkResult SolveForwardKinematics(const Hexapod& hexapod, const LegLengths& length
     }
   }
 
-  Evaluation current;
-  Evaluate(hexapod, lengths_m, guess, current);
-  result.residual_m2 = current.sum_abs_m2;
+  // Two evaluations that trade places when a step is accepted (pointers, not copies).
+  Evaluation evaluations[2];
+  Evaluation* current = &evaluations[0];
+  Evaluation* trial = &evaluations[1];
+  Evaluate(hexapod, lengths_m, guess, *current);
+  result.residual_m2 = current->sum_abs_m2;
   for (int i = 0; i < kLegCount; ++i) {
     if (lengths_m[i] < hexapod.min_length_m - options.range_tolerance_m ||
         lengths_m[i] > hexapod.max_length_m + options.range_tolerance_m) {
@@ -190,13 +193,12 @@ FkResult SolveForwardKinematics(const Hexapod& hexapod, const LegLengths& length
   }
 
   PoseVector a = guess;
-  Evaluation trial;
   Matrix6d A;
   bool shortened_steps = false;
   int slow_steps = 0;
   for (int iteration = 0;; ++iteration) {
     // Step 5: C = -f; stop when sum |C| is below the tolerance.
-    if (current.sum_abs_m2 < options.residual_tolerance_m2) {
+    if (current->sum_abs_m2 < options.residual_tolerance_m2) {
       result.status = FkStatus::kConverged;
       break;
     }
@@ -205,10 +207,9 @@ FkResult SolveForwardKinematics(const Hexapod& hexapod, const LegLengths& length
       break;
     }
     // Steps 4 and 6: A delta = C.
-    NewtonMatrix(current, A);
-    Vector6d delta = -current.f_m2;
-    Matrix6d lu = A;
-    if (!SolveInPlace(lu, delta)) {
+    NewtonMatrix(*current, A);
+    Vector6d delta = -current->f_m2;
+    if (!SolveInPlace(A, delta)) {
       // A singular A at the guess, or reached by full steps, is a singular pose; reached while
       // the safeguard was shortening steps, it is where a stalled residual was heading.
       result.status = shortened_steps ? FkStatus::kInconsistentLengths
@@ -224,8 +225,8 @@ FkResult SolveForwardKinematics(const Hexapod& hexapod, const LegLengths& length
     double step_fraction = 1.0;
     bool descended = false;
     for (int halving = 0; halving <= kMaxStepHalvings; ++halving) {
-      Evaluate(hexapod, lengths_m, a + step_fraction * delta, trial);
-      if (trial.sum_squares_m4 < current.sum_squares_m4) {
+      Evaluate(hexapod, lengths_m, a + step_fraction * delta, *trial);
+      if (trial->sum_squares_m4 < current->sum_squares_m4) {
         descended = true;
         break;
       }
@@ -236,10 +237,11 @@ FkResult SolveForwardKinematics(const Hexapod& hexapod, const LegLengths& length
       break;
     }
     shortened_steps = shortened_steps || step_fraction < 1.0;
-    slow_steps = trial.sum_squares_m4 > kSlowStepRatio * current.sum_squares_m4 ? slow_steps + 1 : 0;
+    slow_steps =
+        trial->sum_squares_m4 > kSlowStepRatio * current->sum_squares_m4 ? slow_steps + 1 : 0;
     a += step_fraction * delta;
     std::swap(current, trial);
-    if (slow_steps >= kMaxSlowSteps && !(current.sum_abs_m2 < options.residual_tolerance_m2)) {
+    if (slow_steps >= kMaxSlowSteps && !(current->sum_abs_m2 < options.residual_tolerance_m2)) {
       result.status = FkStatus::kInconsistentLengths;
       break;
     }
@@ -247,14 +249,14 @@ FkResult SolveForwardKinematics(const Hexapod& hexapod, const LegLengths& length
     // Step 6's second test: a vanishing step ends the iteration; it has converged only if
     // the residual agrees, otherwise the steps died out on a residual that will not fall.
     if (step_fraction * delta.cwiseAbs().sum() < options.step_tolerance) {
-      result.status = current.sum_abs_m2 < options.residual_tolerance_m2
+      result.status = current->sum_abs_m2 < options.residual_tolerance_m2
                           ? FkStatus::kConverged
                           : FkStatus::kInconsistentLengths;
       break;
     }
   }
   result.pose = a;
-  result.residual_m2 = current.sum_abs_m2;
+  result.residual_m2 = current->sum_abs_m2;
   return result;
 }
 
