@@ -1,5 +1,6 @@
 #include "teleop/control/motion_limiter.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -167,6 +168,33 @@ TEST(MotionLimiter, RequestBeyondTheLimitStopsOnTheLimitWithoutRunningPast) {
     EXPECT_NEAR(state.pose[axis], limit, 1e-12) << axis;
     EXPECT_NEAR(state.velocity[axis], 0.0, kVelocityTolerance);
   }
+}
+
+TEST(MotionLimiter, SineBeyondTheEnvelopeBrakesAheadOfEachLimit) {
+  // A 0.4 m, 0.25 Hz sine on z: over three times the displacement and twice the velocity
+  // limit, slow enough that the output can cross the whole stroke in each half period. It has
+  // to turn round at each limit, which it can only do by braking before it.
+  const MotionLimiterConfig config = ThesisEnvelope();
+  MotionLimiterState state = MotionLimiterStartAt(config, config.home);
+  EnvelopeChecker checker(config, state.pose);
+  const double high = config.home[2] + config.axes[2].displacement;
+  const double low = config.home[2] - config.axes[2].displacement;
+  double highest = config.home[2];
+  double lowest = config.home[2];
+  for (int k = 1; k <= 10000; ++k) {
+    PoseVector request = config.home;
+    request[2] += 0.4 * std::sin(2.0 * std::numbers::pi * 0.25 * k * config.period_s);
+    (void)LimitMotion(config, state, request);
+    checker.Check(state.pose, k);
+    ASSERT_FALSE(testing::Test::HasFatalFailure());
+    highest = std::max(highest, state.pose[2]);
+    lowest = std::min(lowest, state.pose[2]);
+  }
+  // It uses the envelope (comes within 2 mm of each limit) without leaving it.
+  EXPECT_LE(highest, high + kDisplacementTolerance);
+  EXPECT_GE(lowest, low - kDisplacementTolerance);
+  EXPECT_GT(highest, high - 0.002);
+  EXPECT_LT(lowest, low + 0.002);
 }
 
 TEST(MotionLimiter, RandomRequestsNeverLeaveTheEnvelope) {

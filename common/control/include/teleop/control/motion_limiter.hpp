@@ -21,7 +21,10 @@
 /// Consequences, each tested: a request that itself stays within the limits is followed
 /// exactly; a step arrives with a trapezoidal velocity profile and without overshoot; for
 /// any request sequence, the output never leaves the displacement, velocity or acceleration
-/// limits (up to rounding, ~1e-12 relative).
+/// limits (up to rounding, ~1e-12 relative). A request faster than the limits is not followed
+/// in shape: the output lags it and, like any rate limiter, need not stay centred on it (a
+/// fast sine gives a triangle with whatever offset the start left); re-centring is the motion
+/// cueing's washout, not the limiter's job.
 ///
 /// Rotation axes are limited on the Euler angles (roll, pitch, yaw) and their rates, which
 /// equal the angular velocity's components only near level; Table 2 is read that way.
