@@ -36,3 +36,14 @@ target_link_libraries(can_port_probe PRIVATE teleop::can)
 teleop_set_warnings(can_port_probe)
 teleop_add_uml_test(uml.can_utils
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can_utils_test.sh $<TARGET_FILE:can_port_probe>)
+
+# The committed DBC read by independent tools (python3-can for candump's log, python3-canmatrix
+# for the DBC) gives the same signal values as our codec.
+add_executable(can_dbc_crosscheck_sender can_dbc_crosscheck_sender.cpp)
+target_link_libraries(can_dbc_crosscheck_sender PRIVATE teleop::can)
+teleop_set_warnings(can_dbc_crosscheck_sender)
+add_test(NAME uml.can_dbc_crosscheck
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dbc_crosscheck_test.sh
+    $<TARGET_FILE:can_dbc_crosscheck_sender> ${PROJECT_SOURCE_DIR}/deploy/can/vehicle.dbc)
+set_tests_properties(uml.can_dbc_crosscheck PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180
+  LABELS uml)

@@ -71,7 +71,13 @@ cat > "$run_dir/init" <<INIT
 # would panic), so every path ends in halt.
 export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin
 run_dir='$run_dir'
-stop() { sync; halt -f; poweroff -f; while true; do sleep 1000; done; }
+stop() {
+  sync
+  halt -f
+  # Where halt is not systemd's or sysvinit's: power off through the reboot system call.
+  /usr/bin/python3 -c 'import ctypes; ctypes.CDLL(None).reboot(0x4321FEDC)'
+  while true; do sleep 1000; done
+}
 setup() {
   set -e
   mount -t proc proc /proc
