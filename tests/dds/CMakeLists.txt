@@ -9,3 +9,17 @@ target_link_libraries(teleop_dds_test_publisher PRIVATE teleop::dds)
 teleop_set_warnings(teleop_dds_test_publisher)
 
 teleop_add_gtest(dds_roundtrip_test SOURCES roundtrip_test.cpp LIBS teleop::dds teleop_test_process)
+
+set(dds_test_definitions
+  TELEOP_TEST_PUBLISHER="$<TARGET_FILE:teleop_dds_test_publisher>"
+  TELEOP_SPY="$<TARGET_FILE:teleop-spy>"
+  TELEOP_TEST_PROFILES="${CMAKE_CURRENT_SOURCE_DIR}/test_profiles.xml")
+target_compile_definitions(teleop_test_process INTERFACE ${dds_test_definitions})
+
+teleop_add_gtest(dds_events_test SOURCES events_test.cpp
+  LIBS teleop::dds teleop_test_process fastrtps fastcdr)
+add_dependencies(dds_events_test teleop_dds_test_publisher)
+teleop_add_gtest(dds_profile_test SOURCES profile_test.cpp LIBS teleop::dds fastrtps fastcdr)
+teleop_add_gtest(dds_loopback_only_test SOURCES loopback_only_test.cpp
+  LIBS teleop::dds teleop_test_process nlohmann_json::nlohmann_json)
+add_dependencies(dds_loopback_only_test teleop_dds_test_publisher teleop-spy)

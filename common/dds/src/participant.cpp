@@ -85,6 +85,12 @@ fdds::Topic& Participant::Impl::GetTopic(const std::string& topic_name, fdds::Ty
   }
   // Type information would make other vendors' readers ignore ours (Cyclone rejects it).
   type->auto_fill_type_information(false);
+  // Announcing the type object makes every receiving Fast DDS 2.9.1 participant rebuild a
+  // dynamic type from it during discovery, which crashed (SIGSEGV in
+  // TypeObjectFactory::get_key_from_hash, on the keyed types) for the spy and for a
+  // publisher when both ran in a namespace with a second interface. Every peer has the
+  // types compiled in, so the type object stays local.
+  type->auto_fill_type_object(false);
   const std::string type_name = type.get_type_name();
   if (type.register_type(participant_) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     throw SetupError{"cannot register the DDS type " + type_name};
