@@ -14,6 +14,10 @@
 ///    d[1] .. d[dlc-1]: every payload byte except the CRC byte itself, including the counter.
 ///  - The data ID is a constant per message (see vehicle_protocol.hpp) that is never sent: a
 ///    frame that reaches the wrong decoder, or was built for another message, fails the CRC.
+/// The layout (CRC at byte 0, counter nibble at bits 8..11, data ID mode "both bytes", counter
+/// 0..14) is profile 1's; the CRC parameters are the standard CRC-8 SAE J1850 ones stated above.
+/// Bit-compatibility with a particular AUTOSAR E2E library is not claimed: the check value
+/// and the hand-computed vectors in tests/can are the reference.
 
 #include <cstdint>
 #include <span>
