@@ -136,6 +136,35 @@ TEST(ForwardKinematicsFailure, DegenerateHexapodIsSingular) {
                       FkStatus::kSingularJacobian);
 }
 
+TEST(ForwardKinematicsFailure, LengthsOfASingularPoseAreNeverReportedAsAPose) {
+  // Yaw 90 deg at home height is a singularity of the thesis layout (see jacobian_test): the
+  // lengths do not pin the pose down, so no guess nearby may come back "converged".
+  const auto& config = DefaultConfig();
+  const Hexapod hexapod = LongStrokeActuators();
+  PoseVector X_AB = config.home;
+  X_AB[5] = std::numbers::pi / 2;
+  const LegLengths lengths = LegLengthsAt(hexapod, X_AB);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int singular = 0;
+  constexpr int kGuesses = 200;
+  for (int n = 0; n < kGuesses; ++n) {
+    PoseVector guess = X_AB;
+    for (int axis = 0; axis < 6; ++axis) {
+      guess[axis] += unit(rng) * (axis < 3 ? 0.005 : 0.02);
+    }
+    const FkResult fk = SolveForwardKinematics(hexapod, lengths, guess);
+    ASSERT_FALSE(fk.converged()) << guess.transpose();
+    ASSERT_TRUE(fk.status == FkStatus::kSingularJacobian ||
+                fk.status == FkStatus::kInconsistentLengths)
+        << ToString(fk.status);
+    ASSERT_TRUE(fk.pose.allFinite());
+    singular += fk.status == FkStatus::kSingularJacobian ? 1 : 0;
+  }
+  RecordProperty("singular_of_200", singular);
+  EXPECT_GE(singular, kGuesses * 9 / 10);
+}
+
 TEST(ForwardKinematicsFailure, AGuessAtAGimbalLockIsSingular) {
   // Pitch 90 deg: roll and yaw turn about the same axis, so two columns of A coincide.
   const auto& config = DefaultConfig();

@@ -11,9 +11,11 @@ namespace teleop::kinematics {
 namespace {
 
 // A pivot of the Newton matrix below this fraction of its largest entry means the matrix is
-// singular or so ill-conditioned that the step would be noise. The thesis platform's A has
-// pivot ratios around 0.05 inside its Table 2 envelope.
-constexpr double kSingularPivotRatio = 1e-11;
+// singular or so ill-conditioned that the pose is not determined by the lengths. On the thesis
+// platform the smallest pivot ratio is about 6 / cond(J) near a singularity, so this matches
+// kSingularConditionNumber to within a factor of ten, at no SVD's cost; inside the Table 2
+// envelope it stays above 0.08 (0.16 at home).
+constexpr double kSingularPivotRatio = 1e-6;
 
 // Backtracking halves a Newton step at most this many times (down to 1/1024 of it). A
 // residual that still does not fall has stalled: Newton with a line search is then being drawn

@@ -13,7 +13,9 @@ namespace teleop::kinematics {
 enum class FkStatus {
   kConverged,              ///< sum|f| or sum|delta| fell below its tolerance.
   kIterationLimit,         ///< max_iterations reached without converging.
-  kSingularJacobian,       ///< the Newton matrix A could not be solved reliably.
+  /// The Newton matrix A could not be solved reliably: a pivot below 1e-6 of its largest
+  /// entry (on the thesis platform, a condition number of J above a few million).
+  kSingularJacobian,
   /// No pose near the guess has these lengths: the residual stalls (the safeguarded step
   /// no longer reduces sum f^2, or only by a few percent several steps in a row, or A turns
   /// singular while steps were being shortened).

@@ -22,7 +22,9 @@ struct ExcursionLimit {
   std::string_view hexapod_name;   ///< empty when the search bound was reached first
   int leg = -1;                    ///< 0-based leg index, -1 when the search bound was reached
   bool at_max_length = false;      ///< true: the leg reached its max length; false: its min
-  bool singular = false;           ///< true: the Jacobian became singular before any leg limit
+  /// true: a Jacobian became singular (condition number above kSingularConditionNumber, or
+  /// det J changed sign from home) before any leg limit; `hexapod_name` names it, leg is -1.
+  bool singular = false;
 };
 
 /// The largest excursion along one axis in one direction.
@@ -43,7 +45,10 @@ struct WorkspaceOptions {
 
 /// For each axis (x, y, z, roll, pitch, yaw) and direction (+, -), in that order, the largest
 /// excursion from `home` with every leg of every hexapod within its limits and no singular
-/// pose on the way.
+/// pose on the way. Found by marching in 1000 steps to the search bound, then bisecting the
+/// first infeasible step to `options.resolution`; a limit region thinner than one step can be
+/// missed. An excursion that reaches the search bound reports it with an empty limit. An
+/// analysis, not for the loop: allocates, and costs a fixed-size SVD per pose tried.
 [[nodiscard]] std::array<AxisExcursion, 12> AnalyzeWorkspace(
     std::span<const NamedHexapod> hexapods, const PoseVector& home,
     const WorkspaceOptions& options = {});
