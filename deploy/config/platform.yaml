@@ -68,3 +68,36 @@ envelope:
   # Table 3: the minimum working space for continuous motion.
   continuous_translation_m: 0.00225
   continuous_rotation_deg: 4
+
+controller:
+  # The master's platform loop (thesis 4.4): per leg a position PID around the leg length
+  # whose output is the drive's velocity command, with the setpoint's leg rate as velocity
+  # feed-forward and, optionally, the inverse-dynamics forces as force feed-forward.
+  period_s: 0.001
+  feedback: encoder            # encoder | potentiometers (thesis 5.1 (a) and (b))
+  dynamics_feedforward: true
+  leg_pid:
+    kp_per_s: 40               # m/s of command per m of leg error
+    ki_per_s2: 400
+    kd_s: 0
+    derivative_filter_s: 0.002
+    output_limit_mps: 0.5      # the drives' top leg speed
+    anti_windup: back_calculation   # none | clamping | back_calculation
+    back_calculation_gain_per_s: 20
+  # Parking (after a fault or on request) moves home at this fraction of Table 2's velocity
+  # and acceleration.
+  parking_fraction: 0.25
+  soft_limit_margin_m: 0.002
+  max_following_error_m: 0.005
+  max_disagreement_m: 0.003
+  max_disagreement_deg: 0.6
+  fault_debounce_cycles: 5
+  setpoint_timeout_s: 0.1
+  homing_cycles: 200
+  overrun_streak_limit: 10
+
+simulation:
+  # The simulated platform (master/hw/simulated_platform.hpp).
+  velocity_loop_time_constant_s: 0.005
+  limit_switch_zone_m: 0.001
+  seed: 1

@@ -172,6 +172,46 @@ PlatformConfig ReadPlatformConfig(ConfigMap& root) {
       DegToRad(envelope.Number("continuous_rotation_deg", NumberRange::Positive()));
   envelope.Finish();
 
+  ConfigMap controller = root.Map("controller");
+  ControllerSettings& settings = config.controller;
+  settings.period_s = controller.Number("period_s", {1e-5, 0.1});
+  settings.potentiometer_feedback =
+      controller.Choice("feedback", {"encoder", "potentiometers"}) == "potentiometers";
+  settings.dynamics_feedforward = controller.Boolean("dynamics_feedforward");
+  ConfigMap pid = controller.Map("leg_pid");
+  settings.kp_per_s = pid.Number("kp_per_s", NumberRange::NonNegative());
+  settings.ki_per_s2 = pid.Number("ki_per_s2", NumberRange::NonNegative());
+  settings.kd_s = pid.Number("kd_s", NumberRange::NonNegative());
+  settings.derivative_filter_s = pid.Number("derivative_filter_s", NumberRange::NonNegative());
+  settings.output_limit_mps = pid.Number("output_limit_mps", NumberRange::Positive());
+  settings.anti_windup = pid.Choice("anti_windup", {"none", "clamping", "back_calculation"});
+  settings.back_calculation_gain_per_s =
+      pid.Number("back_calculation_gain_per_s", NumberRange::Positive());
+  pid.Finish();
+  settings.parking_fraction = controller.Number("parking_fraction", {0.0, 1.0, true, false});
+  settings.soft_limit_margin_m = controller.Number("soft_limit_margin_m", NumberRange::NonNegative());
+  settings.max_following_error_m =
+      controller.Number("max_following_error_m", NumberRange::Positive());
+  settings.max_disagreement_m = controller.Number("max_disagreement_m", NumberRange::Positive());
+  settings.max_disagreement_rad =
+      DegToRad(controller.Number("max_disagreement_deg", NumberRange::Positive()));
+  settings.fault_debounce_cycles =
+      static_cast<int>(controller.Integer("fault_debounce_cycles", 1, 1000));
+  settings.setpoint_timeout_s = controller.Number("setpoint_timeout_s", NumberRange::Positive());
+  settings.homing_cycles = static_cast<int>(controller.Integer("homing_cycles", 1, 100000));
+  settings.overrun_streak_limit =
+      static_cast<int>(controller.Integer("overrun_streak_limit", 1, 100000));
+  controller.Finish();
+
+  ConfigMap simulation = root.Map("simulation");
+  config.simulation.velocity_loop_time_constant_s =
+      simulation.Number("velocity_loop_time_constant_s", NumberRange::Positive());
+  config.simulation.limit_switch_zone_m =
+      simulation.Number("limit_switch_zone_m", NumberRange::NonNegative());
+  config.simulation.seed =
+      static_cast<std::uint64_t>(simulation.Integer("seed", 0, 1LL << 62));
+  simulation.Finish();
+
   root.Finish();
   return config;
 }

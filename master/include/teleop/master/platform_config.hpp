@@ -4,7 +4,10 @@
 /// validated structs. All values SI; the file's degrees and g are converted on loading.
 
 #include <array>
+#include <cstdint>
 #include <filesystem>
+#include <string>
+#include <string_view>
 
 #include "teleop/kinematics/hexapod.hpp"
 
@@ -80,6 +83,36 @@ struct MotionEnvelope {
   double continuous_rotation_rad = 0.0;
 };
 
+/// How the master's platform loop runs (the `controller` section).
+struct ControllerSettings {
+  double period_s = 0.001;
+  bool potentiometer_feedback = false;  ///< false: encoder leg lengths
+  bool dynamics_feedforward = true;
+  double kp_per_s = 0.0;
+  double ki_per_s2 = 0.0;
+  double kd_s = 0.0;
+  double derivative_filter_s = 0.0;
+  double output_limit_mps = 0.0;
+  std::string anti_windup;  ///< "none", "clamping" or "back_calculation"
+  double back_calculation_gain_per_s = 0.0;
+  double parking_fraction = 0.0;
+  double soft_limit_margin_m = 0.0;
+  double max_following_error_m = 0.0;
+  double max_disagreement_m = 0.0;
+  double max_disagreement_rad = 0.0;
+  int fault_debounce_cycles = 0;
+  double setpoint_timeout_s = 0.0;
+  int homing_cycles = 0;
+  int overrun_streak_limit = 0;
+};
+
+/// The simulated platform's own parameters (the `simulation` section).
+struct SimulationSettings {
+  double velocity_loop_time_constant_s = 0.0;
+  double limit_switch_zone_m = 0.0;
+  std::uint64_t seed = 0;
+};
+
 struct PlatformConfig {
   kinematics::Hexapod actuators;
   kinematics::Hexapod potentiometers;
@@ -91,6 +124,8 @@ struct PlatformConfig {
   Encoder encoder;
   PotentiometerSensing potentiometer_sensing;
   MotionEnvelope envelope;
+  ControllerSettings controller;
+  SimulationSettings simulation;
 };
 
 /// Loads and validates a platform configuration. Throws ConfigError naming the file, line

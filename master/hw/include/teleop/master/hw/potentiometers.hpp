@@ -1,0 +1,32 @@
+#pragma once
+/// @file
+/// The six linear potentiometers of the measurement hexapod (thesis 4.1-4.2), connected
+/// directly between base and platform beside the actuated legs.
+
+#include <array>
+
+#include "teleop/kinematics/hexapod.hpp"
+
+namespace teleop::master::hw {
+
+/// One reading of all six potentiometers.
+struct PotentiometerReading {
+  /// Pin-to-pin lengths of the potentiometer hexapod (m), as converted from the ADC.
+  kinematics::LegLengths lengths_m = kinematics::LegLengths::Zero();
+  /// Whether each channel read a plausible value (an open wire reads at a rail: invalid).
+  std::array<bool, kinematics::kLegCount> valid{};
+};
+
+/// The potentiometers. Real-time safe: non-blocking, allocation-free, noexcept.
+class Potentiometers {
+ public:
+  virtual ~Potentiometers() = default;
+  virtual void Read(PotentiometerReading& out) noexcept = 0;
+
+ protected:
+  Potentiometers() = default;
+  Potentiometers(const Potentiometers&) = default;
+  Potentiometers& operator=(const Potentiometers&) = default;
+};
+
+}  // namespace teleop::master::hw

@@ -1,0 +1,71 @@
+#pragma once
+/// @file
+/// `teleop-master run`: the thesis' chapter-5 experiments on the simulated platform. Homes the
+/// platform, engages, follows a test motion for a while, optionally injects a fault, parks,
+/// and measures how well the pose was tracked. Runs in simulated time (as fast as it
+/// computes), the controller exactly as on the real loop.
+
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+
+#include "teleop/master/platform_config.hpp"
+
+namespace teleop::master {
+
+struct RunOptions {
+  std::string motion = "circle";    ///< y-sine | roll-sine | circle | step
+  std::string feedback = "encoder"; ///< encoder | pot
+  double duration_s = 20.0;         ///< time following the motion
+  /// Sine amplitude (m for y-sine, rad for roll-sine) and frequency; step height (m, in z).
+  double y_amplitude_m = 0.05;
+  double y_frequency_hz = 0.5;
+  double roll_amplitude_rad = 0.17453292519943295;  // 10 deg
+  double roll_frequency_hz = 0.25;
+  double circle_diameter_m = 0.2;
+  double circle_period_s = 10.0;
+  double step_height_m = 0.01;
+  /// Potentiometer noise, hysteresis, dead band and quantisation off.
+  bool ideal_sensors = false;
+  /// none | stuck-leg | encoder-stop | pot-dropout | pot-jump | drive-fault | stale-setpoint
+  std::string fault = "none";
+  double fault_time_s = 2.0;  ///< after engaging
+  int fault_leg = 0;          ///< 0..5
+  /// Where the CSV and plots go; empty writes nothing.
+  std::filesystem::path out_dir;
+  std::string gnuplot = "gnuplot";
+};
+
+struct RunSummary {
+  bool homed = false;
+  bool engaged = false;
+  bool parked_at_end = false;
+  std::uint32_t faults = 0;
+  /// Tracking while following the motion: the simulated platform's true pose against the
+  /// commanded (limited) pose, and each measurement against the truth.
+  double rms_position_error_m = 0.0;
+  double max_position_error_m = 0.0;
+  double rms_rotation_error_rad = 0.0;
+  double max_rotation_error_rad = 0.0;
+  double rms_encoder_pose_error_m = 0.0;
+  double rms_potentiometer_pose_error_m = 0.0;
+  double max_potentiometer_pose_error_m = 0.0;
+  /// From the injected fault to parked (s); negative when no fault was injected or it never
+  /// parked.
+  double fault_to_parked_s = -1.0;
+  /// The shortest and longest true leg lengths of the whole run (m).
+  double min_leg_length_m = 0.0;
+  double max_leg_length_m = 0.0;
+  std::uint64_t cycles = 0;
+  std::string plot_error;  ///< why plots are missing, empty when they were made
+};
+
+/// Runs one experiment. Throws std::invalid_argument for unknown option values.
+[[nodiscard]] RunSummary RunPlatformExperiment(const PlatformConfig& config,
+                                               const RunOptions& options);
+
+/// The command: runs, writes the run folder, prints the summary. Returns the exit status.
+int RunRunCommand(const PlatformConfig& config, const RunOptions& options, std::ostream& out);
+
+}  // namespace teleop::master

@@ -1,0 +1,377 @@
+#include "teleop/master/platform_run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <ostream>
+#include <stdexcept>
+
+#include "gnuplot.hpp"
+#include "teleop/core/units.hpp"
+#include "teleop/master/hw/simulated_platform.hpp"
+#include "teleop/master/platform_controller.hpp"
+#include "teleop/master/platform_setup.hpp"
+
+namespace teleop::master {
+namespace {
+
+using kinematics::PoseVector;
+
+constexpr double kSettleTimeout_s = 30.0;
+constexpr double kCircleApproach_s = 2.0;
+
+// The test motions of thesis chapter 5 (and the step of Fig. 4.10), about home, at time t
+// after engaging.
+PoseVector TestMotionPose(const RunOptions& options, const PoseVector& home, double t_s) {
+  PoseVector pose = home;
+  if (options.motion == "y-sine") {
+    pose[1] += options.y_amplitude_m * std::sin(2 * std::numbers::pi * options.y_frequency_hz * t_s);
+  } else if (options.motion == "roll-sine") {
+    pose[3] += options.roll_amplitude_rad *
+               std::sin(2 * std::numbers::pi * options.roll_frequency_hz * t_s);
+  } else if (options.motion == "circle") {
+    // The circle is centred on home, inside Table 2's +-125 mm. It is entered from home by a
+    // smooth move out to its start point (radius, 0) over kCircleApproach_s, then drawn
+    // counter-clockwise.
+    const double radius_m = 0.5 * options.circle_diameter_m;
+    if (t_s < kCircleApproach_s) {
+      pose[0] += radius_m * 0.5 * (1.0 - std::cos(std::numbers::pi * t_s / kCircleApproach_s));
+    } else {
+      const double angle = 2 * std::numbers::pi * (t_s - kCircleApproach_s) / options.circle_period_s;
+      pose[0] += radius_m * std::cos(angle);
+      pose[1] += radius_m * std::sin(angle);
+    }
+  } else if (options.motion == "step") {
+    pose[2] += t_s >= 0.5 ? options.step_height_m : 0.0;
+  } else {
+    throw std::invalid_argument("unknown motion '" + options.motion +
+                                "' (y-sine, roll-sine, circle, step)");
+  }
+  return pose;
+}
+
+void InjectFault(const RunOptions& options, hw::SimulatedPlatform& plant) {
+  const int leg = options.fault_leg;
+  if (options.fault == "stuck-leg") {
+    plant.InjectFault(hw::SimulatedFault::kStuckLeg, leg);
+  } else if (options.fault == "encoder-stop") {
+    plant.InjectFault(hw::SimulatedFault::kEncoderStopped, leg);
+  } else if (options.fault == "pot-dropout") {
+    plant.InjectFault(hw::SimulatedFault::kPotentiometerDropout, leg);
+  } else if (options.fault == "pot-jump") {
+    plant.InjectFault(hw::SimulatedFault::kPotentiometerJump, leg, 0.02);
+  } else if (options.fault == "drive-fault") {
+    plant.InjectFault(hw::SimulatedFault::kDriveFault, leg);
+  }
+}
+
+void CheckOptions(const RunOptions& options) {
+  (void)TestMotionPose(options, PoseVector::Zero(), 0.0);
+  const std::array<std::string, 7> faults{"none",        "stuck-leg",   "encoder-stop",
+                                          "pot-dropout", "pot-jump",    "drive-fault",
+                                          "stale-setpoint"};
+  if (std::find(faults.begin(), faults.end(), options.fault) == faults.end()) {
+    throw std::invalid_argument("unknown fault '" + options.fault + "'");
+  }
+  if (options.feedback != "encoder" && options.feedback != "pot") {
+    throw std::invalid_argument("unknown feedback '" + options.feedback + "' (encoder, pot)");
+  }
+  if (!(options.duration_s > 0.0) || options.duration_s > 3600.0) {
+    throw std::invalid_argument("--duration must be in (0, 3600] s");
+  }
+  if (options.fault_leg < 0 || options.fault_leg > 5) {
+    throw std::invalid_argument("--fault-leg must be 0..5");
+  }
+}
+
+void WriteVector(std::ostream& csv, const kinematics::Vector6d& vector) {
+  for (int i = 0; i < 6; ++i) {
+    csv << ',' << vector[i];
+  }
+}
+
+void WriteCsvHeader(std::ostream& csv) {
+  csv << "t_s,mode,faults";
+  const char* axes[6] = {"x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"};
+  for (const char* group : {"cmd", "enc", "pot", "true"}) {
+    for (const char* axis : axes) {
+      csv << ',' << group << '_' << axis;
+    }
+  }
+  for (const char* group : {"leg_cmd", "leg_enc", "leg_pot"}) {
+    for (int i = 1; i <= 6; ++i) {
+      csv << ',' << group << i << "_m";
+    }
+  }
+  for (int i = 1; i <= 6; ++i) {
+    csv << ",vel_cmd" << i << "_mps";
+  }
+  for (int i = 1; i <= 6; ++i) {
+    csv << ",force_ff" << i << "_N";
+  }
+  csv << '\n';
+}
+
+// Column numbers (1-based, as gnuplot counts) of the CSV above.
+int PoseColumn(int group, int axis) { return 4 + 6 * group + axis; }
+int LegColumn(int group, int leg) { return 28 + 6 * group + leg; }
+
+std::string WritePlots(const RunOptions& options, const std::filesystem::path& dir,
+                       const std::filesystem::path& csv_path) {
+  const std::filesystem::path script_path = dir / "plots.gp";
+  std::ofstream script(script_path);
+  const std::string csv = std::filesystem::absolute(csv_path).string();
+  const std::string out = std::filesystem::absolute(dir).string();
+  script << "# Generated by teleop-master run (" << options.motion << ", " << options.feedback
+         << " feedback)\n"
+         << "set datafile separator ','\nset terminal pngcairo size 1000,600\n"
+         << "set key outside right\nset grid\nset xlabel 'time (s)'\n";
+  // Each moving axis: commanded, encoder, potentiometer (thesis Fig. 5.1-5.8 style).
+  struct Axis {
+    int index;
+    const char* name;
+    double scale;
+    const char* unit;
+  };
+  std::vector<Axis> axes;
+  if (options.motion == "y-sine") {
+    axes = {{1, "y", 1000, "mm"}};
+  } else if (options.motion == "roll-sine") {
+    axes = {{3, "roll", RadToDeg(1.0), "deg"}};
+  } else if (options.motion == "circle") {
+    axes = {{0, "x", 1000, "mm"}, {1, "y", 1000, "mm"}};
+  } else {
+    axes = {{2, "z", 1000, "mm"}};
+  }
+  for (const Axis& axis : axes) {
+    script << "set output '" << out << "/pose_" << axis.name << ".png'\n"
+           << "set title '" << options.motion << ": " << axis.name << " commanded and measured ("
+           << options.feedback << " feedback)'\nset ylabel '" << axis.name << " (" << axis.unit
+           << ")'\n"
+           << "plot '" << csv << "' skip 1 using 1:($" << PoseColumn(0, axis.index) << "*"
+           << axis.scale << ") with lines title 'commanded', '' skip 1 using 1:($"
+           << PoseColumn(1, axis.index) << "*" << axis.scale
+           << ") with lines title 'encoder', '' skip 1 using 1:($" << PoseColumn(2, axis.index)
+           << "*" << axis.scale << ") with lines title 'potentiometers'\n";
+  }
+  // Position error of each measurement and of the truth against the command.
+  const auto error = [](int group) {
+    std::string e = "sqrt(";
+    for (int axis = 0; axis < 3; ++axis) {
+      const std::string d = "($" + std::to_string(PoseColumn(group, axis)) + "-$" +
+                            std::to_string(PoseColumn(0, axis)) + ")";
+      e += (axis ? "+" : "") + d + "**2";
+    }
+    return e + ")*1000";
+  };
+  script << "set output '" << out << "/error.png'\nset title '" << options.motion
+         << ": position error against the command'\nset ylabel 'error (mm)'\n"
+         << "plot '" << csv << "' skip 1 using 1:(" << error(3)
+         << ") with lines title 'true pose', '' skip 1 using 1:(" << error(1)
+         << ") with lines title 'encoder pose', '' skip 1 using 1:(" << error(2)
+         << ") with lines title 'potentiometer pose'\n";
+  if (options.motion == "circle") {
+    script << "set output '" << out << "/circle_xy.png'\nset size ratio -1\n"
+           << "set title 'circle: x-y trace'\nset xlabel 'x (mm)'\nset ylabel 'y (mm)'\n"
+           << "plot '" << csv << "' skip 1 using ($" << PoseColumn(0, 0) << "*1000):($"
+           << PoseColumn(0, 1) << "*1000) with lines title 'commanded', '' skip 1 using ($"
+           << PoseColumn(1, 0) << "*1000):($" << PoseColumn(1, 1)
+           << "*1000) with lines title 'encoder', '' skip 1 using ($" << PoseColumn(2, 0)
+           << "*1000):($" << PoseColumn(2, 1) << "*1000) with lines title 'potentiometers'\n"
+           << "set size noratio\nset xlabel 'time (s)'\n";
+  }
+  if (options.motion == "step") {
+    script << "set output '" << out << "/step_leg1.png'\nset title 'step: leg 1 closed loop'\n"
+           << "set ylabel 'leg 1 length (mm)'\nplot '" << csv << "' skip 1 using 1:($"
+           << LegColumn(0, 0) << "*1000) with lines title 'setpoint', '' skip 1 using 1:($"
+           << LegColumn(1, 0) << "*1000) with lines title 'encoder'\n";
+  }
+  script.close();
+  return RunGnuplot(options.gnuplot, script_path);
+}
+
+}  // namespace
+
+RunSummary RunPlatformExperiment(const PlatformConfig& base_config, const RunOptions& options) {
+  CheckOptions(options);
+  PlatformConfig config = base_config;
+  config.controller.potentiometer_feedback = options.feedback == "pot";
+  const double dt_s = config.controller.period_s;
+
+  // The platform powers up resting 50 mm below home (legs shortened), as it sits when off.
+  PoseVector rest = config.home;
+  rest[2] -= 0.05;
+  hw::SimulatedPlatform plant(MakeSimulatedPlatformConfig(config, rest, options.ideal_sensors));
+  PlatformController controller(MakeControllerConfig(config), plant, plant);
+
+  std::ofstream csv;
+  std::filesystem::path csv_path;
+  if (!options.out_dir.empty()) {
+    std::filesystem::create_directories(options.out_dir);
+    csv_path = options.out_dir / (options.motion + ".csv");
+    csv.open(csv_path);
+    if (!csv) {
+      throw std::runtime_error("cannot write " + csv_path.string());
+    }
+    csv.precision(10);
+    WriteCsvHeader(csv);
+  }
+
+  RunSummary summary;
+  summary.min_leg_length_m = plant.true_leg_lengths_m().minCoeff();
+  summary.max_leg_length_m = plant.true_leg_lengths_m().maxCoeff();
+  double t_s = 0.0;
+  // The truth at the instant the controller reads its sensors, which is what its commanded
+  // pose and measurements of that cycle are compared with.
+  PoseVector truth = plant.true_pose();
+  const auto step = [&](bool record) {
+    truth = plant.true_pose();
+    controller.Step(t_s);
+    plant.Advance(dt_s);
+    t_s += dt_s;
+    summary.min_leg_length_m = std::min(summary.min_leg_length_m, plant.true_leg_lengths_m().minCoeff());
+    summary.max_leg_length_m = std::max(summary.max_leg_length_m, plant.true_leg_lengths_m().maxCoeff());
+    if (record && csv.is_open()) {
+      const PlatformStatus& status = controller.status();
+      csv << t_s << ',' << static_cast<int>(status.mode) << ',' << status.faults;
+      WriteVector(csv, status.commanded_pose);
+      WriteVector(csv, status.encoder_pose);
+      WriteVector(csv, status.potentiometer_pose);
+      WriteVector(csv, truth);
+      WriteVector(csv, status.commanded_legs_m);
+      WriteVector(csv, status.encoder_legs_m);
+      WriteVector(csv, status.potentiometer_legs_m);
+      WriteVector(csv, status.velocity_commands_mps);
+      WriteVector(csv, status.feedforward_forces_N);
+      csv << '\n';
+    }
+  };
+
+  // Home, and park at home.
+  controller.RequestStart();
+  while (t_s < kSettleTimeout_s &&
+         !(controller.status().mode == PlatformMode::kParked && controller.status().cycle > 1)) {
+    step(false);
+  }
+  summary.homed = controller.status().mode == PlatformMode::kParked &&
+                  controller.status().faults == kFaultNone;
+  if (!summary.homed) {
+    summary.faults = controller.status().faults;
+    summary.cycles = controller.status().cycle;
+    return summary;
+  }
+
+  // Follow the motion.
+  controller.RequestEngage();
+  const double t0_s = t_s;
+  double position_error_sum = 0.0;
+  double rotation_error_sum = 0.0;
+  double encoder_error_sum = 0.0;
+  double pot_error_sum = 0.0;
+  long samples = 0;
+  bool fault_injected = false;
+  double fault_time_s = -1.0;
+  const bool inject = options.fault != "none";
+  while (t_s - t0_s < options.duration_s) {
+    const double motion_t_s = t_s - t0_s;
+    if (inject && !fault_injected && motion_t_s >= options.fault_time_s) {
+      InjectFault(options, plant);
+      fault_injected = true;
+      fault_time_s = t_s;
+    }
+    const bool source_alive = !(fault_injected && options.fault == "stale-setpoint");
+    if (source_alive) {
+      controller.SetPoseRequest(TestMotionPose(options, config.home, motion_t_s), t_s);
+    }
+    step(true);
+    const PlatformStatus& status = controller.status();
+    if (status.mode == PlatformMode::kEngaged) {
+      summary.engaged = true;
+      const double position_error_m = (truth.head<3>() - status.commanded_pose.head<3>()).norm();
+      const double rotation_error_rad =
+          (truth.tail<3>() - status.commanded_pose.tail<3>()).cwiseAbs().maxCoeff();
+      const double pot_error_m = (status.potentiometer_pose.head<3>() - truth.head<3>()).norm();
+      position_error_sum += position_error_m * position_error_m;
+      rotation_error_sum += rotation_error_rad * rotation_error_rad;
+      encoder_error_sum += (status.encoder_pose.head<3>() - truth.head<3>()).squaredNorm();
+      pot_error_sum += pot_error_m * pot_error_m;
+      summary.max_position_error_m = std::max(summary.max_position_error_m, position_error_m);
+      summary.max_rotation_error_rad = std::max(summary.max_rotation_error_rad, rotation_error_rad);
+      summary.max_potentiometer_pose_error_m =
+          std::max(summary.max_potentiometer_pose_error_m, pot_error_m);
+      ++samples;
+    }
+    if (fault_injected && status.mode == PlatformMode::kParked) {
+      break;
+    }
+  }
+  if (samples > 0) {
+    const auto n = static_cast<double>(samples);
+    summary.rms_position_error_m = std::sqrt(position_error_sum / n);
+    summary.rms_rotation_error_rad = std::sqrt(rotation_error_sum / n);
+    summary.rms_encoder_pose_error_m = std::sqrt(encoder_error_sum / n);
+    summary.rms_potentiometer_pose_error_m = std::sqrt(pot_error_sum / n);
+  }
+
+  // Park.
+  controller.RequestPark();
+  const double park_start_s = t_s;
+  while (t_s - park_start_s < kSettleTimeout_s && controller.status().mode != PlatformMode::kParked) {
+    step(true);
+  }
+  summary.parked_at_end = controller.status().mode == PlatformMode::kParked;
+  if (fault_injected && summary.parked_at_end) {
+    summary.fault_to_parked_s = t_s - fault_time_s;
+  }
+  summary.faults = controller.status().faults;
+  summary.cycles = controller.status().cycle;
+  if (csv.is_open()) {
+    csv.close();
+    summary.plot_error = WritePlots(options, options.out_dir, csv_path);
+  }
+  return summary;
+}
+
+int RunRunCommand(const PlatformConfig& config, const RunOptions& options, std::ostream& out) {
+  const RunSummary summary = RunPlatformExperiment(config, options);
+  out << "motion " << options.motion << ", " << options.feedback << " feedback, "
+      << options.duration_s << " s" << (options.fault != "none" ? ", fault " + options.fault : "")
+      << "\n";
+  out << "  homed: " << (summary.homed ? "yes" : "no")
+      << ", engaged: " << (summary.engaged ? "yes" : "no")
+      << ", parked at the end: " << (summary.parked_at_end ? "yes" : "no") << "\n";
+  out << "  tracking (true pose vs command): position RMS " << summary.rms_position_error_m * 1000
+      << " mm, max " << summary.max_position_error_m * 1000 << " mm; rotation RMS "
+      << RadToDeg(summary.rms_rotation_error_rad) << " deg, max "
+      << RadToDeg(summary.max_rotation_error_rad) << " deg\n";
+  out << "  measurement (vs true pose): encoder RMS " << summary.rms_encoder_pose_error_m * 1000
+      << " mm; potentiometers RMS " << summary.rms_potentiometer_pose_error_m * 1000
+      << " mm, max " << summary.max_potentiometer_pose_error_m * 1000 << " mm\n";
+  out << "  leg lengths stayed in [" << summary.min_leg_length_m << ", "
+      << summary.max_leg_length_m << "] m\n";
+  out << "  latched faults:";
+  if (summary.faults == kFaultNone) {
+    out << " none";
+  }
+  for (std::uint32_t bit = 1; bit != 0 && bit <= summary.faults; bit <<= 1) {
+    if ((summary.faults & bit) != 0) {
+      out << " [" << FaultName(bit) << "]";
+    }
+  }
+  out << "\n";
+  if (summary.fault_to_parked_s >= 0) {
+    out << "  fault to parked: " << summary.fault_to_parked_s << " s\n";
+  }
+  if (!options.out_dir.empty()) {
+    out << "  run folder: " << options.out_dir.string() << "\n";
+    if (!summary.plot_error.empty()) {
+      out << "  no plots: " << summary.plot_error << "\n";
+    }
+  }
+  const bool ok = summary.homed && summary.engaged && summary.parked_at_end &&
+                  (options.fault != "none" || summary.faults == kFaultNone);
+  return ok ? 0 : 1;
+}
+
+}  // namespace teleop::master
