@@ -1,7 +1,7 @@
 // A publisher process for the tests: writes one topic at a fixed rate on the loopback profile
 // until killed or until --count samples were written. Prints "ready" once its writer exists.
 //   teleop_dds_test_publisher --topic vehicle_state --domain 101 --rate 100 [--count N]
-//       [--key ID] [--health]
+//       [--key ID] [--writer-profile NAME --extra-profiles FILE]
 
 #include <chrono>
 #include <cstdio>
@@ -28,6 +28,8 @@ struct Args {
   double rate_hz = 100.0;
   std::uint64_t count = 0;
   std::uint32_t key = 1;
+  std::string writer_profile;  // empty: the topic's own
+  std::string extra_profiles;  // another profiles file to load first (test profiles)
 };
 
 template <class Msg>
@@ -36,7 +38,10 @@ int Run(const Args& args) {
   options.domain_id = args.domain;
   options.name = "teleop-test-publisher";
   tdds::Participant participant{options};
-  tdds::Writer<Msg> writer{participant};
+  if (!args.extra_profiles.empty()) tdds::LoadProfilesFile(args.extra_profiles);
+  tdds::WriterOptions writer_options;
+  writer_options.profile = args.writer_profile;
+  tdds::Writer<Msg> writer{participant, writer_options};
   std::cout << "ready" << std::endl;
   Msg message = teleop::test::SampleMessage<Msg>();
   message.header.key = args.key;
@@ -63,6 +68,8 @@ int main(int argc, char** argv) {
     else if (flag == "--rate") args.rate_hz = std::stod(value);
     else if (flag == "--count") args.count = std::stoull(value);
     else if (flag == "--key") args.key = static_cast<std::uint32_t>(std::stoul(value));
+    else if (flag == "--writer-profile") args.writer_profile = value;
+    else if (flag == "--extra-profiles") args.extra_profiles = value;
     else {
       std::cerr << "unknown flag " << flag << '\n';
       return 2;

@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "subprocess.hpp"
+#include "teleop/dds/participant.hpp"
+#include "teleop/dds/reader.hpp"
 
 namespace teleop::spy {
 namespace {
@@ -124,6 +126,32 @@ TEST_F(SpyTest, HzReportsTheRateWithinTenPercent) {
   EXPECT_GT(latency["latency_p50_ms"].get<double>(), 0.0) << out;
   EXPECT_LT(latency["latency_p50_ms"].get<double>(), 50.0) << out;
   EXPECT_GE(latency["latency_max_ms"].get<double>(), latency["latency_p99_ms"].get<double>());
+}
+
+TEST_F(SpyTest, TopicsReportsAQosMismatch) {
+  // A writer that offers no deadline, and a reader (this test) that asks for 50 ms.
+  test::Subprocess publisher{{TELEOP_TEST_PUBLISHER, "--topic", "vehicle_state", "--domain",
+                              "164", "--rate", "20", "--writer-profile",
+                              "test.vehicle_state.writer.no_deadline", "--extra-profiles",
+                              TELEOP_TEST_PROFILES}};
+  ASSERT_TRUE(publisher.WaitForOutput("ready", 10s)) << publisher.Err();
+  dds::ParticipantOptions options;
+  options.domain_id = 164;
+  options.name = "mismatched-reader";
+  dds::Participant participant{options};
+  dds::Reader<messages::VehicleState> reader{participant};
+  std::string out, err;
+  ASSERT_EQ(Spy({"--domain", "164", "topics", "--json"}, out, err), 0) << err;
+  bool deadline_mismatch = false;
+  for (const auto& t : json::parse(out)) {
+    for (const auto& mismatch : t["mismatches"]) {
+      deadline_mismatch = deadline_mismatch ||
+                          mismatch["reason"].get<std::string>().starts_with("DEADLINE");
+    }
+  }
+  EXPECT_TRUE(deadline_mismatch) << out;
+  ASSERT_EQ(Spy({"--domain", "164", "topics"}, out, err), 0) << err;
+  EXPECT_NE(out.find("QoS MISMATCH DEADLINE"), std::string::npos) << out;
 }
 
 TEST_F(SpyTest, SaysClearlyWhenNothingIsFound) {
