@@ -74,36 +74,44 @@ void Evaluate(const Hexapod& hexapod, const LegLengths& lengths_m, const PoseVec
   }
 }
 
-// The thesis' A_ij = df_i/da_j. df_i/dp = 2 d_i; df_i/dtheta_k = 2 d_i . (dR/dtheta_k b_i)
-// = 2 d_i . (axis_k x R b_i) = 2 axis_k . (R b_i x d_i).
-void NewtonMatrix(const Evaluation& e, Matrix6d& A) noexcept {
+// The Newton system [A | C] of steps 4 and 5, one row per leg, stored row by row so that
+// elimination and row swaps run over contiguous memory.
+using NewtonSystem = Eigen::Matrix<double, kLegCount, kLegCount + 1, Eigen::RowMajor>;
+
+// The thesis' A_ij = df_i/da_j and C_i = -f_i. df_i/dp = 2 d_i; df_i/dtheta_k =
+// 2 d_i . (dR/dtheta_k b_i) = 2 d_i . (axis_k x R b_i) = 2 axis_k . (R b_i x d_i).
+void BuildNewtonSystem(const Evaluation& e, NewtonSystem& system) noexcept {
   for (int i = 0; i < kLegCount; ++i) {
     const auto leg = static_cast<std::size_t>(i);
     const Eigen::Vector3d& d = e.d_AiBi_A[leg];
     const Eigen::Vector3d m = e.p_BoBi_A[leg].cross(d);
-    A(i, 0) = 2.0 * d.x();
-    A(i, 1) = 2.0 * d.y();
-    A(i, 2) = 2.0 * d.z();
-    A(i, 3) = 2.0 * e.roll_axis_A.dot(m);
-    A(i, 4) = 2.0 * e.pitch_axis_A.dot(m);
-    A(i, 5) = 2.0 * m.z();
+    system(i, 0) = 2.0 * d.x();
+    system(i, 1) = 2.0 * d.y();
+    system(i, 2) = 2.0 * d.z();
+    system(i, 3) = 2.0 * e.roll_axis_A.dot(m);
+    system(i, 4) = 2.0 * e.pitch_axis_A.dot(m);
+    system(i, 5) = 2.0 * m.z();
+    system(i, kLegCount) = -e.f_m2[i];
   }
 }
 
-// Solves A x = b in place by Gaussian elimination with partial pivoting (A is destroyed, b
-// becomes x). Returns false when a pivot is below kSingularPivotRatio of A's largest entry or
-// is not finite. Fixed size, no allocation.
-bool SolveInPlace(Matrix6d& A, Vector6d& b) noexcept {
-  const double scale = A.cwiseAbs().maxCoeff();
+// Solves A delta = C by Gaussian elimination with partial pivoting on [A | C] (destroyed).
+// Returns false when a pivot is below kSingularPivotRatio of A's largest entry or is not
+// finite. Fixed size, no allocation. Rows are updated whole (7 wide, fixed size, so the
+// compiler vectorises and unrolls them): entries left of the pivot column are then stale but
+// never read again, and the back substitution multiplies them by zeros.
+bool SolveNewtonSystem(NewtonSystem& system, Vector6d& delta) noexcept {
+  const double scale = system.leftCols<kLegCount>().cwiseAbs().maxCoeff();
   if (!(scale > 0.0) || !std::isfinite(scale)) {
     return false;
   }
   const double smallest_pivot = kSingularPivotRatio * scale;
+  Vector6d inverse_pivots;
   for (int k = 0; k < kLegCount; ++k) {
     int pivot_row = k;
-    double pivot_abs = std::abs(A(k, k));
+    double pivot_abs = std::abs(system(k, k));
     for (int r = k + 1; r < kLegCount; ++r) {
-      const double candidate = std::abs(A(r, k));
+      const double candidate = std::abs(system(r, k));
       if (candidate > pivot_abs) {
         pivot_abs = candidate;
         pivot_row = r;
@@ -113,24 +121,17 @@ bool SolveInPlace(Matrix6d& A, Vector6d& b) noexcept {
       return false;
     }
     if (pivot_row != k) {
-      A.row(k).swap(A.row(pivot_row));
-      std::swap(b[k], b[pivot_row]);
+      system.row(k).swap(system.row(pivot_row));
     }
-    const double inverse_pivot = 1.0 / A(k, k);
+    inverse_pivots[k] = 1.0 / system(k, k);
     for (int r = k + 1; r < kLegCount; ++r) {
-      const double factor = A(r, k) * inverse_pivot;
-      for (int c = k + 1; c < kLegCount; ++c) {
-        A(r, c) -= factor * A(k, c);
-      }
-      b[r] -= factor * b[k];
+      system.row(r) -= (system(r, k) * inverse_pivots[k]) * system.row(k);
     }
   }
+  delta.setZero();
   for (int k = kLegCount - 1; k >= 0; --k) {
-    double sum = b[k];
-    for (int c = k + 1; c < kLegCount; ++c) {
-      sum -= A(k, c) * b[c];
-    }
-    b[k] = sum / A(k, k);
+    delta[k] = (system(k, kLegCount) - system.row(k).head<kLegCount>().dot(delta)) *
+               inverse_pivots[k];
   }
   return true;
 }
@@ -195,7 +196,7 @@ FkResult SolveForwardKinematics(const Hexapod& hexapod, const LegLengths& length
   }
 
   PoseVector a = guess;
-  Matrix6d A;
+  NewtonSystem system;
   bool shortened_steps = false;
   int slow_steps = 0;
   for (int iteration = 0;; ++iteration) {
@@ -209,9 +210,9 @@ FkResult SolveForwardKinematics(const Hexapod& hexapod, const LegLengths& length
       break;
     }
     // Steps 4 and 6: A delta = C.
-    NewtonMatrix(*current, A);
-    Vector6d delta = -current->f_m2;
-    if (!SolveInPlace(A, delta)) {
+    BuildNewtonSystem(*current, system);
+    Vector6d delta;
+    if (!SolveNewtonSystem(system, delta)) {
       // A singular A at the guess, or reached by full steps, is a singular pose; reached while
       // the safeguard was shortening steps, it is where a stalled residual was heading.
       result.status = shortened_steps ? FkStatus::kInconsistentLengths
