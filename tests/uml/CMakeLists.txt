@@ -1,8 +1,14 @@
 # Tests that need a Linux kernel with SocketCAN: run inside user-mode Linux by run-in-uml.sh,
 # which boots Debian's linux.uml on the host filesystem (about 4 s on an idle machine). Each is
-# skipped (exit 77) only where linux.uml is not installed; deploy/debian-packages.txt lists it,
+# skipped (exit 77, with the reason) only where linux.uml is not installed, or in a sanitizer build;
 # so CI runs them. They carry the label "uml".
 set(TELEOP_RUN_IN_UML ${CMAKE_CURRENT_SOURCE_DIR}/run-in-uml.sh)
+
+# AddressSanitizer cannot run inside user-mode Linux (its shadow memory collides with the
+# guest's address space and it aborts), so a sanitizer build skips the tests that run our
+# binaries there, saying why.
+set(TELEOP_UML_SANITIZER_SKIP bash -c
+  "echo 'SKIP: sanitizer build: AddressSanitizer cannot run inside user-mode Linux' && exit 77")
 
 # teleop_add_uml_test(NAME [VCAN n] [TIMEOUT s] COMMAND cmd args...): registers `cmd` to run
 # inside user-mode Linux with n vcan interfaces (default 1), bounded by s seconds (default 120).
@@ -14,9 +20,14 @@ function(teleop_add_uml_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 120)
   endif()
-  add_test(NAME ${name}
-    COMMAND bash ${TELEOP_RUN_IN_UML} --vcan ${ARG_VCAN} --timeout ${ARG_TIMEOUT} -- ${ARG_COMMAND}
-    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  if(TELEOP_SANITIZE)
+    add_test(NAME ${name} COMMAND ${TELEOP_UML_SANITIZER_SKIP})
+  else()
+    add_test(NAME ${name}
+      COMMAND bash ${TELEOP_RUN_IN_UML} --vcan ${ARG_VCAN} --timeout ${ARG_TIMEOUT} --
+        ${ARG_COMMAND}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  endif()
   math(EXPR ctest_timeout "${ARG_TIMEOUT} + 30")
   set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${ctest_timeout}
     LABELS uml)
@@ -42,8 +53,12 @@ teleop_add_uml_test(uml.can_utils
 add_executable(can_dbc_crosscheck_sender can_dbc_crosscheck_sender.cpp)
 target_link_libraries(can_dbc_crosscheck_sender PRIVATE teleop::can)
 teleop_set_warnings(can_dbc_crosscheck_sender)
-add_test(NAME uml.can_dbc_crosscheck
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dbc_crosscheck_test.sh
-    $<TARGET_FILE:can_dbc_crosscheck_sender> ${PROJECT_SOURCE_DIR}/deploy/can/vehicle.dbc)
+if(TELEOP_SANITIZE)
+  add_test(NAME uml.can_dbc_crosscheck COMMAND ${TELEOP_UML_SANITIZER_SKIP})
+else()
+  add_test(NAME uml.can_dbc_crosscheck
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dbc_crosscheck_test.sh
+      $<TARGET_FILE:can_dbc_crosscheck_sender> ${PROJECT_SOURCE_DIR}/deploy/can/vehicle.dbc)
+endif()
 set_tests_properties(uml.can_dbc_crosscheck PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180
   LABELS uml)
