@@ -1,7 +1,7 @@
 # Tests that need a Linux kernel with SocketCAN: run inside user-mode Linux by run-in-uml.sh,
 # which boots Debian's linux.uml on the host filesystem (about 4 s on an idle machine). Each is
-# skipped (exit 77, with the reason) only where linux.uml is not installed, or in a sanitizer build;
-# so CI runs them. They carry the label "uml".
+# skipped (exit 77, with the reason) only where linux.uml is not installed or in a sanitizer
+# build; deploy/debian-packages.txt lists user-mode-linux, so CI runs them. Label "uml".
 set(TELEOP_RUN_IN_UML ${CMAKE_CURRENT_SOURCE_DIR}/run-in-uml.sh)
 
 # AddressSanitizer cannot run inside user-mode Linux (its shadow memory collides with the
