@@ -1,5 +1,9 @@
 # The master: a library with everything but main() (so tests reach it), and the executable.
 add_library(teleop_master_lib
+  src/analyze_command.cpp
+  src/dynamics_command.cpp
+  src/dynamics_model.cpp
+  src/gnuplot.cpp
   src/json_lines.cpp
   src/kinematics_commands.cpp
   src/platform_config.cpp)
@@ -7,7 +11,7 @@ add_library(teleop::master_lib ALIAS teleop_master_lib)
 target_include_directories(teleop_master_lib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(teleop_master_lib
-  PUBLIC teleop::core teleop::kinematics
+  PUBLIC teleop::core teleop::kinematics teleop::dynamics
   PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11)
 teleop_set_warnings(teleop_master_lib)
 

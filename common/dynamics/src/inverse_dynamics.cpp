@@ -99,7 +99,11 @@ DynamicsStatus SolveInverseDynamics(const PlatformModel& model, const PoseVector
   Vector6d rhs;
   rhs << force_A, moment_Bo_A;
   workspace.lu.compute(workspace.J_transpose);
-  if (!(workspace.lu.rcond() > kSingularReciprocalCondition)) {
+  // The smallest pivot of the LU factors against the largest: near zero when J^T is (nearly)
+  // singular. Cheaper than Eigen's rcond() estimate (which costs several more solves) and
+  // enough to tell a platform the legs cannot hold from one they can.
+  const auto pivots = workspace.lu.matrixLU().diagonal().cwiseAbs();
+  if (!(pivots.minCoeff() > kSingularPivotRatio * pivots.maxCoeff())) {
     return DynamicsStatus::kSingular;
   }
   const Vector6d phi = workspace.lu.solve(rhs);

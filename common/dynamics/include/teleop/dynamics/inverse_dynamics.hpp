@@ -84,8 +84,9 @@ struct InverseDynamicsResult {
                                                   InverseDynamicsWorkspace& workspace,
                                                   InverseDynamicsResult& out) noexcept;
 
-/// Below this reciprocal condition number (LU estimate, 1-norm) of J^T, SolveInverseDynamics
-/// reports kSingular.
-inline constexpr double kSingularReciprocalCondition = 1.0e-9;
+/// SolveInverseDynamics reports kSingular when the smallest pivot of the LU factors of J^T
+/// (partial pivoting) is below this fraction of the largest. The thesis platform stays above
+/// about 0.1 inside its Table 2 envelope.
+inline constexpr double kSingularPivotRatio = 1.0e-9;
 
 }  // namespace teleop::dynamics

@@ -1,0 +1,300 @@
+// The master's dynamics commands in-process: `kinematics dynamics` (JSON Lines) against the
+// library it wraps and against physics, and `analyze` (tables, CSV, plots) on the default
+// platform configuration.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "analyze_command.hpp"
+#include "dynamics_command.hpp"
+#include "teleop/dynamics/inverse_dynamics.hpp"
+#include "teleop/master/dynamics_model.hpp"
+#include "teleop/master/platform_config.hpp"
+
+namespace teleop::master {
+namespace {
+
+const PlatformConfig& Config() {
+  static const PlatformConfig config = LoadPlatformConfig(TELEOP_TEST_PLATFORM_YAML);
+  return config;
+}
+
+std::vector<nlohmann::json> RunDynamics(const std::string& input, int& failed) {
+  std::istringstream in(input);
+  std::ostringstream out;
+  failed = RunDynamicsCommand(Config(), in, out);
+  std::vector<nlohmann::json> lines;
+  std::istringstream lines_in(out.str());
+  for (std::string line; std::getline(lines_in, line);) {
+    lines.push_back(nlohmann::json::parse(line));
+  }
+  return lines;
+}
+
+std::string Line(const kinematics::Vector6d& pose, const kinematics::Vector6d& twist,
+                 const kinematics::Vector6d& accel) {
+  nlohmann::json line;
+  line["pose"] = std::vector<double>(pose.data(), pose.data() + 6);
+  line["twist"] = std::vector<double>(twist.data(), twist.data() + 6);
+  line["accel"] = std::vector<double>(accel.data(), accel.data() + 6);
+  return line.dump() + "\n";
+}
+
+TEST(DynamicsModel, HoldsTable1) {
+  const dynamics::PlatformModel model = MakeDynamicsModel(Config());
+  EXPECT_EQ(model.platform_mass_kg, 5.0);
+  EXPECT_EQ(model.I_BBcm_B(0, 0), 0.05127);
+  EXPECT_EQ(model.I_BBcm_B(1, 1), 0.05466);
+  EXPECT_EQ(model.I_BBcm_B(2, 2), 0.1046);
+  EXPECT_EQ(model.I_BBcm_B(0, 1), 0.0);
+  EXPECT_EQ(model.leg.cylinder_mass_kg, 1.0);
+  EXPECT_EQ(model.leg.piston_mass_kg, 1.0);
+  EXPECT_EQ(model.leg.cylinder_com_from_base_m, 0.25);
+  EXPECT_EQ(model.leg.piston_com_from_platform_m, 0.25);
+  EXPECT_EQ(model.leg.cylinder_transverse_inertia_kgm2, 0.01);
+  EXPECT_EQ(model.leg.piston_transverse_inertia_kgm2, 0.01);
+  EXPECT_EQ(model.g_A.z(), -9.80665);
+}
+
+TEST(DynamicsCommand, AnswersEachLineWithTheLibrarysForcesToTheLastBit) {
+  const dynamics::PlatformModel model = MakeDynamicsModel(Config());
+  kinematics::Vector6d pose = Config().home;
+  pose += kinematics::Vector6d{0.02, -0.01, 0.03, 0.05, -0.02, 0.1};
+  const kinematics::Vector6d twist{0.1, -0.2, 0.05, 0.1, 0.2, -0.3};
+  const kinematics::Vector6d accel{1.0, 0.5, -2.0, 0.3, -0.7, 0.2};
+  nlohmann::json with_wrench = nlohmann::json::parse(Line(pose, twist, accel));
+  with_wrench["wrench"] = {0.0, 0.0, -700.0, 10.0, 0.0, 0.0};
+  int failed = -1;
+  const auto lines = RunDynamics(Line(pose, twist, accel) + "\n" + with_wrench.dump() + "\n", failed);
+  EXPECT_EQ(failed, 0);
+  ASSERT_EQ(lines.size(), 2u);
+  dynamics::InverseDynamicsWorkspace workspace;
+  dynamics::InverseDynamicsResult result;
+  kinematics::Vector6d wrench = kinematics::Vector6d::Zero();
+  for (std::size_t k = 0; k < 2; ++k) {
+    if (k == 1) {
+      wrench << 0.0, 0.0, -700.0, 10.0, 0.0, 0.0;
+    }
+    ASSERT_EQ(dynamics::SolveInverseDynamics(model, pose, twist, accel, wrench, workspace, result),
+              dynamics::DynamicsStatus::kOk);
+    ASSERT_TRUE(lines[k].contains("forces")) << lines[k];
+    ASSERT_EQ(lines[k]["forces"].size(), 6u);
+    for (int i = 0; i < 6; ++i) {
+      EXPECT_EQ(lines[k]["forces"][static_cast<std::size_t>(i)].get<double>(),
+                result.actuator_forces_N[i]);
+    }
+  }
+}
+
+TEST(DynamicsCommand, PlatformAtRestOnLevelGroundPushesEveryLegAlike) {
+  // At home at rest the six legs carry the weight alike (the layout's symmetry), and with an
+  // operator's 700 N straight down on the centre each carries a sixth of it more, divided by
+  // the legs' vertical component.
+  const kinematics::Vector6d zero = kinematics::Vector6d::Zero();
+  nlohmann::json loaded = nlohmann::json::parse(Line(Config().home, zero, zero));
+  loaded["wrench"] = {0.0, 0.0, -700.0, 0.0, 0.0, 0.0};
+  int failed = -1;
+  const auto lines = RunDynamics(Line(Config().home, zero, zero) + loaded.dump() + "\n", failed);
+  ASSERT_EQ(lines.size(), 2u);
+  const double s_z = Config().home[2] / 0.823;  // mid-stroke legs, joints in z = 0 planes
+  for (std::size_t i = 0; i < 6; ++i) {
+    const double bare = lines[0]["forces"][i].get<double>();
+    EXPECT_NEAR(bare, lines[0]["forces"][0].get<double>(), 1e-12);
+    EXPECT_GT(bare, 5.0 * 9.80665 / 6.0);
+    EXPECT_NEAR(lines[1]["forces"][i].get<double>() - bare, 700.0 / (6.0 * s_z), 1e-9);
+  }
+}
+
+TEST(DynamicsCommand, MalformedLinesGetOneErrorEachAndProcessingGoesOn) {
+  const kinematics::Vector6d zero = kinematics::Vector6d::Zero();
+  const std::string good = Line(Config().home, zero, zero);
+  const std::string input = good +                                                   // 1
+                            "{\"pose\":[0,0,0.8,0,0,0],\"twist\":[0,0,0,0,0,0]}\n" +   // 2
+                            "{\"pose\":[0,0,0.8,0,0],\"twist\":[0,0,0,0,0,0],\"accel\":[0,0,0,0,0,0]}\n" +
+                            "{\"pose\":[0,0,0.8,0,0,0],\"twist\":[0,0,0,0,0,0],\"accel\":[0,0,0,0,0,NaN]}\n" +
+                            "{\"pose\":[0,0,0.8,0,0,0],\"twist\":[0,0,0,0,0,0],\"accel\":[0,0,0,0,0,null]}\n" +
+                            "{\"pose\":[0,0,0.8,0,0,0],\"twist\":[0,0,0,0,0,\"x\"],\"accel\":[0,0,0,0,0,0]}\n" +
+                            "{\"pose\":[0,0,0.8,0,0,0],\"twist\":[0,0,0,0,0,0],\"accel\":[0,0,0,0,0,0],\"wrench\":[1]}\n" +
+                            "{\"pose\":[0,0,0.8,0,0,0],\"twist\":[0,0,0,0,0,0],\"accel\":[0,0,0,0,0,0],\"wrnch\":[0,0,0,0,0,0]}\n" +
+                            "[1,2,3]\n" + "\n" + good;
+  int failed = -1;
+  const auto lines = RunDynamics(input, failed);
+  ASSERT_EQ(lines.size(), 10u);  // the blank line is skipped
+  EXPECT_EQ(failed, 8);
+  EXPECT_TRUE(lines[0].contains("forces"));
+  for (std::size_t k = 1; k <= 8; ++k) {
+    ASSERT_TRUE(lines[k].contains("error")) << lines[k];
+    EXPECT_EQ(lines[k]["error"].get<std::string>().rfind("line " + std::to_string(k + 1) + ": ", 0),
+              0u)
+        << lines[k];
+  }
+  EXPECT_NE(lines[1]["error"].get<std::string>().find("accel"), std::string::npos);
+  EXPECT_NE(lines[7]["error"].get<std::string>().find("wrnch"), std::string::npos);
+  EXPECT_TRUE(lines[9].contains("forces"));
+}
+
+class AnalyzeCommandTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("teleop-analyze-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  std::string Run(AnalyzeOptions options, int& status) {
+    options.output_dir = dir_;
+    std::ostringstream out;
+    status = RunAnalyzeCommand(Config(), options, out);
+    return out.str();
+  }
+
+  static std::vector<std::vector<double>> ReadCsv(const std::filesystem::path& path,
+                                                  std::string& header) {
+    std::ifstream file(path);
+    std::getline(file, header);
+    std::vector<std::vector<double>> rows;
+    for (std::string line; std::getline(file, line);) {
+      std::vector<double> row;
+      std::istringstream fields(line);
+      for (std::string field; std::getline(fields, field, ',');) {
+        row.push_back(std::stod(field));
+      }
+      rows.push_back(row);
+    }
+    return rows;
+  }
+
+  std::filesystem::path dir_;
+};
+
+TEST_F(AnalyzeCommandTest, YSineReturnsItsEnergyOverACycle) {
+  AnalyzeOptions options;
+  options.motion = "y-sine";
+  options.cycles = 1.0;
+  options.gnuplot.clear();
+  int status = -1;
+  const std::string report = Run(options, status);
+  EXPECT_EQ(status, 0);
+  EXPECT_NE(report.find("y-sine"), std::string::npos);
+  EXPECT_NE(report.find("can follow"), std::string::npos) << report;
+  std::string header;
+  const auto rows = ReadCsv(dir_ / "y-sine.csv", header);
+  ASSERT_EQ(rows.size(), 2001u);  // 2 s at 1 kHz, both ends
+  ASSERT_EQ(rows[0].size(), 31u);
+  EXPECT_EQ(header.substr(0, 9), "t_s,x_m,y");
+  // A periodic motion returns the energy it took: the net work of the six legs over one
+  // cycle is zero (trapezoidal rule over the power columns 26..31).
+  double work = 0.0;
+  double gross = 0.0;
+  for (std::size_t k = 0; k + 1 < rows.size(); ++k) {
+    const double dt = rows[k + 1][0] - rows[k][0];
+    for (std::size_t i = 25; i < 31; ++i) {
+      work += 0.5 * dt * (rows[k][i] + rows[k + 1][i]);
+      gross += 0.5 * dt * (std::abs(rows[k][i]) + std::abs(rows[k + 1][i]));
+    }
+  }
+  EXPECT_GT(gross, 0.1);
+  EXPECT_LT(std::abs(work), 1e-5 * gross);
+  // The y position follows the requested sine.
+  EXPECT_NEAR(rows[500][2], 0.05, 1e-12);
+  std::string summary_header;
+  const std::filesystem::path summary = dir_ / "summary.csv";
+  std::ifstream summary_file(summary);
+  std::getline(summary_file, summary_header);
+  std::string row;
+  std::getline(summary_file, row);
+  EXPECT_EQ(row.rfind("y-sine,", 0), 0u) << row;
+  EXPECT_NE(row.find(",true"), std::string::npos);
+}
+
+TEST_F(AnalyzeCommandTest, EnvelopeReachesTheTable2SpeedOnEachAxis) {
+  AnalyzeOptions options;
+  options.motion = "envelope";
+  options.gnuplot.clear();
+  int status = -1;
+  const std::string report = Run(options, status);
+  EXPECT_EQ(status, 0) << report;
+  const std::array<const char*, 6> axes{"x", "y", "z", "roll", "pitch", "yaw"};
+  for (std::size_t axis = 0; axis < axes.size(); ++axis) {
+    const std::string name = std::string{"envelope-"} + axes[axis];
+    EXPECT_NE(report.find("== " + name), std::string::npos) << name;
+    std::string header;
+    const auto rows = ReadCsv(dir_ / (name + ".csv"), header);
+    ASSERT_GT(rows.size(), 100u) << name;
+    // The pose column of the axis sweeps +-D about home at up to the Table 2 speed.
+    const AxisLimits& limits = Config().envelope.axes[axis];
+    const double home = Config().home[static_cast<int>(axis)];
+    double lowest = home;
+    double highest = home;
+    double fastest = 0.0;
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      lowest = std::min(lowest, rows[k][axis + 1]);
+      highest = std::max(highest, rows[k][axis + 1]);
+      if (k > 0) {
+        fastest = std::max(fastest, std::abs(rows[k][axis + 1] - rows[k - 1][axis + 1]) /
+                                        (rows[k][0] - rows[k - 1][0]));
+      }
+    }
+    // Sampled at 1 kHz the turning points fall between samples: a miss of up to a dt^2 / 2.
+    const double miss = 0.5 * limits.acceleration * 1e-6 + 1e-12;
+    EXPECT_NEAR(highest - home, limits.displacement, miss) << name;
+    EXPECT_NEAR(home - lowest, limits.displacement, miss) << name;
+    EXPECT_NEAR(fastest, limits.velocity, 1e-6 * limits.velocity) << name;
+  }
+}
+
+TEST_F(AnalyzeCommandTest, MissingGnuplotIsReportedAndTheCsvStillWritten) {
+  AnalyzeOptions options;
+  options.motion = "circle";
+  options.cycles = 0.5;
+  options.gnuplot = "teleop-there-is-no-such-gnuplot";
+  int status = -1;
+  const std::string report = Run(options, status);
+  EXPECT_EQ(status, 0);
+  EXPECT_NE(report.find("was not found"), std::string::npos) << report;
+  EXPECT_NE(report.find("gnuplot-nox"), std::string::npos) << report;
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "circle.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "circle_forces.png"));
+}
+
+TEST_F(AnalyzeCommandTest, GnuplotMakesAPng) {
+  if (::access("/usr/bin/gnuplot", X_OK) != 0) {
+    GTEST_SKIP() << "gnuplot is not installed";
+  }
+  AnalyzeOptions options;
+  options.motion = "roll-sine";
+  options.cycles = 1.0;
+  int status = -1;
+  const std::string report = Run(options, status);
+  EXPECT_EQ(status, 0);
+  const std::filesystem::path png = dir_ / "roll-sine_forces.png";
+  ASSERT_TRUE(std::filesystem::exists(png)) << report;
+  std::ifstream file(png, std::ios::binary);
+  char magic[8] = {};
+  file.read(magic, sizeof magic);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+}
+
+TEST_F(AnalyzeCommandTest, UnknownMotionIsASetupError) {
+  AnalyzeOptions options;
+  options.motion = "figure-eight";
+  int status = -1;
+  EXPECT_THROW(Run(options, status), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace teleop::master
