@@ -161,7 +161,9 @@ CanStatus InProcessCanPort::Receive(CanFrame& frame, std::chrono::nanoseconds ti
       return CanStatus::kWouldBlock;
     }
     // The deadline is on the monotonic clock: a timeout is a duration, not a wall-clock time.
-    if (!node_->arrived.wait_for(lock, timeout, ready)) {
+    // Bounded so that the wait's deadline cannot overflow.
+    const auto bounded = std::min(timeout, std::chrono::nanoseconds{std::chrono::hours{24}});
+    if (!node_->arrived.wait_for(lock, bounded, ready)) {
       return CanStatus::kTimeout;
     }
   }

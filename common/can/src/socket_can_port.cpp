@@ -9,6 +9,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <ctime>
@@ -171,20 +172,22 @@ SocketCanPort::~SocketCanPort() { Close(); }
 SocketCanPort::SocketCanPort(SocketCanPort&& other) noexcept
     : interface_name_(std::move(other.interface_name_)),
       fd_(std::exchange(other.fd_, -1)),
-      state_(other.state_),
-      counters_(other.counters_),
-      kernel_drop_count_(other.kernel_drop_count_),
-      last_errno_(other.last_errno_) {}
+      state_(other.state_.load()),
+      frames_sent_(other.frames_sent_.load()),
+      last_errno_(other.last_errno_.load()),
+      receive_counters_(other.receive_counters_),
+      kernel_drop_count_(other.kernel_drop_count_) {}
 
 SocketCanPort& SocketCanPort::operator=(SocketCanPort&& other) noexcept {
   if (this != &other) {
     Close();
     interface_name_ = std::move(other.interface_name_);
     fd_ = std::exchange(other.fd_, -1);
-    state_ = other.state_;
-    counters_ = other.counters_;
+    state_ = other.state_.load();
+    frames_sent_ = other.frames_sent_.load();
+    last_errno_ = other.last_errno_.load();
+    receive_counters_ = other.receive_counters_;
     kernel_drop_count_ = other.kernel_drop_count_;
-    last_errno_ = other.last_errno_;
   }
   return *this;
 }
@@ -196,8 +199,14 @@ void SocketCanPort::Close() noexcept {
   }
 }
 
+CanPortCounters SocketCanPort::counters() const noexcept {
+  CanPortCounters counters = receive_counters_;
+  counters.frames_sent = frames_sent_.load(std::memory_order_relaxed);
+  return counters;
+}
+
 CanStatus SocketCanPort::IoError(int error_number) noexcept {
-  last_errno_ = error_number;
+  last_errno_.store(error_number, std::memory_order_relaxed);
   return CanStatus::kIoError;
 }
 
@@ -214,7 +223,7 @@ CanStatus SocketCanPort::Send(const CanFrame& frame) noexcept {
   std::memcpy(raw.data, frame.data.data(), frame.dlc);
   const ssize_t written = ::send(fd_, &raw, sizeof(raw), MSG_DONTWAIT);
   if (written == static_cast<ssize_t>(sizeof(raw))) {
-    ++counters_.frames_sent;
+    frames_sent_.fetch_add(1, std::memory_order_relaxed);
     return CanStatus::kOk;
   }
   if (written >= 0) {
@@ -223,9 +232,9 @@ CanStatus SocketCanPort::Send(const CanFrame& frame) noexcept {
   const int error_number = errno;
   if (error_number == EAGAIN || error_number == ENOBUFS) {
     // ENOBUFS: the interface's transmit queue is full; a bus-off controller stops taking frames.
-    return state_ == CanBusState::kBusOff ? CanStatus::kBusOff : CanStatus::kWouldBlock;
+    return bus_state() == CanBusState::kBusOff ? CanStatus::kBusOff : CanStatus::kWouldBlock;
   }
-  if (error_number == ENETDOWN && state_ == CanBusState::kBusOff) {
+  if (error_number == ENETDOWN && bus_state() == CanBusState::kBusOff) {
     return CanStatus::kBusOff;
   }
   return IoError(error_number);
@@ -270,28 +279,28 @@ CanStatus SocketCanPort::ReadOne(CanFrame& frame) noexcept {
       std::uint32_t drops = 0;
       std::memcpy(&drops, CMSG_DATA(header), sizeof(drops));
       // The kernel reports a running total for the socket.
-      counters_.dropped_frames += drops - kernel_drop_count_;
+      receive_counters_.dropped_frames += drops - kernel_drop_count_;
       kernel_drop_count_ = drops;
     }
   }
 
   if ((raw.can_id & CAN_ERR_FLAG) != 0U) {
-    ++counters_.error_frames;
+    ++receive_counters_.error_frames;
     std::array<std::uint8_t, 8> data{};
     std::memcpy(data.data(), raw.data, data.size());
-    const CanBusState previous = state_;
+    const CanBusState previous = state_.load(std::memory_order_relaxed);
     const ErrorFrameInfo info = DecodeErrorFrame(raw.can_id & CAN_ERR_MASK, data, previous);
-    state_ = info.state;
+    state_.store(info.state, std::memory_order_relaxed);
     if (info.restarted) {
-      ++counters_.restarts;
+      ++receive_counters_.restarts;
     }
-    if (state_ != previous) {
-      if (state_ == CanBusState::kBusOff) {
-        ++counters_.bus_off_events;
+    if (info.state != previous) {
+      if (info.state == CanBusState::kBusOff) {
+        ++receive_counters_.bus_off_events;
         return CanStatus::kBusOff;
       }
-      if (state_ == CanBusState::kErrorPassive) {
-        ++counters_.error_passive_events;
+      if (info.state == CanBusState::kErrorPassive) {
+        ++receive_counters_.error_passive_events;
         return CanStatus::kErrorPassive;
       }
     }
@@ -307,7 +316,7 @@ CanStatus SocketCanPort::ReadOne(CanFrame& frame) noexcept {
   frame.data = {};
   std::memcpy(frame.data.data(), raw.data, frame.dlc);
   frame.receive_time = stamp;
-  ++counters_.frames_received;
+  ++receive_counters_.frames_received;
   return CanStatus::kOk;
 }
 
@@ -315,7 +324,9 @@ CanStatus SocketCanPort::Receive(CanFrame& frame, std::chrono::nanoseconds timeo
   if (fd_ < 0) {
     return CanStatus::kClosed;
   }
-  const std::chrono::nanoseconds deadline = MonotonicNow() + timeout;
+  // Bounded so that the deadline cannot overflow (a day is "forever" for a CAN receive).
+  const std::chrono::nanoseconds deadline =
+      MonotonicNow() + std::min(timeout, std::chrono::nanoseconds{std::chrono::hours{24}});
   for (;;) {
     const CanStatus status = ReadOne(frame);
     if (status != CanStatus::kWouldBlock && status != CanStatus::kTimeout) {

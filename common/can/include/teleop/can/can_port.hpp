@@ -84,7 +84,7 @@ class CanSetupError : public std::runtime_error {
 };
 
 /// One node on a CAN bus. Move-only; an implementation closes itself in its destructor.
-/// A port is used by one thread at a time (one sender and one receiver thread may share it).
+/// Send and Receive may run on two threads (one each); see each implementation for the rest.
 class CanPort {
  public:
   virtual ~CanPort() = default;

@@ -7,6 +7,7 @@
 /// dropped frames (SO_RXQ_OVFL).
 
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <span>
@@ -48,6 +49,8 @@ struct ErrorFrameInfo {
                                               const std::array<std::uint8_t, 8>& data,
                                               CanBusState previous) noexcept;
 
+/// Send and Receive may be called from two threads (one each); the other calls belong to the
+/// receiving thread, except bus_state() and last_errno(), which any thread may read.
 class SocketCanPort final : public CanPort {
  public:
   /// Opens a raw CAN socket bound to `interface_name`. Throws CanSetupError naming the
@@ -63,9 +66,13 @@ class SocketCanPort final : public CanPort {
   CanStatus Send(const CanFrame& frame) noexcept override;
   CanStatus Receive(CanFrame& frame, std::chrono::nanoseconds timeout) noexcept override;
   CanStatus SetReceiveFilters(std::span<const CanFilter> filters) noexcept override;
-  [[nodiscard]] CanBusState bus_state() const noexcept override { return state_; }
-  [[nodiscard]] CanPortCounters counters() const noexcept override { return counters_; }
-  [[nodiscard]] int last_errno() const noexcept override { return last_errno_; }
+  [[nodiscard]] CanBusState bus_state() const noexcept override {
+    return state_.load(std::memory_order_relaxed);
+  }
+  [[nodiscard]] CanPortCounters counters() const noexcept override;
+  [[nodiscard]] int last_errno() const noexcept override {
+    return last_errno_.load(std::memory_order_relaxed);
+  }
   [[nodiscard]] std::string_view name() const noexcept override { return interface_name_; }
 
   /// Closes the socket now; later calls return kClosed.
@@ -84,10 +91,13 @@ class SocketCanPort final : public CanPort {
 
   std::string interface_name_;
   int fd_ = -1;
-  CanBusState state_ = CanBusState::kErrorActive;
-  CanPortCounters counters_{};
+  // Send may run on another thread than Receive: what both touch is atomic. The receive-side
+  // counters are written by the receiving thread only.
+  std::atomic<CanBusState> state_{CanBusState::kErrorActive};
+  std::atomic<std::uint64_t> frames_sent_{0};
+  std::atomic<int> last_errno_{0};
+  CanPortCounters receive_counters_{};  // frames_sent unused here
   std::uint32_t kernel_drop_count_ = 0;
-  int last_errno_ = 0;
 };
 
 }  // namespace teleop::can
