@@ -1,11 +1,12 @@
 add_library(teleop_core
   src/config_reader.cpp
   src/default_paths.cpp
-  src/demand.cpp)
+  src/demand.cpp
+  src/periodic_loop.cpp)
 add_library(teleop::core ALIAS teleop_core)
 target_include_directories(teleop_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(teleop_core PRIVATE yaml-cpp)
+target_link_libraries(teleop_core PUBLIC Threads::Threads PRIVATE yaml-cpp)
 target_compile_definitions(teleop_core PRIVATE
   TELEOP_SOURCE_CONFIG_DIR="${TELEOP_SOURCE_CONFIG_DIR}"
   TELEOP_INSTALLED_CONFIG_DIR="${TELEOP_INSTALLED_CONFIG_DIR}")

@@ -1,0 +1,88 @@
+#pragma once
+/// @file
+/// The real-time loop of a process (STYLE.md point 7): one thread that runs a cycle function
+/// on absolute CLOCK_MONOTONIC deadlines, counts overruns and measures how long each cycle
+/// took, with SCHED_FIFO and locked memory where the process may have them.
+///
+/// The cycle function runs on the loop thread and must itself be real-time safe. The loop
+/// adds nothing that allocates, locks or logs after Start(): statistics go to a fixed
+/// histogram of atomics that other threads read.
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <thread>
+
+namespace teleop {
+
+/// What the loop measured so far. Cycle times are the cycle function's own duration; the
+/// period jitter is how late each cycle started against its deadline.
+struct LoopStatistics {
+  std::uint64_t cycles = 0;
+  std::uint64_t overruns = 0;  ///< cycles that ended after the next deadline
+  int consecutive_overruns = 0;
+  double cycle_min_s = 0.0;
+  double cycle_median_s = 0.0;
+  double cycle_p99_s = 0.0;
+  double cycle_max_s = 0.0;
+  double start_lateness_median_s = 0.0;
+  double start_lateness_p99_s = 0.0;
+  double start_lateness_max_s = 0.0;
+};
+
+/// How the loop thread was set up.
+struct LoopSetup {
+  bool realtime_priority = false;  ///< SCHED_FIFO was granted
+  bool memory_locked = false;      ///< mlockall succeeded
+  std::string warning;             ///< what was not granted and why, for the caller to log
+};
+
+class PeriodicLoop {
+ public:
+  /// `cycle(now_s)` runs once per period; `now_s` is the cycle's deadline on CLOCK_MONOTONIC
+  /// (s). `fifo_priority` is tried for SCHED_FIFO (1..99); 0 leaves the scheduler alone.
+  /// `lock_memory` tries mlockall(MCL_CURRENT | MCL_FUTURE) for the whole process.
+  PeriodicLoop(std::chrono::nanoseconds period, std::function<void(double now_s)> cycle,
+               int fifo_priority = 80, bool lock_memory = true);
+  ~PeriodicLoop();
+  PeriodicLoop(const PeriodicLoop&) = delete;
+  PeriodicLoop& operator=(const PeriodicLoop&) = delete;
+
+  /// Starts the thread; returns what it could get (priority, locked memory). Not real-time.
+  LoopSetup Start();
+  /// Asks the thread to stop after its current cycle and joins it. Idempotent.
+  void Stop();
+
+  /// Safe from any thread while running.
+  [[nodiscard]] LoopStatistics Statistics() const;
+
+ private:
+  // Histogram bins of 1 us up to 20 ms; the last bin collects anything longer.
+  static constexpr std::size_t kBins = 20000;
+  using Histogram = std::array<std::atomic<std::uint32_t>, kBins>;
+
+  void Run();
+  static void Record(Histogram& histogram, std::int64_t duration_ns);
+  static double Quantile(const Histogram& histogram, std::uint64_t count, double q);
+
+  std::chrono::nanoseconds period_;
+  std::function<void(double)> cycle_;
+  int fifo_priority_;
+  bool lock_memory_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> priority_granted_{false};
+  std::atomic<std::uint64_t> cycles_{0};
+  std::atomic<std::uint64_t> overruns_{0};
+  std::atomic<int> consecutive_overruns_{0};
+  std::atomic<std::int64_t> cycle_min_ns_{0};
+  std::atomic<std::int64_t> cycle_max_ns_{0};
+  std::atomic<std::int64_t> lateness_max_ns_{0};
+  Histogram cycle_histogram_{};
+  Histogram lateness_histogram_{};
+};
+
+}  // namespace teleop

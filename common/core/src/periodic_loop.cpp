@@ -1,0 +1,160 @@
+#include "teleop/core/periodic_loop.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <limits>
+
+namespace teleop {
+namespace {
+
+constexpr std::int64_t kNanosPerSecond = 1'000'000'000;
+
+std::int64_t ToNanos(const timespec& time) {
+  return static_cast<std::int64_t>(time.tv_sec) * kNanosPerSecond + time.tv_nsec;
+}
+
+timespec FromNanos(std::int64_t nanos) {
+  timespec time{};
+  time.tv_sec = static_cast<time_t>(nanos / kNanosPerSecond);
+  time.tv_nsec = static_cast<long>(nanos % kNanosPerSecond);
+  return time;
+}
+
+std::int64_t MonotonicNanos() {
+  timespec now{};
+  ::clock_gettime(CLOCK_MONOTONIC, &now);
+  return ToNanos(now);
+}
+
+}  // namespace
+
+PeriodicLoop::PeriodicLoop(std::chrono::nanoseconds period, std::function<void(double)> cycle,
+                           int fifo_priority, bool lock_memory)
+    : period_(period),
+      cycle_(std::move(cycle)),
+      fifo_priority_(fifo_priority),
+      lock_memory_(lock_memory) {}
+
+PeriodicLoop::~PeriodicLoop() { Stop(); }
+
+LoopSetup PeriodicLoop::Start() {
+  LoopSetup setup;
+  // Lock what is mapped now and what will be, so that no page fault stalls a cycle.
+  if (!lock_memory_) {
+    // Nothing asked for.
+  } else if (::mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+    setup.memory_locked = true;
+  } else {
+    setup.warning += std::string{"mlockall failed ("} + std::strerror(errno) + "); ";
+  }
+  stop_.store(false);
+  cycle_min_ns_.store(std::numeric_limits<std::int64_t>::max());
+  thread_ = std::thread([this] { Run(); });
+  if (fifo_priority_ > 0) {
+    sched_param parameters{};
+    parameters.sched_priority = fifo_priority_;
+    const int error = ::pthread_setschedparam(thread_.native_handle(), SCHED_FIFO, &parameters);
+    if (error == 0) {
+      setup.realtime_priority = true;
+      priority_granted_.store(true);
+    } else {
+      setup.warning += std::string{"SCHED_FIFO not granted ("} + std::strerror(error) +
+                       "): the loop runs at normal priority; ";
+    }
+  }
+  return setup;
+}
+
+void PeriodicLoop::Stop() {
+  stop_.store(true);
+  if (thread_.joinable()) {
+    thread_.join();
+  }
+}
+
+void PeriodicLoop::Record(Histogram& histogram, std::int64_t duration_ns) {
+  const auto bin = static_cast<std::size_t>(std::clamp<std::int64_t>(
+      duration_ns / 1000, 0, static_cast<std::int64_t>(kBins) - 1));
+  histogram[bin].fetch_add(1, std::memory_order_relaxed);
+}
+
+double PeriodicLoop::Quantile(const Histogram& histogram, std::uint64_t count, double q) {
+  if (count == 0) {
+    return 0.0;
+  }
+  const auto target = static_cast<std::uint64_t>(q * static_cast<double>(count - 1));
+  std::uint64_t seen = 0;
+  for (std::size_t bin = 0; bin < kBins; ++bin) {
+    seen += histogram[bin].load(std::memory_order_relaxed);
+    if (seen > target) {
+      return (static_cast<double>(bin) + 0.5) * 1e-6;  // the bin's centre
+    }
+  }
+  return static_cast<double>(kBins) * 1e-6;
+}
+
+void PeriodicLoop::Run() {
+  const std::int64_t period_ns = period_.count();
+  std::int64_t deadline_ns = MonotonicNanos() + period_ns;
+  while (!stop_.load(std::memory_order_relaxed)) {
+    const timespec wake = FromNanos(deadline_ns);
+    while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr) == EINTR) {
+    }
+    const std::int64_t start_ns = MonotonicNanos();
+    cycle_(static_cast<double>(deadline_ns) * 1e-9);
+    const std::int64_t end_ns = MonotonicNanos();
+
+    const std::int64_t duration_ns = end_ns - start_ns;
+    const std::int64_t lateness_ns = start_ns - deadline_ns;
+    Record(cycle_histogram_, duration_ns);
+    Record(lateness_histogram_, lateness_ns);
+    if (duration_ns < cycle_min_ns_.load(std::memory_order_relaxed)) {
+      cycle_min_ns_.store(duration_ns, std::memory_order_relaxed);
+    }
+    if (duration_ns > cycle_max_ns_.load(std::memory_order_relaxed)) {
+      cycle_max_ns_.store(duration_ns, std::memory_order_relaxed);
+    }
+    if (lateness_ns > lateness_max_ns_.load(std::memory_order_relaxed)) {
+      lateness_max_ns_.store(lateness_ns, std::memory_order_relaxed);
+    }
+    cycles_.fetch_add(1, std::memory_order_relaxed);
+
+    deadline_ns += period_ns;
+    if (end_ns > deadline_ns) {
+      // Overrun: count it and skip the deadlines already missed rather than running a burst
+      // of late cycles to catch up.
+      overruns_.fetch_add(1, std::memory_order_relaxed);
+      consecutive_overruns_.fetch_add(1, std::memory_order_relaxed);
+      const std::int64_t missed = (end_ns - deadline_ns) / period_ns + 1;
+      deadline_ns += missed * period_ns;
+    } else {
+      consecutive_overruns_.store(0, std::memory_order_relaxed);
+    }
+  }
+}
+
+LoopStatistics PeriodicLoop::Statistics() const {
+  LoopStatistics statistics;
+  statistics.cycles = cycles_.load();
+  statistics.overruns = overruns_.load();
+  statistics.consecutive_overruns = consecutive_overruns_.load();
+  if (statistics.cycles == 0) {
+    return statistics;
+  }
+  statistics.cycle_min_s = static_cast<double>(cycle_min_ns_.load()) * 1e-9;
+  statistics.cycle_max_s = static_cast<double>(cycle_max_ns_.load()) * 1e-9;
+  statistics.cycle_median_s = Quantile(cycle_histogram_, statistics.cycles, 0.5);
+  statistics.cycle_p99_s = Quantile(cycle_histogram_, statistics.cycles, 0.99);
+  statistics.start_lateness_median_s = Quantile(lateness_histogram_, statistics.cycles, 0.5);
+  statistics.start_lateness_p99_s = Quantile(lateness_histogram_, statistics.cycles, 0.99);
+  statistics.start_lateness_max_s = static_cast<double>(lateness_max_ns_.load()) * 1e-9;
+  return statistics;
+}
+
+}  // namespace teleop

@@ -1,0 +1,94 @@
+#include "teleop/core/periodic_loop.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace teleop {
+namespace {
+
+using std::chrono::milliseconds;
+
+// Waits until `done` holds, polling; fails the test after `limit` instead of hanging.
+template <typename Done>
+bool WaitFor(Done done, std::chrono::seconds limit = std::chrono::seconds{20}) {
+  const auto give_up = std::chrono::steady_clock::now() + limit;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > give_up) {
+      return false;
+    }
+    std::this_thread::yield();
+  }
+  return true;
+}
+
+TEST(PeriodicLoop, RunsOnAbsoluteDeadlinesOnePeriodApart) {
+  constexpr int kCycles = 200;
+  std::vector<double> deadlines_s;
+  deadlines_s.reserve(kCycles + 10);
+  std::atomic<int> count{0};
+  PeriodicLoop loop(milliseconds{1}, [&](double now_s) {
+    if (count.load() < kCycles) {
+      deadlines_s.push_back(now_s);  // reserved: no allocation
+      count.fetch_add(1);
+    }
+  }, 0, false);
+  loop.Start();
+  ASSERT_TRUE(WaitFor([&] { return count.load() >= kCycles; }));
+  loop.Stop();
+  const LoopStatistics statistics = loop.Statistics();
+  EXPECT_GE(statistics.cycles, static_cast<std::uint64_t>(kCycles));
+  // Deadlines are a fixed grid: each one a whole number of periods after the first, and a
+  // period after the previous unless the loop overran and skipped deadlines.
+  std::uint64_t skipped = 0;
+  for (std::size_t i = 1; i < deadlines_s.size(); ++i) {
+    const double periods = (deadlines_s[i] - deadlines_s[i - 1]) / 1e-3;
+    EXPECT_NEAR(periods, std::round(periods), 1e-6) << i;
+    EXPECT_GE(std::round(periods), 1.0) << i;
+    skipped += static_cast<std::uint64_t>(std::round(periods)) - 1;
+  }
+  EXPECT_LE(skipped, statistics.overruns * 1000);  // skips come only from counted overruns
+  EXPECT_LE(statistics.cycle_min_s, statistics.cycle_median_s);
+  EXPECT_LE(statistics.cycle_median_s, statistics.cycle_p99_s + 1e-6);
+  EXPECT_LE(statistics.cycle_p99_s, statistics.cycle_max_s + 1e-6);
+}
+
+TEST(PeriodicLoop, CountsAnOverrunAndSkipsTheMissedDeadlines) {
+  std::atomic<int> count{0};
+  std::vector<double> deadlines_s;
+  deadlines_s.reserve(64);
+  PeriodicLoop loop(milliseconds{1}, [&](double now_s) {
+    const int n = count.load();
+    if (n < 40) {
+      deadlines_s.push_back(now_s);
+      if (n == 10) {
+        // Far longer than the period: the loop must notice and not run a burst to catch up.
+        std::this_thread::sleep_for(milliseconds{5});
+      }
+      count.fetch_add(1);
+    }
+  }, 0, false);
+  loop.Start();
+  ASSERT_TRUE(WaitFor([&] { return count.load() >= 40; }));
+  loop.Stop();
+  EXPECT_GE(loop.Statistics().overruns, 1u);
+  EXPECT_GE(loop.Statistics().cycle_max_s, 0.005);
+  const double gap_periods = (deadlines_s[11] - deadlines_s[10]) / 1e-3;
+  EXPECT_GE(std::round(gap_periods), 5.0);
+}
+
+TEST(PeriodicLoop, StopIsIdempotentAndStartReportsWhatItGot) {
+  PeriodicLoop loop(milliseconds{1}, [](double) {}, 0, false);
+  const LoopSetup setup = loop.Start();
+  EXPECT_FALSE(setup.realtime_priority);  // priority 0 asks for nothing
+  EXPECT_FALSE(setup.memory_locked);
+  loop.Stop();
+  loop.Stop();
+}
+
+}  // namespace
+}  // namespace teleop

@@ -1,0 +1,155 @@
+// The platform controller's state machine and its real-time promise, on the simulated platform.
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include <gtest/gtest.h>
+
+#include "teleop/master/hw/simulated_platform.hpp"
+#include "teleop/master/platform_config.hpp"
+#include "teleop/master/platform_controller.hpp"
+#include "teleop/master/platform_setup.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// Counts every allocation of the process, so that a test can prove a loop makes none.
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* memory = std::malloc(size == 0 ? 1 : size)) {
+    return memory;
+  }
+  throw std::bad_alloc();
+}
+void operator delete(void* memory) noexcept { std::free(memory); }
+void operator delete(void* memory, std::size_t) noexcept { std::free(memory); }
+
+namespace teleop::master {
+namespace {
+
+struct Rig {
+  PlatformConfig config = LoadPlatformConfig(TELEOP_DEFAULT_PLATFORM_CONFIG);
+  hw::SimulatedPlatform plant;
+  PlatformController controller;
+  double t_s = 0.0;
+
+  Rig()
+      : plant(MakeSimulatedPlatformConfig(config, RestPose(config))),
+        controller(MakeControllerConfig(config), plant, plant) {}
+
+  static kinematics::PoseVector RestPose(const PlatformConfig& config) {
+    kinematics::PoseVector rest = config.home;
+    rest[2] -= 0.03;
+    return rest;
+  }
+  void Step() {
+    controller.Step(t_s);
+    plant.Advance(config.controller.period_s);
+    t_s += config.controller.period_s;
+  }
+  // Steps until the mode is `mode` or `limit_s` of simulated time passed.
+  bool RunUntil(PlatformMode mode, double limit_s = 20.0) {
+    const double end_s = t_s + limit_s;
+    while (t_s < end_s) {
+      Step();
+      if (controller.status().mode == mode && controller.status().cycle > 1) {
+        return true;
+      }
+    }
+    return false;
+  }
+};
+
+TEST(PlatformController, BootsOffHomesAndParksAtHome) {
+  Rig rig;
+  rig.Step();
+  EXPECT_EQ(rig.controller.status().mode, PlatformMode::kOff);
+  rig.controller.RequestEngage();  // refused: not homed
+  rig.Step();
+  EXPECT_EQ(rig.controller.status().mode, PlatformMode::kOff);
+  rig.controller.RequestStart();
+  rig.Step();
+  EXPECT_EQ(rig.controller.status().mode, PlatformMode::kHoming);
+  ASSERT_TRUE(rig.RunUntil(PlatformMode::kParked));
+  EXPECT_EQ(rig.controller.status().faults, kFaultNone);
+  EXPECT_NEAR((rig.plant.true_pose() - rig.config.home).head<3>().norm(), 0.0, 0.5e-3);
+}
+
+TEST(PlatformController, EngageNeedsAHomedFaultFreePlatformAndAFreshSource) {
+  Rig rig;
+  rig.controller.RequestStart();
+  ASSERT_TRUE(rig.RunUntil(PlatformMode::kParked));
+  rig.controller.RequestEngage();
+  rig.Step();
+  ASSERT_EQ(rig.controller.status().mode, PlatformMode::kEngaged);
+  // No setpoint ever arrives: after the timeout the source is stale and the platform parks.
+  ASSERT_TRUE(rig.RunUntil(PlatformMode::kParked, 5.0));
+  EXPECT_NE(rig.controller.status().faults & kFaultStaleSetpoint, 0u);
+  // Latched: engaging is refused until a reset.
+  rig.controller.RequestEngage();
+  rig.Step();
+  EXPECT_EQ(rig.controller.status().mode, PlatformMode::kParked);
+  rig.controller.RequestReset();
+  rig.Step();
+  EXPECT_EQ(rig.controller.status().faults, kFaultNone);
+  rig.controller.RequestEngage();
+  rig.Step();
+  EXPECT_EQ(rig.controller.status().mode, PlatformMode::kEngaged);
+}
+
+TEST(PlatformController, OverrunStreakParksTheEngagedPlatform) {
+  Rig rig;
+  rig.controller.RequestStart();
+  ASSERT_TRUE(rig.RunUntil(PlatformMode::kParked));
+  rig.controller.RequestEngage();
+  rig.Step();
+  rig.controller.SetPoseRequest(rig.config.home, rig.t_s);
+  rig.controller.ReportOverrunStreak(3, 10);  // below the limit: nothing
+  rig.Step();
+  EXPECT_EQ(rig.controller.status().mode, PlatformMode::kEngaged);
+  rig.controller.SetPoseRequest(rig.config.home, rig.t_s);
+  rig.controller.ReportOverrunStreak(10, 10);
+  rig.Step();
+  EXPECT_EQ(rig.controller.status().mode, PlatformMode::kParking);
+  EXPECT_NE(rig.controller.status().faults & kFaultOverrun, 0u);
+}
+
+TEST(PlatformController, NonFiniteSetpointDoesNotMoveThePlatform) {
+  Rig rig;
+  rig.controller.RequestStart();
+  ASSERT_TRUE(rig.RunUntil(PlatformMode::kParked));
+  rig.controller.RequestEngage();
+  kinematics::PoseVector bad = rig.config.home;
+  bad[1] = std::numeric_limits<double>::quiet_NaN();
+  for (int i = 0; i < 500; ++i) {
+    rig.controller.SetPoseRequest(bad, rig.t_s);
+    rig.Step();
+  }
+  EXPECT_EQ(rig.controller.status().mode, PlatformMode::kEngaged);
+  EXPECT_TRUE(rig.controller.status().commanded_pose.allFinite());
+  EXPECT_NEAR((rig.plant.true_pose() - rig.config.home).head<3>().norm(), 0.0, 0.5e-3);
+}
+
+TEST(PlatformController, AStepOfTheLoopDoesNotAllocate) {
+  Rig rig;
+  rig.controller.RequestStart();
+  ASSERT_TRUE(rig.RunUntil(PlatformMode::kParked));
+  rig.controller.RequestEngage();
+  rig.Step();
+  const long before = g_allocations.load();
+  for (int i = 0; i < 5000; ++i) {  // 5 s of following a moving setpoint
+    kinematics::PoseVector request = rig.config.home;
+    request[1] += 0.05 * std::sin(rig.t_s);
+    request[3] += 0.1 * std::sin(2 * rig.t_s);
+    rig.controller.SetPoseRequest(request, rig.t_s);
+    rig.Step();
+  }
+  const long after = g_allocations.load();
+  EXPECT_EQ(rig.controller.status().mode, PlatformMode::kEngaged);
+  EXPECT_EQ(after - before, 0) << "allocations over 5000 cycles of controller and plant";
+}
+
+}  // namespace
+}  // namespace teleop::master
