@@ -1,3 +1,5 @@
+add_subdirectory(hw)
+
 # The master: a library with everything but main() (so tests reach it), and the executable.
 add_library(teleop_master_lib
   src/analyze_command.cpp
@@ -6,12 +8,15 @@ add_library(teleop_master_lib
   src/gnuplot.cpp
   src/json_lines.cpp
   src/kinematics_commands.cpp
-  src/platform_config.cpp)
+  src/platform_config.cpp
+  src/platform_controller.cpp
+  src/platform_run.cpp
+  src/platform_setup.cpp)
 add_library(teleop::master_lib ALIAS teleop_master_lib)
 target_include_directories(teleop_master_lib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(teleop_master_lib
-  PUBLIC teleop::core teleop::kinematics teleop::dynamics
+  PUBLIC teleop::core teleop::kinematics teleop::dynamics teleop::control teleop::master_hw
   PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11)
 teleop_set_warnings(teleop_master_lib)
 

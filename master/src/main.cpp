@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "kinematics_commands.hpp"
+#include "teleop/master/platform_run.hpp"
 #include "teleop/core/default_paths.hpp"
 #include "teleop/master/platform_config.hpp"
 
@@ -71,6 +72,44 @@ int main(int argc, char** argv) {
   workspace->add_flag("--table", workspace_table, "print a table for people instead of JSON");
   workspace->callback(
       [&] { teleop::master::RunWorkspaceCommand(load_config(), workspace_table, std::cout); });
+
+  CLI::App* run = app.add_subcommand(
+      "run", "the thesis' chapter-5 tests on the simulated platform: home, follow a motion, park");
+  add_config_option(run);
+  teleop::master::RunOptions run_options;
+  run->add_option("--motion", run_options.motion, "y-sine | roll-sine | circle | step")
+      ->capture_default_str();
+  run->add_option("--feedback", run_options.feedback, "encoder | pot")->capture_default_str();
+  run->add_option("--duration", run_options.duration_s, "seconds following the motion")
+      ->capture_default_str();
+  run->add_option("--out", run_options.out_dir, "run folder for the CSV and the PNG plots");
+  run->add_option("--y-amplitude", run_options.y_amplitude_m, "y-sine amplitude (m)")
+      ->capture_default_str();
+  run->add_option("--y-frequency", run_options.y_frequency_hz, "y-sine frequency (Hz)")
+      ->capture_default_str();
+  run->add_option("--roll-amplitude", run_options.roll_amplitude_rad, "roll-sine amplitude (rad)")
+      ->capture_default_str();
+  run->add_option("--roll-frequency", run_options.roll_frequency_hz, "roll-sine frequency (Hz)")
+      ->capture_default_str();
+  run->add_option("--circle-diameter", run_options.circle_diameter_m, "circle diameter (m)")
+      ->capture_default_str();
+  run->add_option("--circle-period", run_options.circle_period_s, "circle period (s)")
+      ->capture_default_str();
+  run->add_option("--step-height", run_options.step_height_m, "step in z (m)")
+      ->capture_default_str();
+  run->add_flag("--ideal-sensors", run_options.ideal_sensors,
+                "potentiometers without noise, hysteresis, dead band or quantisation");
+  run->add_option("--fault", run_options.fault,
+                  "inject: none | stuck-leg | encoder-stop | pot-dropout | pot-jump | "
+                  "drive-fault | stale-setpoint")
+      ->capture_default_str();
+  run->add_option("--fault-time", run_options.fault_time_s, "seconds after engaging")
+      ->capture_default_str();
+  run->add_option("--fault-leg", run_options.fault_leg, "leg or channel 0..5")
+      ->capture_default_str();
+  run->callback([&] {
+    status = teleop::master::RunRunCommand(load_config(), run_options, std::cout);
+  });
 
   try {
     app.parse(argc, argv);

@@ -13,3 +13,13 @@ teleop_add_gtest(dynamics_cli_tests SOURCES dynamics_cli_test.cpp
 target_include_directories(dynamics_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/master/src)
 target_compile_definitions(dynamics_cli_tests PRIVATE
   TELEOP_TEST_PLATFORM_YAML="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml")
+
+teleop_add_gtest(master_platform_tests SOURCES platform_acceptance_test.cpp
+  LIBS teleop::master_lib)
+target_compile_definitions(master_platform_tests PRIVATE
+  TELEOP_DEFAULT_PLATFORM_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml")
+
+teleop_add_gtest(master_controller_tests SOURCES platform_controller_test.cpp
+  LIBS teleop::master_lib)
+target_compile_definitions(master_controller_tests PRIVATE
+  TELEOP_DEFAULT_PLATFORM_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml")
