@@ -416,3 +416,29 @@ TEST(VehicleProtocolTable, BusLoadAtFiveHundredKilobitIsUnderFortyPercent) {
 
 }  // namespace
 }  // namespace teleop::can
+
+namespace teleop::can {
+namespace {
+
+TEST(VehicleProtocolFilters, EachNodeReceivesWhatIsAddressedToIt) {
+  const std::vector<CanFilter> steering = ReceiveFiltersFor(Ecu::kSteering);
+  std::set<std::uint32_t> ids;
+  for (const CanFilter& filter : steering) {
+    EXPECT_EQ(filter.mask, CanFrame::kMaxStandardId);
+    EXPECT_FALSE(filter.extended);
+    ids.insert(filter.id);
+  }
+  EXPECT_EQ(ids, (std::set<std::uint32_t>{message_id::Fault(Ecu::kSlave),
+                                          message_id::kSteeringCommand,
+                                          message_id::Heartbeat(Ecu::kSlave)}));
+  // The slave hears every frame but its own.
+  const std::vector<CanFilter> slave = ReceiveFiltersFor(Ecu::kSlave);
+  EXPECT_EQ(slave.size(), VehicleMessages().size() - 2 - 3);  // own fault, heartbeat, commands
+  CanFrame frame;
+  frame.id = message_id::kWheelSpeeds;
+  EXPECT_TRUE(PassesAny(slave, frame));
+  EXPECT_FALSE(PassesAny(steering, frame));
+}
+
+}  // namespace
+}  // namespace teleop::can

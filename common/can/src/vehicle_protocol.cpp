@@ -596,6 +596,17 @@ E2eReceiver MakeE2eReceiver(std::uint32_t id) noexcept {
   return E2eReceiver(spec->max_delta_counter);
 }
 
+std::vector<CanFilter> ReceiveFiltersFor(Ecu ecu) {
+  std::vector<CanFilter> filters;
+  for (const MessageSpec& message : kMessages) {
+    if (std::find(message.receivers.begin(), message.receivers.end(), ecu) !=
+        message.receivers.end()) {
+      filters.push_back(CanFilter::Standard(message.id));
+    }
+  }
+  return filters;
+}
+
 std::string_view ToString(CodecError error) noexcept {
   switch (error) {
     case CodecError::kWrongId: return "wrong id";

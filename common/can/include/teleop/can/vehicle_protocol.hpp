@@ -25,8 +25,10 @@
 #include <optional>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "teleop/can/can_frame.hpp"
+#include "teleop/can/can_port.hpp"
 #include "teleop/can/e2e.hpp"
 
 namespace teleop::can {
@@ -134,6 +136,10 @@ struct MessageSpec {
 
 /// An E2E receiver configured for the message `id` (which must be in the table).
 [[nodiscard]] E2eReceiver MakeE2eReceiver(std::uint32_t id) noexcept;
+
+/// Exact-id receive filters for every message `ecu` is a receiver of, for
+/// CanPort::SetReceiveFilters. Allocates: for setup, not for the loop.
+[[nodiscard]] std::vector<CanFilter> ReceiveFiltersFor(Ecu ecu);
 
 // ---------------------------------------------------------------------------------------------
 // Typed messages (SI units).
