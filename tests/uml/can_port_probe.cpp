@@ -5,6 +5,9 @@
 //                                                   a bus-off / error-passive report; exit 1 on
 //                                                   a timeout or an error
 //   can_port_probe send IFACE ID#DATA...            send each frame (candump's compact form)
+//   can_port_probe steering IFACE COUNT TIMEOUT_MS  print "ready", then for COUNT steering
+//                                                   commands the E2E verdict, one a line:
+//                                                   "ID#DATA e2e=STATUS error=ERROR|none"
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
@@ -13,6 +16,7 @@
 #include <string_view>
 
 #include "teleop/can/socket_can_port.hpp"
+#include "teleop/can/vehicle_protocol.hpp"
 
 namespace {
 
@@ -66,6 +70,31 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
+    if (mode == "steering" && argc == 5) {
+      teleop::can::SocketCanPort port(
+          argv[2], {.filters = {teleop::can::CanFilter::Standard(
+                        teleop::can::message_id::kSteeringCommand)}});
+      const int count = std::stoi(argv[3]);
+      const std::chrono::milliseconds timeout{std::stol(argv[4])};
+      teleop::can::E2eReceiver receiver =
+          teleop::can::MakeE2eReceiver(teleop::can::message_id::kSteeringCommand);
+      std::cout << "ready" << std::endl;
+      for (int i = 0; i < count; ++i) {
+        CanFrame frame;
+        const CanStatus status = port.Receive(frame, timeout);
+        if (status != CanStatus::kOk) {
+          std::cerr << "can_port_probe: " << teleop::can::ToString(status) << "\n";
+          return 1;
+        }
+        const auto checked =
+            teleop::can::DecodeChecked<teleop::can::SteeringCommand>(frame, receiver);
+        std::cout << teleop::can::ToCandumpString(frame)
+                  << " e2e=" << teleop::can::ToString(checked.e2e) << " error="
+                  << (checked.error ? teleop::can::ToString(*checked.error) : "none")
+                  << std::endl;
+      }
+      return 0;
+    }
     if (mode == "send" && argc >= 4) {
       teleop::can::SocketCanPort port(argv[2]);
       for (int i = 3; i < argc; ++i) {
@@ -82,7 +111,8 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
-    std::cerr << "usage: can_port_probe receive IFACE COUNT TIMEOUT_MS | send IFACE ID#DATA...\n";
+    std::cerr << "usage: can_port_probe receive|steering IFACE COUNT TIMEOUT_MS | send IFACE "
+                 "ID#DATA...\n";
     return 2;
   } catch (const std::exception& error) {
     std::cerr << "can_port_probe: " << error.what() << "\n";

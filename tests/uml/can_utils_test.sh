@@ -1,7 +1,7 @@
 #!/bin/bash
 # Runs inside user-mode Linux (see CMakeLists.txt): SocketCanPort and can-utils on one vcan0.
 # cansend -> our port (data frames, an extended frame, an injected bus-off error frame);
-# our port -> candump's log.
+# our port -> candump's log; cansend's good, replayed and corrupt frames -> the E2E check.
 #   can_utils_test.sh PATH/TO/can_port_probe
 set -euo pipefail
 probe=$1
@@ -57,4 +57,29 @@ wait_for_line "$work/candump.log" "$bus 000#" || fail "candump did not log 000#"
 echo "SocketCanPort -> candump: 456#0102AB 1ABCDEF0#FF 000#"
 # The error frame never reaches a plain candump (no error mask), data frames from cansend do.
 grep -qF "$bus 123#DEADBEEF" "$work/candump.log" || fail "candump missed cansend's frame"
+
+# Frames injected with cansend reach the E2E check through the kernel: a good steering command
+# (counter 5), the same frame replayed at once, the next one (counter 6), a corrupted CRC,
+# an old frame replayed later, and a truncated frame.
+coproc CHECK { "$probe" steering "$bus" 6 10000; }
+exec {check_out}<&"${CHECK[0]}"
+check_pid=$CHECK_PID
+read -r -t 30 line <&"$check_out" || fail "the steering probe did not start"
+[[ $line == ready ]] || fail "steering probe said '$line'"
+for frame in 101#D615D20496 101#D615D20496 101#6C16D20496 101#0016D20496 101#D615D20496 \
+             101#D615D204; do
+  cansend "$bus" "$frame"
+done
+expected=("101#D615D20496 e2e=initial error=none"
+          "101#D615D20496 e2e=repeated error=none"
+          "101#6C16D20496 e2e=ok error=none"
+          "101#0016D20496 e2e=error error=wrong CRC"
+          "101#D615D20496 e2e=wrong-sequence error=none"
+          "101#D615D204 e2e=error error=wrong dlc")
+for want in "${expected[@]}"; do
+  read -r -t 30 line <&"$check_out" || fail "the steering probe gave no line for '$want'"
+  [[ $line == "$want" ]] || fail "steering probe said '$line', expected '$want'"
+  echo "cansend -> E2E check: $line"
+done
+wait "$check_pid" || fail "the steering probe exited non-zero"
 echo "can-utils interop: ok"
