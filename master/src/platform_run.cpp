@@ -174,11 +174,12 @@ std::string WritePlots(const RunOptions& options, const std::filesystem::path& d
   if (options.motion == "circle") {
     script << "set output '" << out << "/circle_xy.png'\nset size ratio -1\n"
            << "set title 'circle: x-y trace'\nset xlabel 'x (mm)'\nset ylabel 'y (mm)'\n"
-           << "plot '" << csv << "' skip 1 using ($" << PoseColumn(0, 0) << "*1000):($"
-           << PoseColumn(0, 1) << "*1000) with lines title 'commanded', '' skip 1 using ($"
+           // The noisy potentiometer trace first, so that the others stay visible on it.
+           << "plot '" << csv << "' skip 1 using ($" << PoseColumn(2, 0) << "*1000):($"
+           << PoseColumn(2, 1) << "*1000) with lines title 'potentiometers', '' skip 1 using ($"
            << PoseColumn(1, 0) << "*1000):($" << PoseColumn(1, 1)
-           << "*1000) with lines title 'encoder', '' skip 1 using ($" << PoseColumn(2, 0)
-           << "*1000):($" << PoseColumn(2, 1) << "*1000) with lines title 'potentiometers'\n"
+           << "*1000) with lines title 'encoder', '' skip 1 using ($" << PoseColumn(0, 0)
+           << "*1000):($" << PoseColumn(0, 1) << "*1000) with lines title 'commanded'\n"
            << "set size noratio\nset xlabel 'time (s)'\n";
   }
   if (options.motion == "step") {
