@@ -12,7 +12,8 @@
 
 namespace teleop::master {
 
-/// Motion parameters and outputs. Defaults are the ones documented in the README.
+/// Motion parameters and outputs. Defaults are the ones documented in the README; the test
+/// motions default to the same parameters as `teleop-master run` (RunOptions).
 struct AnalyzeOptions {
   /// One of MotionNames(): y-sine, roll-sine, circle, envelope-x ... envelope-yaw, envelope
   /// (the six envelope axes) or all.
@@ -26,11 +27,11 @@ struct AnalyzeOptions {
   double y_amplitude_m = 0.05;
   double y_frequency_hz = 0.5;
   /// roll(t) = amplitude sin(2 pi f t) about home.
-  double roll_amplitude_rad = 0.08726646259971647;  // 5 deg
-  double roll_frequency_hz = 0.5;
+  double roll_amplitude_rad = 0.17453292519943295;  // 10 deg
+  double roll_frequency_hz = 0.25;
   /// x = r cos(2 pi t / T), y = r sin(2 pi t / T) about home, r = diameter / 2.
   double circle_diameter_m = 0.2;
-  double circle_period_s = 4.0;
+  double circle_period_s = 10.0;
   /// A rigid point mass riding on the platform (a seated operator), at this height above B's
   /// origin along B's z axis; 0 kg for the bare platform of Table 1.
   double payload_kg = 0.0;

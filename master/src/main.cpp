@@ -9,6 +9,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "analyze_command.hpp"
+#include "dynamics_command.hpp"
 #include "kinematics_commands.hpp"
 #include "teleop/master/platform_run.hpp"
 #include "teleop/core/default_paths.hpp"
@@ -72,6 +74,62 @@ int main(int argc, char** argv) {
   workspace->add_flag("--table", workspace_table, "print a table for people instead of JSON");
   workspace->callback(
       [&] { teleop::master::RunWorkspaceCommand(load_config(), workspace_table, std::cout); });
+
+  CLI::App* dynamics = kinematics->add_subcommand(
+      "dynamics", R"(inverse dynamics: {"pose":[6],"twist":[6],"accel":[6]} [+ "wrench":[6]] -> {"forces":[6]})");
+  add_config_option(dynamics);
+  dynamics->callback([&] {
+    status = LinesStatus(
+        teleop::master::RunDynamicsCommand(load_config(), std::cin, std::cout));
+  });
+
+  CLI::App* analyze = app.add_subcommand(
+      "analyze", "actuator forces of the test motions and the Table 2 envelope against the "
+                 "drives: table, CSV and PNG plots");
+  add_config_option(analyze);
+  teleop::master::AnalyzeOptions analyze_options;
+  analyze
+      ->add_option("--motion", analyze_options.motion,
+                   "y-sine | roll-sine | circle | envelope-x|y|z|roll|pitch|yaw | envelope | all")
+      ->capture_default_str();
+  analyze->add_option("--out", analyze_options.output_dir, "folder for the CSV files and plots")
+      ->capture_default_str();
+  analyze->add_option("--cycles", analyze_options.cycles, "periods of the sines and the circle")
+      ->capture_default_str();
+  analyze->add_option("--rate", analyze_options.sample_rate_hz, "samples per second")
+      ->capture_default_str();
+  analyze->add_option("--y-amplitude", analyze_options.y_amplitude_m, "y-sine amplitude (m)")
+      ->capture_default_str();
+  analyze->add_option("--y-frequency", analyze_options.y_frequency_hz, "y-sine frequency (Hz)")
+      ->capture_default_str();
+  analyze
+      ->add_option("--roll-amplitude", analyze_options.roll_amplitude_rad,
+                   "roll-sine amplitude (rad)")
+      ->capture_default_str();
+  analyze
+      ->add_option("--roll-frequency", analyze_options.roll_frequency_hz,
+                   "roll-sine frequency (Hz)")
+      ->capture_default_str();
+  analyze
+      ->add_option("--circle-diameter", analyze_options.circle_diameter_m, "circle diameter (m)")
+      ->capture_default_str();
+  analyze->add_option("--circle-period", analyze_options.circle_period_s, "circle period (s)")
+      ->capture_default_str();
+  analyze
+      ->add_option("--payload-kg", analyze_options.payload_kg,
+                   "a rigid point mass on the platform (a seated operator)")
+      ->capture_default_str();
+  analyze
+      ->add_option("--payload-height", analyze_options.payload_height_m,
+                   "the payload's height above the platform centre (m)")
+      ->capture_default_str();
+  analyze
+      ->add_option("--gnuplot", analyze_options.gnuplot,
+                   "gnuplot program for the PNG plots; empty: no plots")
+      ->capture_default_str();
+  analyze->callback([&] {
+    status = teleop::master::RunAnalyzeCommand(load_config(), analyze_options, std::cout);
+  });
 
   CLI::App* run = app.add_subcommand(
       "run", "the thesis' chapter-5 tests on the simulated platform: home, follow a motion, park");

@@ -12,7 +12,9 @@ teleop_add_gtest(dynamics_cli_tests SOURCES dynamics_cli_test.cpp
   LIBS teleop::master_lib nlohmann_json::nlohmann_json)
 target_include_directories(dynamics_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/master/src)
 target_compile_definitions(dynamics_cli_tests PRIVATE
-  TELEOP_TEST_PLATFORM_YAML="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml")
+  TELEOP_TEST_PLATFORM_YAML="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml"
+  TELEOP_MASTER_BINARY="$<TARGET_FILE:teleop-master>")
+add_dependencies(dynamics_cli_tests teleop-master)
 
 teleop_add_gtest(master_platform_tests SOURCES platform_acceptance_test.cpp
   LIBS teleop::master_lib)

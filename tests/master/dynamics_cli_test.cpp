@@ -1,6 +1,6 @@
-// The master's dynamics commands in-process: `kinematics dynamics` (JSON Lines) against the
+// The master's dynamics commands: in-process, `kinematics dynamics` (JSON Lines) against the
 // library it wraps and against physics, and `analyze` (tables, CSV, plots) on the default
-// platform configuration.
+// platform configuration; then both through the real binary, as a user runs them.
 
 #include <algorithm>
 #include <array>
@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <vector>
 
@@ -294,6 +295,57 @@ TEST_F(AnalyzeCommandTest, UnknownMotionIsASetupError) {
   options.motion = "figure-eight";
   int status = -1;
   EXPECT_THROW(Run(options, status), std::invalid_argument);
+}
+
+// Runs `teleop-master <arguments>` through the shell with `input` on stdin.
+int RunBinary(const std::string& arguments, const std::string& input, std::string& output) {
+  const std::filesystem::path in_path = std::filesystem::temp_directory_path() /
+                                        ("teleop-dyn-in-" + std::to_string(::getpid()));
+  std::ofstream(in_path) << input;
+  const std::string command = std::string{TELEOP_MASTER_BINARY} + " " + arguments + " < " +
+                              in_path.string() + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) {
+    ADD_FAILURE() << "cannot run " << command;
+    return -1;
+  }
+  output.clear();
+  std::array<char, 4096> buffer{};
+  while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr) {
+    output += buffer.data();
+  }
+  const int status = ::pclose(pipe);
+  std::filesystem::remove(in_path);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(DynamicsBinary, KinematicsDynamicsAnswersLineByLine) {
+  const kinematics::Vector6d zero = kinematics::Vector6d::Zero();
+  std::string output;
+  const int status = RunBinary("kinematics dynamics",
+                               Line(Config().home, zero, zero) + "{\"pose\":[1]}\n", output);
+  EXPECT_EQ(status, 1) << output;  // one malformed line
+  std::istringstream lines(output);
+  std::string first;
+  std::string second;
+  std::getline(lines, first);
+  std::getline(lines, second);
+  EXPECT_EQ(nlohmann::json::parse(first)["forces"].size(), 6u) << output;
+  EXPECT_EQ(nlohmann::json::parse(second)["error"].get<std::string>().rfind("line 2: ", 0), 0u);
+}
+
+TEST_F(AnalyzeCommandTest, BinaryWritesTheTableAndTheCsv) {
+  std::string output;
+  const int status = RunBinary("analyze --motion y-sine --cycles 0.5 --gnuplot '' --out " +
+                                   dir_.string(),
+                               "", output);
+  EXPECT_EQ(status, 0) << output;
+  EXPECT_NE(output.find("can follow"), std::string::npos) << output;
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "summary.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "y-sine.csv"));
+  EXPECT_EQ(RunBinary("analyze --motion figure-eight --out " + dir_.string(), "", output), 2)
+      << output;
+  EXPECT_NE(output.find("unknown motion"), std::string::npos) << output;
 }
 
 }  // namespace
