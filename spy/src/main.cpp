@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 #include <type_traits>
+#include <vector>
 
 #include "discovery.hpp"
 #include "message_json.hpp"
@@ -36,6 +37,8 @@ struct CommonOptions {
   std::string profiles_file = tdds::DefaultProfilesPath().string();
   std::uint32_t domain = tdds::kDefaultDomainId;
   double wait_s = 2.0;
+  std::string interface_address;
+  std::vector<std::string> peers;
 };
 
 struct StreamOptions {
@@ -54,6 +57,8 @@ tdds::ParticipantOptions MakeParticipantOptions(const CommonOptions& common) {
   options.profile = common.profile;
   options.domain_id = common.domain;
   options.name = "teleop-spy";
+  options.interface_address = common.interface_address;
+  options.initial_peers = common.peers;
   return options;
 }
 
@@ -236,6 +241,10 @@ int main(int argc, char** argv) {
   app.add_option("--dds-profiles", common.profiles_file, "DDS profiles file");
   app.add_option("--domain", common.domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--wait", common.wait_s, "discovery wait, s")->check(CLI::NonNegativeNumber);
+  app.add_option("--interface", common.interface_address,
+                 "IPv4 address of the interface to use (replaces the profile's whitelist)");
+  app.add_option("--peer", common.peers, "initial peer IPv4 address (repeatable; replaces the "
+                 "profile's)");
 
   bool json = false;
   auto* participants = app.add_subcommand("participants", "participants on the domain");

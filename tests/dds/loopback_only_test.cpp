@@ -29,7 +29,8 @@ std::pair<int, std::string> Run(std::vector<std::string> argv) {
 
 class Namespace {
  public:
-  Namespace() : name_{"teleop_dds_" + std::to_string(getpid())} {
+  explicit Namespace(const std::string& suffix = "")
+      : name_{"teleop_dds_" + std::to_string(getpid()) + suffix} {
     ok_ = Run({"ip", "netns", "add", name_}).first == 0;
   }
   ~Namespace() {
@@ -124,6 +125,45 @@ TEST(LoopbackOnly, DefaultParticipantsSendNothingOffLoopback) {
   // The probe itself works: one datagram to the dummy's subnet is counted.
   ASSERT_NO_FATAL_FAILURE(ns.MustRun({"bash", "-c", "echo probe > /dev/udp/10.213.7.2/9"}));
   EXPECT_GE(NonLoopbackPackets(ns), 1U) << "the counter does not see non-loopback packets";
+}
+
+// Two "hosts" (namespaces joined by a veth pair, UDP only: shared memory ignores namespaces)
+// talk with the `lan` profile, its interface and peers given on the command line.
+TEST(LanProfile, TwoHostsTalkOverTheChosenInterface) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root for ip netns (network namespaces)";
+  Namespace vehicle{"_a"};
+  Namespace simulator{"_b"};
+  if (!vehicle.Ok() || !simulator.Ok()) GTEST_SKIP() << "ip netns add failed";
+  for (const Namespace* ns : {&vehicle, &simulator}) {
+    ASSERT_NO_FATAL_FAILURE(ns->MustRun({"sysctl", "-q", "-w",
+                                         "net.ipv6.conf.all.disable_ipv6=1",
+                                         "net.ipv6.conf.default.disable_ipv6=1"}));
+    ASSERT_NO_FATAL_FAILURE(ns->MustRun({"ip", "link", "set", "lo", "up"}));
+  }
+  ASSERT_NO_FATAL_FAILURE(vehicle.MustRun({"ip", "link", "add", "va", "type", "veth", "peer",
+                                           "name", "vb", "netns", simulator.Name()}));
+  ASSERT_NO_FATAL_FAILURE(vehicle.MustRun({"ip", "addr", "add", "10.213.8.1/24", "dev", "va"}));
+  ASSERT_NO_FATAL_FAILURE(vehicle.MustRun({"ip", "link", "set", "va", "up"}));
+  ASSERT_NO_FATAL_FAILURE(
+      simulator.MustRun({"ip", "addr", "add", "10.213.8.2/24", "dev", "vb"}));
+  ASSERT_NO_FATAL_FAILURE(simulator.MustRun({"ip", "link", "set", "vb", "up"}));
+  // A participant made before its interface is operationally up found no usable interface.
+  const auto up = [](const Namespace& ns, const char* dev) {
+    return dds::Run(ns.In({"cat", std::string{"/sys/class/net/"} + dev + "/operstate"}))
+               .second.starts_with("up");
+  };
+  ASSERT_TRUE(test::WaitFor([&] { return up(vehicle, "va") && up(simulator, "vb"); }, 10s));
+
+  test::Subprocess publisher{vehicle.In({TELEOP_TEST_PUBLISHER, "--topic", "vehicle_state",
+                                         "--domain", "141", "--rate", "50", "--profile", "lan",
+                                         "--interface", "10.213.8.1", "--peer", "10.213.8.2"})};
+  ASSERT_TRUE(publisher.WaitForOutput("ready", 10s)) << publisher.Err();
+  test::Subprocess echo{simulator.In({TELEOP_SPY, "--domain", "141", "--profile", "lan",
+                                      "--interface", "10.213.8.2", "--peer", "10.213.8.1",
+                                      "echo", "vehicle_state", "--json", "--count", "10",
+                                      "--timeout", "15"})};
+  ASSERT_EQ(echo.Wait(30s).value_or(-1), 0) << echo.Err();
+  EXPECT_NE(echo.Out().find("\"speed_mps\":3.5"), std::string::npos) << echo.Out();
 }
 
 }  // namespace

@@ -75,6 +75,18 @@ TEST(Profiles, UnknownProfileIsAStartupError) {
       << message;
 }
 
+TEST(Profiles, AnInterfaceAddressThatIsNotHereIsAStartupError) {
+  ParticipantOptions options;
+  options.interface_address = "198.51.100.77";  // TEST-NET-2: not an address of this host
+  options.domain_id = 132;
+  std::string message = SetupMessage(options);
+  EXPECT_NE(message.find("not the address of an interface of this host"), std::string::npos)
+      << message;
+  options.interface_address = "eth0";
+  message = SetupMessage(options);
+  EXPECT_NE(message.find("is not an IPv4 address"), std::string::npos) << message;
+}
+
 TEST(Profiles, TheDefaultProfileIsLoopbackOnly) {
   const ParticipantOptions defaults;
   EXPECT_EQ(defaults.profile, "loopback");

@@ -2,6 +2,7 @@
 // until killed or until --count samples were written. Prints "ready" once its writer exists.
 //   teleop_dds_test_publisher --topic vehicle_state --domain 101 --rate 100 [--count N]
 //       [--key ID] [--writer-profile NAME --extra-profiles FILE]
+//       [--profile lan --interface IP --peer IP]
 
 #include <chrono>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "sample_messages.hpp"
 #include "teleop/dds/participant.hpp"
@@ -30,6 +32,9 @@ struct Args {
   std::uint32_t key = 1;
   std::string writer_profile;  // empty: the topic's own
   std::string extra_profiles;  // another profiles file to load first (test profiles)
+  std::string profile = "loopback";
+  std::string interface_address;
+  std::vector<std::string> peers;
 };
 
 template <class Msg>
@@ -37,6 +42,9 @@ int Run(const Args& args) {
   tdds::ParticipantOptions options;
   options.domain_id = args.domain;
   options.name = "teleop-test-publisher";
+  options.profile = args.profile;
+  options.interface_address = args.interface_address;
+  options.initial_peers = args.peers;
   tdds::Participant participant{options};
   if (!args.extra_profiles.empty()) tdds::LoadProfilesFile(args.extra_profiles);
   tdds::WriterOptions writer_options;
@@ -70,6 +78,9 @@ int main(int argc, char** argv) {
     else if (flag == "--key") args.key = static_cast<std::uint32_t>(std::stoul(value));
     else if (flag == "--writer-profile") args.writer_profile = value;
     else if (flag == "--extra-profiles") args.extra_profiles = value;
+    else if (flag == "--profile") args.profile = value;
+    else if (flag == "--interface") args.interface_address = value;
+    else if (flag == "--peer") args.peers.emplace_back(value);
     else {
       std::cerr << "unknown flag " << flag << '\n';
       return 2;

@@ -3,6 +3,16 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <net/if.h>
+#include <netinet/in.h>
+
+#include <algorithm>
+#include <cstring>
 #include <fstream>
 #include <set>
 #include <utility>
@@ -40,6 +50,84 @@ void LoadProfilesFile(const std::filesystem::path& profiles_file) {
   loaded.insert(canonical);
 }
 
+namespace {
+
+bool IsIPv4(const std::string& address) {
+  return eprosima::fastrtps::rtps::IPLocator::isIPv4(address) &&
+         std::count(address.begin(), address.end(), '.') == 3;
+}
+
+// Whether `address` belongs to an interface of this host that is up and running.
+bool IsLocalRunningAddress(const std::string& address) {
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) != 0) return false;
+  bool found = false;
+  for (const ifaddrs* it = list; it != nullptr && !found; it = it->ifa_next) {
+    if (it->ifa_addr == nullptr || it->ifa_addr->sa_family != AF_INET) continue;
+    char text[INET_ADDRSTRLEN] = {};
+    sockaddr_in in{};
+    std::memcpy(&in, it->ifa_addr, sizeof in);
+    inet_ntop(AF_INET, &in.sin_addr, text, sizeof text);
+    const unsigned required = IFF_UP | IFF_RUNNING;
+    found = address == text && (it->ifa_flags & required) == required;
+  }
+  freeifaddrs(list);
+  return found;
+}
+
+// Fast DDS creates a participant whose whitelist matches no interface (only logging "All
+// whitelist interfaces were filtered out"): it then silently has no UDP at all. Here that is a
+// startup error. The loopback address is exempt (its profile also has shared memory).
+void CheckWhitelists(const ParticipantOptions& options, const fdds::DomainParticipantQos& qos) {
+  for (const auto& transport : qos.transport().user_transports) {
+    auto udp =
+        std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(transport);
+    if (!udp) continue;
+    for (const std::string& address : udp->interfaceWhiteList) {
+      if (address != "127.0.0.1" && !IsLocalRunningAddress(address)) {
+        throw SetupError{"DDS profile \"" + options.profile + "\" of " +
+                         options.profiles_file.string() + " wants UDPv4 on " + address +
+                         ", which is not the address of an interface of this host that is up "
+                         "(pass the right one with --interface)"};
+      }
+    }
+  }
+}
+
+// The command-line or configuration overrides of a deployment profile's addresses.
+void ApplyOverrides(const ParticipantOptions& options, fdds::DomainParticipantQos& qos) {
+  if (!options.interface_address.empty()) {
+    if (!IsIPv4(options.interface_address)) {
+      throw SetupError{"interface address \"" + options.interface_address +
+                       "\" is not an IPv4 address (Fast DDS 2.9 whitelists take addresses)"};
+    }
+    for (auto& transport : qos.transport().user_transports) {
+      if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(
+              transport)) {
+        // A copy: the descriptor object is shared with Fast DDS's profile table.
+        auto copy = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
+        copy->interfaceWhiteList = {options.interface_address};
+        transport = copy;
+      }
+    }
+  }
+  if (!options.initial_peers.empty()) {
+    auto& peers = qos.wire_protocol().builtin.initialPeersList;
+    peers.clear();
+    for (const auto& address : options.initial_peers) {
+      if (!IsIPv4(address)) {
+        throw SetupError{"initial peer \"" + address + "\" is not an IPv4 address"};
+      }
+      eprosima::fastrtps::rtps::Locator_t locator;
+      locator.kind = LOCATOR_KIND_UDPv4;
+      eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, address);
+      peers.push_back(locator);
+    }
+  }
+}
+
+}  // namespace
+
 Participant::Impl::Impl(const ParticipantOptions& options) : options_{options} {
   LoadProfilesFile(options_.profiles_file);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -49,6 +137,8 @@ Participant::Impl::Impl(const ParticipantOptions& options) : options_{options} {
                      " has no participant profile \"" + options_.profile + "\""};
   }
   qos.name(options_.name);
+  ApplyOverrides(options_, qos);
+  CheckWhitelists(options_, qos);
   // The mask leaves out data_on_readers: a participant listener that takes it swallows
   // every reader's data (the readers' own listeners would never run).
   fdds::StatusMask mask = fdds::StatusMask::none();

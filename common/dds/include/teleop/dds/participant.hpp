@@ -7,6 +7,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "teleop/dds/default_profiles_path.hpp"
 
@@ -36,6 +37,11 @@ struct ParticipantOptions {
   std::uint32_t domain_id = kDefaultDomainId;
   /// The participant name others see (teleop-spy shows it): say the role, e.g. "teleop-slave".
   std::string name = "teleop";
+  /// For the `lan` profile on a given host: when set, the IPv4 address that replaces the UDPv4
+  /// whitelist of the profile's transports (2.9.1 takes addresses, not interface names).
+  std::string interface_address;
+  /// When not empty, IPv4 addresses that replace the profile's initial peers.
+  std::vector<std::string> initial_peers;
   /// Optional listener for discovery callbacks (the spy). Not owned; must outlive this.
   eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr;
 };
