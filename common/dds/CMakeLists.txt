@@ -4,6 +4,7 @@
 add_library(teleop_dds
   src/clock.cpp
   src/default_profiles_path.cpp
+  src/health_publisher.cpp
   src/participant.cpp
   src/reader.cpp
   src/register_types.cpp

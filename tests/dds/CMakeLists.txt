@@ -23,3 +23,5 @@ teleop_add_gtest(dds_profile_test SOURCES profile_test.cpp LIBS teleop::dds fast
 teleop_add_gtest(dds_loopback_only_test SOURCES loopback_only_test.cpp
   LIBS teleop::dds teleop_test_process nlohmann_json::nlohmann_json)
 add_dependencies(dds_loopback_only_test teleop_dds_test_publisher teleop-spy)
+teleop_add_gtest(dds_health_publisher_test SOURCES health_publisher_test.cpp
+  LIBS teleop::dds teleop_test_process)
