@@ -1,0 +1,375 @@
+// The classical washout: each channel's step and ramp responses, the stale-cue washout to
+// neutral, and the Table 2 guarantee under random input.
+
+#include "teleop/cueing/washout.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace teleop::cueing {
+namespace {
+
+constexpr double kG = kStandardGravity_mps2;
+
+VehicleCue Level() {
+  VehicleCue cue;
+  cue.specific_force_V_mps2 = Eigen::Vector3d(0.0, 0.0, kG);
+  return cue;
+}
+
+VehicleCue Force(double fx, double fy, double fz_extra = 0.0) {
+  VehicleCue cue = Level();
+  cue.specific_force_V_mps2 += Eigen::Vector3d(fx, fy, fz_extra);
+  return cue;
+}
+
+// Records the output poses and checks Table 2 (displacement about home, finite-difference
+// velocity and acceleration) on every cycle.
+class Recorder {
+ public:
+  explicit Recorder(const Washout& washout) : washout_(washout) {}
+
+  WashoutOutput Step(WashoutState& state, const VehicleCue& cue, bool fresh) {
+    const WashoutOutput out = WashoutStep(washout_, state, cue, fresh);
+    Check(out.pose_AB);
+    poses_.push_back(out.pose_AB);
+    return out;
+  }
+
+  const std::vector<PoseVector>& poses() const { return poses_; }
+  double max_excess() const { return max_excess_; }
+
+  // Largest |finite-difference rate| of `axis` over poses [from, end).
+  double MaxRate(Eigen::Index axis, std::size_t from = 1) const {
+    double worst = 0.0;
+    for (std::size_t k = std::max<std::size_t>(from, 1); k < poses_.size(); ++k) {
+      worst = std::max(worst, std::abs(poses_[k][axis] - poses_[k - 1][axis]) / period());
+    }
+    return worst;
+  }
+
+ private:
+  double period() const { return washout_.config.period_s; }
+
+  void Check(const PoseVector& pose) {
+    const control::MotionLimiterConfig& limits = washout_.config.limits;
+    ASSERT_TRUE(pose.allFinite());
+    for (Eigen::Index i = 0; i < 6; ++i) {
+      const control::AxisLimits& axis = limits.axes[static_cast<std::size_t>(i)];
+      const double tolerance = 1e-9;
+      Excess(std::abs(pose[i] - limits.home[i]) / axis.displacement - 1.0, tolerance);
+      if (!poses_.empty()) {
+        const double v = (pose[i] - poses_.back()[i]) / period();
+        Excess(std::abs(v) / axis.velocity - 1.0, tolerance);
+        if (poses_.size() >= 2) {
+          const double v_prev = (poses_.back()[i] - poses_[poses_.size() - 2][i]) / period();
+          Excess(std::abs(v - v_prev) / period() / axis.acceleration - 1.0, 1e-6);
+        }
+      }
+    }
+  }
+  void Excess(double relative_excess, double tolerance) {
+    max_excess_ = std::max(max_excess_, relative_excess);
+    EXPECT_LE(relative_excess, tolerance);
+  }
+
+  const Washout& washout_;
+  std::vector<PoseVector> poses_;
+  double max_excess_ = -1.0;
+};
+
+// Runs a level, fresh cue until fully engaged.
+void Engage(Recorder& recorder, WashoutState& state, double seconds, double period) {
+  const int steps = static_cast<int>(std::lround(seconds / period));
+  for (int k = 0; k < steps; ++k) recorder.Step(state, Level(), true);
+}
+
+TEST(WashoutConfig, DefaultsAreValid) {
+  EXPECT_EQ(WashoutConfigError(WashoutConfig{}), "");
+  EXPECT_NO_THROW((void)MakeWashout(WashoutConfig{}));
+}
+
+TEST(WashoutConfig, EachBadValueIsNamed) {
+  auto error_of = [](auto&& edit) {
+    WashoutConfig config;
+    edit(config);
+    return WashoutConfigError(config);
+  };
+  EXPECT_NE(error_of([](WashoutConfig& c) { c.period_s = 0.01; }).find("limits.period_s"),
+            std::string::npos);
+  EXPECT_NE(error_of([](WashoutConfig& c) { c.translation[1].high_pass_order = 4; })
+                .find("translation y: high_pass_order"),
+            std::string::npos);
+  EXPECT_NE(error_of([](WashoutConfig& c) { c.rotation[2].natural_frequency_radps = 2000.0; })
+                .find("rotation yaw: natural_frequency_radps"),
+            std::string::npos);
+  EXPECT_NE(error_of([](WashoutConfig& c) { c.tilt.rate_limit_radps = 0.0; }).find("tilt"),
+            std::string::npos);
+  EXPECT_NE(error_of([](WashoutConfig& c) { c.translation[0].gain = std::nan(""); }).find("gain"),
+            std::string::npos);
+  EXPECT_NE(error_of([](WashoutConfig& c) { c.tilt.max_tilt_rad = 2.0; }).find("max_tilt"),
+            std::string::npos);
+  EXPECT_NE(error_of([](WashoutConfig& c) { c.fade_time_s = -1.0; }).find("fade_time_s"),
+            std::string::npos);
+  WashoutConfig bad;
+  bad.rotation[0].high_pass_order = 3;
+  EXPECT_THROW((void)MakeWashout(bad), std::invalid_argument);
+}
+
+TEST(Washout, StartsAtHomeFadedOutAndFadesIn) {
+  const Washout washout = MakeWashout(WashoutConfig{});
+  WashoutState state = WashoutStart(washout);
+  const WashoutOutput first = WashoutStep(washout, state, Force(2.0, 0.0), true);
+  EXPECT_LT(first.engagement, 1e-5);
+  EXPECT_LT((first.pose_AB - washout.config.limits.home).norm(), 1e-6);
+  for (int k = 0; k < 1999; ++k) (void)WashoutStep(washout, state, Level(), true);
+  EXPECT_EQ(WashoutStep(washout, state, Level(), true).engagement, 1.0);
+}
+
+// A sustained forward acceleration of 2 m/s^2 ends as a sustained nose-up tilt of asin(2/g)
+// (tilt gain 1) and no translation; on the way the tilt rate never exceeds 3 deg/s and the
+// platform first surges forward.
+TEST(Washout, SustainedForwardAccelerationEndsAsNoseUpTiltAndNoTranslation) {
+  const Washout washout = MakeWashout(WashoutConfig{});
+  const double period = washout.config.period_s;
+  WashoutState state = WashoutStart(washout);
+  Recorder recorder(washout);
+  Engage(recorder, state, 3.0, period);
+  const std::size_t onset = recorder.poses().size();
+  double max_tilt_rate = 0.0;
+  double peak_x = 0.0;
+  Eigen::Vector2d last_tilt = state.tilt_rad;
+  for (int k = 0; k < 60000; ++k) {
+    const WashoutOutput out = recorder.Step(state, Force(2.0, 0.0), true);
+    max_tilt_rate = std::max(max_tilt_rate, ((out.tilt_rad - last_tilt) / period).cwiseAbs().maxCoeff());
+    last_tilt = out.tilt_rad;
+    peak_x = std::max(peak_x, out.pose_AB[0]);
+  }
+  const PoseVector offset = recorder.poses().back() - washout.config.limits.home;
+  EXPECT_NEAR(offset[4], -std::asin(2.0 / kG), 1e-9);  // nose up
+  EXPECT_NEAR(offset[3], 0.0, 1e-12);
+  EXPECT_NEAR(offset[0], 0.0, 1e-6);
+  EXPECT_NEAR(offset[1], 0.0, 1e-12);
+  EXPECT_NEAR(offset[2], 0.0, 1e-12);
+  EXPECT_GT(peak_x - washout.config.limits.home[0], 0.02);  // the onset cue: a forward surge
+  const double limit = DegToRad(3.0);
+  EXPECT_LE(max_tilt_rate, limit * (1.0 + 1e-12));
+  EXPECT_GT(max_tilt_rate, 0.99 * limit);  // the limit is what shapes the tilt here
+  // The output pitch is the tilt alone here, so its rate obeys the same limit.
+  EXPECT_LE(recorder.MaxRate(4, onset), limit * (1.0 + 1e-9));
+}
+
+TEST(Washout, TiltGainScalesTheSustainedTilt) {
+  WashoutConfig config;
+  config.tilt.gain = 0.5;
+  const Washout washout = MakeWashout(config);
+  WashoutState state = WashoutStart(washout);
+  Recorder recorder(washout);
+  Engage(recorder, state, 3.0, config.period_s);
+  for (int k = 0; k < 30000; ++k) recorder.Step(state, Force(-3.0, 0.0), true);  // braking
+  EXPECT_NEAR(recorder.poses().back()[4], std::asin(0.5 * 3.0 / kG), 1e-9);  // nose down
+}
+
+// Turning left (specific force to the left) rolls the platform left side up, so that the
+// driver is pushed to the right as in the car.
+TEST(Washout, SustainedLeftTurnEndsAsLeftSideUpRoll) {
+  const Washout washout = MakeWashout(WashoutConfig{});
+  WashoutState state = WashoutStart(washout);
+  Recorder recorder(washout);
+  Engage(recorder, state, 3.0, washout.config.period_s);
+  const std::size_t onset = recorder.poses().size();
+  for (int k = 0; k < 60000; ++k) recorder.Step(state, Force(0.0, 1.5), true);
+  const PoseVector offset = recorder.poses().back() - washout.config.limits.home;
+  EXPECT_NEAR(offset[3], std::asin(1.5 / kG), 1e-9);
+  EXPECT_NEAR(offset[4], 0.0, 1e-12);
+  EXPECT_NEAR(offset[1], 0.0, 1e-6);
+  EXPECT_LE(recorder.MaxRate(3, onset), DegToRad(3.0) * (1.0 + 1e-9));
+}
+
+// A ramp of acceleration (0 to 2 m/s^2 in 4 s, then held) ends the same way, and with both
+// x and y ramping together the combined tilt is the exact one for f = (2, 1.5, g).
+TEST(Washout, RampOfAccelerationEndsAsTheExactCombinedTilt) {
+  const Washout washout = MakeWashout(WashoutConfig{});
+  const double period = washout.config.period_s;
+  WashoutState state = WashoutStart(washout);
+  Recorder recorder(washout);
+  Engage(recorder, state, 3.0, period);
+  const std::size_t onset = recorder.poses().size();
+  for (int k = 0; k < 60000; ++k) {
+    const double r = std::min(1.0, period * k / 4.0);
+    recorder.Step(state, Force(2.0 * r, 1.5 * r), true);
+  }
+  const PoseVector offset = recorder.poses().back() - washout.config.limits.home;
+  const double pitch = -std::asin(2.0 / kG);
+  const double roll = std::asin(1.5 / (kG * std::cos(pitch)));
+  EXPECT_NEAR(offset[4], pitch, 1e-9);
+  EXPECT_NEAR(offset[3], roll, 1e-9);
+  // The specific force the tilted driver feels is the vehicle's.
+  const Eigen::Vector3d felt =
+      kG * Eigen::Vector3d(-std::sin(offset[4]), std::cos(offset[4]) * std::sin(offset[3]),
+                           std::cos(offset[4]) * std::cos(offset[3]));
+  EXPECT_NEAR(felt.x(), 2.0, 1e-8);
+  EXPECT_NEAR(felt.y(), 1.5, 1e-8);
+  EXPECT_NEAR(offset.head<3>().norm(), 0.0, 1e-6);
+  EXPECT_LE(recorder.MaxRate(3, onset), DegToRad(3.0) * (1.0 + 1e-9));
+  EXPECT_LE(recorder.MaxRate(4, onset), DegToRad(3.0) * (1.0 + 1e-9));
+}
+
+// With a second-order translational high-pass, a sustained acceleration leaves the final
+// value gain * a / w_n^2 (the reason the default is third order).
+TEST(Washout, SecondOrderTranslationLeavesTheAnalyticOffset) {
+  WashoutConfig config;
+  config.translation[0].high_pass_order = 2;
+  const Washout washout = MakeWashout(config);
+  WashoutState state = WashoutStart(washout);
+  Recorder recorder(washout);
+  Engage(recorder, state, 3.0, config.period_s);
+  for (int k = 0; k < 30000; ++k) recorder.Step(state, Force(0.4, 0.0), true);
+  const double wn = config.translation[0].natural_frequency_radps;
+  EXPECT_NEAR(recorder.poses().back()[0], config.translation[0].gain * 0.4 / (wn * wn), 1e-6);
+}
+
+// Heave: a step of vertical specific force lifts the platform and washes out to home.
+TEST(Washout, HeaveStepWashesOut) {
+  const Washout washout = MakeWashout(WashoutConfig{});
+  WashoutState state = WashoutStart(washout);
+  Recorder recorder(washout);
+  Engage(recorder, state, 3.0, washout.config.period_s);
+  double peak = 0.0;
+  for (int k = 0; k < 60000; ++k) {
+    peak = std::max(peak, recorder.Step(state, Force(0.0, 0.0, 1.0), true).request_offset[2]);
+  }
+  EXPECT_GT(peak, 0.01);
+  EXPECT_NEAR(recorder.poses().back()[2], washout.config.limits.home[2], 1e-6);
+}
+
+// A yaw-rate step: the platform yaws with it, then washes out to zero rate and zero angle.
+// With the second-order high-pass (w_n = 1 rad/s, zeta = 1) the angle is r t e^{-t}: peak
+// r / e at t = 1 s.
+TEST(Washout, YawRateStepWashesOutToZeroRate) {
+  const Washout washout = MakeWashout(WashoutConfig{});
+  const double period = washout.config.period_s;
+  WashoutState state = WashoutStart(washout);
+  Recorder recorder(washout);
+  Engage(recorder, state, 3.0, period);
+  VehicleCue turning = Level();
+  const double r = 0.2;
+  turning.angular_rate_V_radps.z() = r;
+  double peak_request = 0.0;
+  double peak_time = 0.0;
+  for (int k = 0; k < 30000; ++k) {
+    const WashoutOutput out = recorder.Step(state, turning, true);
+    if (out.request_offset[5] > peak_request) {
+      peak_request = out.request_offset[5];
+      peak_time = period * (k + 1);
+    }
+  }
+  EXPECT_NEAR(peak_request, r / std::numbers::e, 1e-4);
+  EXPECT_NEAR(peak_time, 1.0, 0.01);
+  const std::size_t n = recorder.poses().size();
+  EXPECT_NEAR(recorder.poses().back()[5], 0.0, 1e-6);
+  EXPECT_LT(recorder.MaxRate(5, n - 1000), 1e-6);
+  EXPECT_GT(recorder.MaxRate(5), 0.1);
+}
+
+// The cue goes stale mid-manoeuvre: the platform returns to home within Table 2, the
+// engagement falls monotonically, and the platform then rests exactly at home.
+TEST(Washout, StaleCueReturnsSmoothlyToNeutralAndStaysThere) {
+  for (const bool nan_instead_of_stale : {false, true}) {
+    const Washout washout = MakeWashout(WashoutConfig{});
+    const double period = washout.config.period_s;
+    WashoutState state = WashoutStart(washout);
+    Recorder recorder(washout);
+    Engage(recorder, state, 3.0, period);
+    VehicleCue manoeuvre = Force(2.0, -1.5, 0.5);
+    manoeuvre.angular_rate_V_radps = Eigen::Vector3d(0.05, -0.05, 0.3);
+    for (int k = 0; k < 1500; ++k) recorder.Step(state, manoeuvre, true);
+    const PoseVector home = washout.config.limits.home;
+    ASSERT_GT((recorder.poses().back() - home).norm(), 0.03);
+
+    VehicleCue lost = manoeuvre;
+    if (nan_instead_of_stale) lost.specific_force_V_mps2.x() = std::nan("");
+    double last_engagement = 1.0;
+    double max_tilt_rate = 0.0;
+    Eigen::Vector2d last_tilt = state.tilt_rad;
+    for (int k = 0; k < 15000; ++k) {
+      const WashoutOutput out = recorder.Step(state, lost, nan_instead_of_stale);
+      EXPECT_FALSE(out.cue_used);
+      EXPECT_LE(out.engagement, last_engagement);
+      last_engagement = out.engagement;
+      max_tilt_rate =
+          std::max(max_tilt_rate, ((out.tilt_rad - last_tilt) / period).cwiseAbs().maxCoeff());
+      last_tilt = out.tilt_rad;
+    }
+    // The tilt went home within its own rate limit.
+    EXPECT_LE(max_tilt_rate, DegToRad(3.0) * (1.0 + 1e-12));
+    EXPECT_EQ(last_engagement, 0.0);
+    EXPECT_LE((recorder.poses().back() - home).cwiseAbs().maxCoeff(), 1e-12);
+    const std::size_t rested = recorder.poses().size();
+    for (int k = 0; k < 20000; ++k) recorder.Step(state, lost, nan_instead_of_stale);
+    for (std::size_t k = rested; k < recorder.poses().size(); ++k) {
+      // Translation and rotation are exactly home; the tilt's low-pass decays towards zero.
+      ASSERT_EQ(recorder.poses()[k].head<3>(), home.head<3>()) << "cycle " << k;
+      ASSERT_EQ(recorder.poses()[k][5], home[5]) << "cycle " << k;
+      ASSERT_LE((recorder.poses()[k] - home).cwiseAbs().maxCoeff(), 1e-12) << "cycle " << k;
+    }
+  }
+}
+
+// Seeded random input, with NaN and inf bursts, huge values and random staleness: every
+// output pose is finite and within Table 2's displacement, velocity and acceleration.
+TEST(Washout, RandomInputNeverLeavesTable2) {
+  for (const double period : {0.001, 0.01}) {
+    WashoutConfig config;
+    config.period_s = period;
+    config.limits.period_s = period;
+    const Washout washout = MakeWashout(config);
+    WashoutState state = WashoutStart(washout);
+    Recorder recorder(washout);
+    std::mt19937_64 rng(20261214);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    const double inf = std::numeric_limits<double>::infinity();
+    int burst = 0;
+    VehicleCue cue = Level();
+    const int steps = static_cast<int>(std::lround(300.0 / period));
+    for (int k = 0; k < steps; ++k) {
+      const double u = uniform(rng);
+      if (burst > 0) {
+        --burst;
+      } else if (u < 0.002) {
+        burst = static_cast<int>(uniform(rng) * 500.0);  // NaN/inf burst
+      } else if (u < 0.01) {
+        // Huge values: a wild sensor.
+        cue.specific_force_V_mps2 = 1e300 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+        cue.angular_rate_V_radps = 1e6 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+      } else if (u < 0.3) {
+        // Violent driving: several g and rad/s, changing every few cycles.
+        cue.specific_force_V_mps2 = Eigen::Vector3d(0.0, 0.0, kG) +
+                                    20.0 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+        cue.angular_rate_V_radps = 3.0 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+      }
+      VehicleCue sent = cue;
+      if (burst > 0) {
+        const int which = static_cast<int>(uniform(rng) * 3.0);
+        sent.specific_force_V_mps2[which] = (burst % 2 == 0) ? std::nan("") : -inf;
+        sent.angular_rate_V_radps[2 - which] = inf;
+      }
+      const bool fresh = uniform(rng) > 0.05;
+      recorder.Step(state, sent, fresh);
+      if (::testing::Test::HasFailure()) break;
+    }
+    // The limits were reached (so the test exercised them), never exceeded beyond rounding.
+    EXPECT_GT(recorder.max_excess(), -0.05) << "T = " << period;
+    EXPECT_LE(recorder.max_excess(), 1e-6) << "T = " << period;
+  }
+}
+
+}  // namespace
+}  // namespace teleop::cueing
