@@ -1,0 +1,11 @@
+teleop_add_gtest(vehicle_tests
+  SOURCES
+    vehicle_model_test.cpp
+    motion_sensors_test.cpp
+    range_sensors_test.cpp
+    vehicle_config_test.cpp
+    scenario_test.cpp
+  LIBS teleop::vehicle teleop::core)
+# The loaders' tests read the shipped files of deploy/.
+target_compile_definitions(vehicle_tests PRIVATE
+  TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
