@@ -24,7 +24,8 @@ int ProcessJsonLines(std::istream& in, std::ostream& out, const LineHandler& han
         throw LineError("expected a JSON object");
       }
       WriteJsonLine(out, handler(input));
-    } catch (const nlohmann::json::parse_error& error) {
+    } catch (const nlohmann::json::exception& error) {
+      // Not JSON, or JSON it cannot hold (a number like 1e999 overflows a double).
       ++failed_lines;
       // nlohmann's message starts with its own "[json.exception.parse_error.101] " tag.
       std::string message = error.what();

@@ -202,19 +202,20 @@ TEST(KinematicsCli, MalformedLinesGetAnErrorEachAndProcessingGoesOn) {
                                                        "[1, 2, 3]\n" +
                                                        "\n" +  // blank lines are skipped
                                                        R"({"pose":[0,0,0.8,0,0,0],"extra":1})" "\n" +
+                                                       R"({"pose":[1e999,0,0.8,0,0,0]})" "\n" +
                                                        good + "\n");
   EXPECT_EQ(run.exit_status, 1);
-  ASSERT_EQ(run.lines.size(), 7u);
+  ASSERT_EQ(run.lines.size(), 8u);
   EXPECT_TRUE(nlohmann::json::parse(run.lines[0]).contains("legs"));
-  const std::array<std::string, 5> expected_prefix{"line 2: ", "line 3: ", "line 4: ", "line 5: ",
-                                                   "line 7: "};
+  const std::array<std::string, 6> expected_prefix{"line 2: ", "line 3: ", "line 4: ",
+                                                   "line 5: ", "line 7: ", "line 8: "};
   for (std::size_t i = 0; i < expected_prefix.size(); ++i) {
     const auto output = nlohmann::json::parse(run.lines[i + 1]);
     ASSERT_TRUE(output.contains("error")) << run.lines[i + 1];
     EXPECT_EQ(output["error"].get<std::string>().rfind(expected_prefix[i], 0), 0u)
         << run.lines[i + 1];
   }
-  EXPECT_TRUE(nlohmann::json::parse(run.lines[6]).contains("legs"));
+  EXPECT_TRUE(nlohmann::json::parse(run.lines[7]).contains("legs"));
 }
 
 TEST(KinematicsCli, BadConfigFileIsASetupError) {
