@@ -15,6 +15,7 @@ body:
   wheelbase_m: 1.605
   track_front_m: 0.925
   track_rear_m: 0.985
+  rear_overhang_m: 0.3475     # assumption: equal overhangs, (2.30 - 1.605) / 2
 
 tyres:
   rolling_radius_m: 0.229              # 18x8.5-8 (reference assumption)

@@ -9,3 +9,7 @@ teleop_add_gtest(vehicle_tests
 # The loaders' tests read the shipped files of deploy/.
 target_compile_definitions(vehicle_tests PRIVATE
   TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Its own binary: it replaces the global operator new to count allocations.
+teleop_add_gtest(vehicle_no_allocation_tests
+  SOURCES no_allocation_test.cpp
+  LIBS teleop::vehicle)

@@ -213,3 +213,29 @@ TEST(UltrasonicTest, MeasureRangesReadsEverySensorWithItsFault) {
 
 }  // namespace
 }  // namespace teleop::vehicle
+
+namespace teleop::vehicle {
+namespace {
+
+TEST(FootprintTest, CollidesOnlyWhenTheOutlineMeetsAnObstacle) {
+  const VehicleBody body;  // x from -0.3475 to 1.9525, y within +-0.5975
+  const VehicleState at_origin = At(0.0, 0.0, 0.0);
+  EXPECT_FALSE(FootprintCollides(body, OneCircle(2.1, 0.0, 0.1), at_origin));
+  EXPECT_TRUE(FootprintCollides(body, OneCircle(2.0, 0.0, 0.1), at_origin)) << "front edge";
+  EXPECT_TRUE(FootprintCollides(body, OneCircle(1.0, 0.3, 0.05), at_origin)) << "inside";
+  EXPECT_TRUE(FootprintCollides(body, OneCircle(1.0, 0.0, 10.0), at_origin)) << "enclosing";
+  EXPECT_FALSE(FootprintCollides(body, OneCircle(1.0, 0.7, 0.05), at_origin)) << "beside";
+  World wall;
+  wall.segments.push_back({Eigen::Vector2d{-5.0, 0.6}, Eigen::Vector2d{5.0, 0.6}});
+  EXPECT_FALSE(FootprintCollides(body, wall, at_origin));
+  EXPECT_TRUE(FootprintCollides(body, wall, At(0.0, 0.01, 0.0)));
+  // Turned 90 deg left, the front reaches y = 1.9525; the box spans y from 1.9 to 2.9.
+  World ahead;
+  ahead.boxes.push_back({Eigen::Vector2d{0.0, 2.4}, Eigen::Vector2d{1.0, 0.5}, 0.0});
+  EXPECT_TRUE(FootprintCollides(body, ahead, At(0.0, 0.0, std::numbers::pi / 2.0)));
+  EXPECT_FALSE(FootprintCollides(body, ahead, At(0.0, -0.1, std::numbers::pi / 2.0)));
+  EXPECT_FALSE(FootprintCollides(body, World{}, at_origin));
+}
+
+}  // namespace
+}  // namespace teleop::vehicle

@@ -151,6 +151,7 @@ struct DemoRun {
   double max_speed_mps = 0;
   double max_yaw_rad = -10;
   bool obstacle_stopped = false;
+  bool collided = false;
   VehicleState final_state;
 };
 
@@ -191,6 +192,7 @@ DemoRun PlayDemo(bool supervise) {
     }
     StepVehicle(m, in, kDt, state);
     run.max_speed_mps = std::max(run.max_speed_mps, state.speed_mps);
+    run.collided = run.collided || FootprintCollides(VehicleBody{}, s.world, state);
     run.max_yaw_rad = std::max(run.max_yaw_rad, state.yaw_WV_rad);
   }
   run.final_state = state;
@@ -213,12 +215,14 @@ TEST(ScenarioTest, DemoDrivenOpenLoopRunsIntoTheVan) {
   EXPECT_GT(run.max_yaw_rad, 80.0 * std::numbers::pi / 180.0) << "the turn happened";
   EXPECT_GT(run.max_speed_mps, 2.0) << "drove off";
   EXPECT_LT(run.min_laser_m, 0.1) << "without a supervisor the script drives into the van";
+  EXPECT_TRUE(run.collided);
 }
 
 TEST(ScenarioTest, DemoWithAnObstacleStopHaltsShortOfTheVan) {
   const DemoRun run = PlayDemo(true);
   EXPECT_TRUE(run.obstacle_stopped);
   EXPECT_GT(run.min_laser_m, 0.3) << "stopped short";
+  EXPECT_FALSE(run.collided) << "clear of the kerbs, the lamp post and the van";
   EXPECT_EQ(run.final_state.speed_mps, 0.0);
   // Stopped in the lane short of the van's rear (y = 27.5 m), the laser 1.95 m ahead of V.
   EXPECT_LT(run.final_state.y_W_m + 1.95, 27.5);

@@ -80,6 +80,7 @@ TEST(VehicleConfigTest, ShippedFileEqualsTheDefaults) {
   constexpr double kTol = 1e-12;  // degrees and rpm convert with rounding
   const VehicleModel& a = c.model;
   const VehicleModel& b = d.model;
+  EXPECT_EQ(c.body.rear_overhang_m, d.body.rear_overhang_m);
   EXPECT_EQ(a.rolling_resistance_coefficient, b.rolling_resistance_coefficient);
   EXPECT_EQ(a.drag_area_m2, b.drag_area_m2);
   EXPECT_EQ(a.air_density_kgpm3, b.air_density_kgpm3);

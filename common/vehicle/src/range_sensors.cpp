@@ -1,6 +1,7 @@
 #include "teleop/vehicle/range_sensors.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -138,6 +139,53 @@ double CastRay(const World& world, const Eigen::Vector2d& p_WoR_W_m,
     nearest = std::min(nearest, RaySegment(segment, p_WoR_W_m, direction_W));
   }
   return nearest <= max_range_m ? nearest : kNoHit;
+}
+
+bool FootprintCollides(const VehicleBody& body, const World& world,
+                       const VehicleState& state) noexcept {
+  const double c = std::cos(state.yaw_WV_rad);
+  const double s = std::sin(state.yaw_WV_rad);
+  const double x_rear = -body.rear_overhang_m;
+  const double x_front = body.length_m - body.rear_overhang_m;
+  const double half_width = 0.5 * body.width_m;
+  auto to_world = [&](double x, double y) {
+    return Eigen::Vector2d{state.x_W_m + c * x - s * y, state.y_W_m + s * x + c * y};
+  };
+  const std::array<Eigen::Vector2d, 4> corners{
+      to_world(x_rear, -half_width), to_world(x_front, -half_width),
+      to_world(x_front, half_width), to_world(x_rear, half_width)};
+  // An obstacle crossing the outline meets one of its edges (an obstacle enclosing the whole
+  // vehicle meets them at distance 0)...
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    const Eigen::Vector2d edge = corners[(i + 1) % corners.size()] - corners[i];
+    const double length = edge.norm();
+    if (std::isfinite(CastRay(world, corners[i], edge / length, length))) {
+      return true;
+    }
+  }
+  // ...and one entirely inside has its centre (or its end points) inside.
+  auto inside = [&](const Eigen::Vector2d& p_W) {
+    const Eigen::Vector2d d = p_W - Eigen::Vector2d{state.x_W_m, state.y_W_m};
+    const double x = c * d.x() + s * d.y();
+    const double y = -s * d.x() + c * d.y();
+    return x >= x_rear && x <= x_front && std::abs(y) <= half_width;
+  };
+  for (const CircleObstacle& circle : world.circles) {
+    if (inside(circle.p_WoC_W_m)) {
+      return true;
+    }
+  }
+  for (const BoxObstacle& box : world.boxes) {
+    if (inside(box.p_WoB_W_m)) {
+      return true;
+    }
+  }
+  for (const SegmentObstacle& segment : world.segments) {
+    if (inside(segment.p_WoA_W_m) || inside(segment.p_WoB_W_m)) {
+      return true;
+    }
+  }
+  return false;
 }
 
 RangeReading MeasureLaser(const LaserModel& laser, const World& world, const VehicleState& state,

@@ -45,6 +45,10 @@ void ReadBody(ConfigMap map, VehicleConfig& config) {
   }
   model.track_front_m = map.Number("track_front_m", Positive());
   model.track_rear_m = map.Number("track_rear_m", Positive());
+  body.rear_overhang_m = map.Number("rear_overhang_m", NonNegative());
+  if (body.rear_overhang_m + model.wheelbase_m > body.length_m) {
+    map.Fail("rear_overhang_m", "with wheelbase_m must fit within length_m");
+  }
   map.Finish();
 }
 

@@ -52,6 +52,11 @@ struct World {
 [[nodiscard]] double CastRay(const World& world, const Eigen::Vector2d& p_WoR_W_m,
                              const Eigen::Vector2d& direction_W, double max_range_m) noexcept;
 
+/// Whether the vehicle's footprint (the rectangle of VehicleBody, at `state`'s pose) touches or
+/// overlaps an obstacle: what a scenario runner checks for a crash. Real-time safe.
+[[nodiscard]] bool FootprintCollides(const VehicleBody& body, const World& world,
+                                     const VehicleState& state) noexcept;
+
 /// Where a sensor sits on the vehicle and where it points.
 struct SensorMount {
   Eigen::Vector2d p_VoS_V_m = Eigen::Vector2d::Zero();  ///< position in V

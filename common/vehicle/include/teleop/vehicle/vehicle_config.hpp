@@ -15,17 +15,6 @@
 
 namespace teleop::vehicle {
 
-/// Table 5 values that the physics does not use but the file records (for the footprint,
-/// the documentation and comparisons).
-struct VehicleBody {
-  double length_m = 2.30;
-  double width_m = 1.195;
-  double height_m = 1.14;
-  double ground_clearance_m = 0.10;
-  double dry_mass_kg = 250.0;       ///< without batteries
-  double turning_radius_m = 2.7;    ///< gives SteeringModel::max_road_wheel_angle_rad
-};
-
 /// Everything in vehicle.yaml. The defaults equal the shipped file.
 struct VehicleConfig {
   VehicleModel model;

@@ -112,6 +112,20 @@ struct VehicleModel {
   BatteryModel battery;
 };
 
+/// The body's outline and the Table 5 values the dynamics does not use. The footprint is the
+/// rectangle from `rear_overhang_m` behind the rear axle to `length_m - rear_overhang_m` ahead
+/// of it, `width_m` wide, centred on x_V.
+struct VehicleBody {
+  double length_m = 2.30;           ///< Table 5
+  double width_m = 1.195;           ///< Table 5
+  double height_m = 1.14;           ///< Table 5
+  double ground_clearance_m = 0.10; ///< Table 5
+  double dry_mass_kg = 250.0;       ///< Table 5, without batteries
+  double turning_radius_m = 2.7;    ///< Table 5; gives SteeringModel::max_road_wheel_angle_rad
+  /// Assumption: equal overhangs, (2.30 - 1.605) / 2.
+  double rear_overhang_m = 0.3475;
+};
+
 /// The direction selector of the motor controller.
 enum class DriveDirection : std::uint8_t { kNeutral = 0, kForward = 1, kReverse = 2 };
 

@@ -1,0 +1,89 @@
+// The per-cycle functions of the simulated vehicle must not allocate (DESIGN: pure math, no
+// allocation per cycle). This binary replaces the global operator new with a counting one and
+// counts the allocations made while the vehicle, its sensors and a script run.
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "teleop/vehicle/motion_sensors.hpp"
+#include "teleop/vehicle/range_sensors.hpp"
+#include "teleop/vehicle/scenario.hpp"
+#include "teleop/vehicle/vehicle_model.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// g++ 12 sees malloc inside the replaced operator new and then flags the free in operator
+// delete as mismatched; for a replacement pair that is exactly right, so silence it here.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+
+namespace teleop::vehicle {
+namespace {
+
+TEST(NoAllocation, CounterSeesAnAllocation) {
+  const long before = g_allocations.load();
+  std::vector<double> buffer(100, 1.0);
+  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_EQ(buffer[99], 1.0);
+}
+
+TEST(NoAllocation, VehicleSensorsAndScriptDoNotAllocate) {
+  const VehicleModel model;
+  const VehicleBody body;
+  const ImuModel imu;
+  const WheelSpeedModel wheel_speeds;
+  const RangeSensorsModel ranges;
+  const Scenario scenario = ParseScenario(R"(name: t
+duration_s: 10
+start: {x_m: 0, y_m: 0, yaw_deg: 0}
+obstacles:
+  obstacle_1: {shape: circle, center_m: [10, 1], radius_m: 0.3}
+  obstacle_2: {shape: box, center_m: [20, 0], half_extents_m: [0.5, 2], yaw_deg: 30}
+  obstacle_3: {shape: segment, from_m: [0, -3], to_m: [30, -3]}
+timeline:
+  event_1: {time_s: 0, enable: true, gear: drive, throttle_fraction: 0.5}
+  event_2: {time_s: 2, steering_angle_deg: 10, laser_fault: garbage}
+)",
+                                          "t.yaml");
+  VehicleState state = RestState(model, 0.0, 0.0, 0.0);
+  NoiseSource noise(1);
+  SensorFaults faults;
+  faults.imu = SensorFault::kGarbage;
+  double sum = 0.0;
+  const long before = g_allocations.load();
+  for (int k = 0; k < 2000; ++k) {
+    const ScriptState script = ScriptAt(scenario, 0.005 * k);
+    ActuatorInputs in;
+    in.direction = DriveDirection::kForward;
+    in.throttle = script.driver.throttle_fraction;
+    in.road_wheel_angle_setpoint_rad = script.driver.steering_angle_rad;
+    StepVehicle(model, in, 0.005, state);
+    sum += MeasureImu(imu, state, k % 2 == 0 ? SensorFault::kNone : faults.imu, noise)
+               .specific_force_V_mps2.sum();
+    sum += MeasureWheelSpeeds(wheel_speeds, model, state, SensorFault::kNone, noise).rear_left_mps;
+    const RangeReadings readings =
+        MeasureRanges(ranges, scenario.world, state, script.sensor_faults, noise);
+    sum += readings.laser.range_m + readings.ultrasonic[0].range_m;
+    sum += FootprintCollides(body, scenario.world, state) ? 1.0 : 0.0;
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(std::isfinite(sum));
+}
+
+}  // namespace
+}  // namespace teleop::vehicle
