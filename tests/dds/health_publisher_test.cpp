@@ -25,6 +25,8 @@ TEST(HealthPublisher, LateJoinerSeesTheLastStateAndChangesArriveAtOnce) {
   health_options.version = "9.9.9";
   health_options.period = 10s;  // only changes and the first sample within the test
   HealthPublisher health{publisher_participant, health_options};
+  // The first sample goes out at once; a change made before it left would be coalesced.
+  ASSERT_TRUE(test::WaitFor([&] { return health.Status().written >= 1; }, 5s));
   health.Update(2, "DRIVING", 0x1, 0x0);
   ASSERT_TRUE(test::WaitFor([&] { return health.Status().written >= 2; }, 5s));
 
