@@ -1,9 +1,29 @@
-# The slave: a library with everything but main() (so tests reach it). The executable and the
-# hardware wiring come with the rest of issue 6.
+# The slave: a library with everything but main() (so tests reach it), the simulated vehicle
+# behind the CAN protocol (its own library: the slave's control code never links it), and the
+# two executables.
 add_library(teleop_slave_lib
-  src/safety_supervisor.cpp)
+  src/safety_supervisor.cpp
+  src/vehicle_io.cpp
+  src/slave_config.cpp
+  src/slave_controller.cpp)
 add_library(teleop::slave_lib ALIAS teleop_slave_lib)
 target_include_directories(teleop_slave_lib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(teleop_slave_lib PRIVATE teleop::core)
+# PUBLIC: the headers take CanPort, PidGains and the message structs.
+target_link_libraries(teleop_slave_lib
+  PUBLIC teleop::can teleop::control teleop::messages
+  PRIVATE teleop::core)
 teleop_set_warnings(teleop_slave_lib)
+
+# The simulated vehicle behind the CAN protocol and the scripted driver: for the simulated run
+# (in-process), the ECU emulator executable (a CAN peer on SocketCAN) and tests.
+add_library(teleop_vehicle_sim
+  sim/src/vehicle_emulator.cpp
+  sim/src/scripted_driver.cpp)
+add_library(teleop::vehicle_sim ALIAS teleop_vehicle_sim)
+target_include_directories(teleop_vehicle_sim PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/sim/include>)
+target_link_libraries(teleop_vehicle_sim
+  PUBLIC teleop::slave_lib teleop::can teleop::vehicle
+  PRIVATE teleop::core)
+teleop_set_warnings(teleop_vehicle_sim)

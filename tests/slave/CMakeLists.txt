@@ -5,3 +5,15 @@ teleop_add_gtest(slave_tests
 teleop_add_gtest(slave_no_allocation_tests
   SOURCES no_allocation_test.cpp
   LIBS teleop::slave_lib)
+# The slave's config loader, its CAN layer and 200 Hz cycle against the ECU emulator on the
+# in-process bus, in simulated time.
+teleop_add_gtest(slave_config_tests
+  SOURCES slave_config_test.cpp
+  LIBS teleop::slave_lib teleop::core)
+target_compile_definitions(slave_config_tests PRIVATE
+  TELEOP_SLAVE_YAML="${PROJECT_SOURCE_DIR}/deploy/config/slave.yaml")
+teleop_add_gtest(slave_vehicle_tests
+  SOURCES slave_vehicle_test.cpp
+  LIBS teleop::slave_lib teleop::vehicle_sim teleop::vehicle)
+target_compile_definitions(slave_vehicle_tests PRIVATE
+  TELEOP_SLAVE_YAML="${PROJECT_SOURCE_DIR}/deploy/config/slave.yaml")

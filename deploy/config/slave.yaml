@@ -1,0 +1,62 @@
+# teleop-slave (issue 6): the 200 Hz loop on the vehicle's computer, its CAN layer, the
+# actuator loops and the safety supervisor. SI units in every key. Every key is required and
+# unknown keys are errors.
+
+loop:
+  rate_hz: 200
+
+can:
+  interface: vcan0          # the default for --can; a vehicle uses can0
+  startup_grace_s: 1.0      # the ECUs may boot up to this long after the slave
+  timeout_scale: 1.0        # protocol timeouts x this; > 1 only for slow test hosts
+
+throttle:
+  rise_rate_per_s: 0.5      # 0 -> full throttle in 2 s
+  fall_rate_per_s: 4.0
+  speed_limit_mps: 5.5      # about the vehicle's top speed (Table 5)
+
+brake:
+  cable_slack_m: 0.005      # the drum brakes' slack (see vehicle.yaml)
+  full_stroke_m: 0.05       # the BrakeCommand's full stroke
+  max_deceleration_mps2: 3.5
+  deceleration_pid:         # m/s^2 of deceleration error -> brake fraction
+    kp: 0.1
+    ki: 1.5
+    kd: 0.0
+    derivative_filter_time_constant_s: 0.02
+    back_calculation_gain_per_s: 5.0
+  cable_pid:                # m of cable error -> m of commanded cable (setpoint fed forward)
+    kp: 0.3
+    ki: 4.0
+    kd: 0.0
+    derivative_filter_time_constant_s: 0.02
+    back_calculation_gain_per_s: 10.0
+  tracking_error_m: 0.01
+  tracking_time_s: 0.8
+
+steering:
+  max_rate_radps: 0.6       # the steering motor's rate (vehicle.yaml)
+  pid:                      # rad of angle error -> rad of commanded angle (setpoint fed forward)
+    kp: 0.3
+    ki: 3.0
+    kd: 0.0
+    derivative_filter_time_constant_s: 0.02
+    back_calculation_gain_per_s: 10.0
+  tracking_error_rad: 0.1
+  tracking_time_s: 0.5
+
+supervisor:
+  link_loss_timeout_s: 0.100
+  controlled_stop_deceleration_mps2: 2.5
+  max_brake_deceleration_mps2: 3.0
+  obstacle_margin_m: 0.5
+  obstacle_reaction_time_s: 0.2
+  obstacle_clear_hysteresis_m: 0.1
+  max_command_age_s: 0.100
+  max_command_lead_s: 0.020
+  max_consecutive_e2e_errors: 3
+  arm_max_throttle_fraction: 0.02
+  arm_min_brake_fraction: 0.2
+  hold_brake_fraction: 0.6
+  standstill_speed_mps: 0.05
+  max_steering_angle_rad: 0.536

@@ -1,0 +1,145 @@
+#pragma once
+/// @file
+/// VehicleIo: the slave's side of the vehicle's CAN bus (issue 6). It owns no socket: it talks
+/// through a CanPort& (SocketCAN on the vehicle, the in-process bus in tests and the simulated
+/// run), so the control code cannot tell them apart.
+///
+/// - Read(now_s) drains every frame that is waiting, decodes each through the protocol's
+///   codecs and one E2eReceiver per message, and keeps the latest usable value of each;
+///   it tracks per-message timeouts (the protocol table's), E2E errors in a row and bus-off,
+///   and condenses them into the supervisor's CanHealth.
+/// - Write(now_s, commands) sends the actuator commands and the slave's heartbeat, each at its
+///   cycle time from the protocol table, with alive counters and CRC.
+///
+/// Time: `now_s` is the loop's monotonic time. Timeouts are measured against the step in
+/// which a frame was read, not the frame's kernel stamp (CLOCK_REALTIME, another time base);
+/// the loop reads every step, so the two differ by at most one period.
+///
+/// Real-time safety: Read() and Write() are noexcept, allocation-free and never block (the
+/// port is polled with a zero timeout). The constructor sets the port's receive filters and
+/// is not real-time safe.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "teleop/can/can_port.hpp"
+#include "teleop/can/vehicle_protocol.hpp"
+#include "teleop/slave/safety_supervisor.hpp"
+
+namespace teleop::slave {
+
+/// What the slave sends.
+struct ActuatorCommands {
+  can::SteeringCommand steering;
+  can::BrakeCommand brake;
+  can::DriveCommand drive;
+  can::EcuState slave_state = can::EcuState::kInit;  ///< for the heartbeat
+};
+
+/// The latest usable value of every message the slave receives; `has_*` is false until the
+/// first usable frame (the value is then the default).
+struct MeasuredVehicle {
+  can::SteeringFeedback steering;
+  can::BrakeFeedback brake;
+  can::DriveFeedback drive;
+  can::BatteryStatus battery;
+  can::WheelSpeeds wheel_speeds;
+  can::ImuSpecificForce imu_specific_force;
+  can::ImuAngularRate imu_angular_rate;
+  can::LaserRange laser;
+  can::UltrasonicRanges ultrasonic;
+  bool has_steering = false;
+  bool has_brake = false;
+  bool has_drive = false;
+  bool has_wheel_speeds = false;
+  bool has_imu = false;
+};
+
+/// Settings of the CAN layer (part of the slave's YAML).
+struct VehicleIoConfig {
+  /// Until a message's first usable frame, its timeout counts from the first Read() plus
+  /// this grace: the ECUs may boot after the slave.
+  double startup_grace_s = 1.0;
+  /// Every protocol timeout is multiplied by this (>= 1): room for a slow host (user-mode
+  /// Linux in the tests); 1 on the vehicle.
+  double timeout_scale = 1.0;
+};
+
+/// Counters since construction, for the log and tests.
+struct VehicleIoCounters {
+  std::uint64_t frames_received = 0;
+  std::uint64_t frames_usable = 0;
+  std::uint64_t e2e_errors = 0;   ///< frames whose length, CRC or counter value was bad
+  std::uint64_t e2e_repeated = 0; ///< repeated counters (stuck sender or replay)
+  std::uint64_t e2e_wrong_sequence = 0;
+  std::uint64_t out_of_range = 0;
+  std::uint64_t unknown_frames = 0;  ///< passed the filters but are not for the slave
+  std::uint64_t frames_sent = 0;
+  std::uint64_t send_failures = 0;
+  std::uint64_t encode_failures = 0;  ///< a command value outside its signal's range
+};
+
+/// The slave's CAN layer. Holds a reference to `port`, which must outlive it.
+class VehicleIo {
+ public:
+  /// Sets `port`'s receive filters to the slave's messages (throws can::CanSetupError when
+  /// the port refuses them).
+  VehicleIo(can::CanPort& port, const VehicleIoConfig& config);
+
+  /// Drains the port and updates the measured values and the health. Real-time safe.
+  void Read(double now_s) noexcept;
+
+  /// Sends each command whose cycle is due at `now_s`, and the heartbeat. Real-time safe.
+  void Write(double now_s, const ActuatorCommands& commands) noexcept;
+
+  [[nodiscard]] const MeasuredVehicle& measured() const noexcept { return measured_; }
+  /// The CAN health for the supervisor (tracking_error is left false: the actuator loops set
+  /// it).
+  [[nodiscard]] const CanHealth& health() const noexcept { return health_; }
+  [[nodiscard]] const VehicleIoCounters& counters() const noexcept { return counters_; }
+
+  /// Index of a message in the receive table (kReceivedCount entries), for tests.
+  static constexpr std::size_t kReceivedCount = 19;
+
+ private:
+  struct Received {
+    std::uint32_t id = 0;
+    Ecu ecu = Ecu::kSteering;
+    double timeout_s = 0.0;  ///< 0: not monitored
+    can::E2eReceiver e2e{1};
+    double last_usable_s = 0.0;
+    bool ever_usable = false;
+    std::uint32_t errors_in_a_row = 0;
+    bool ecu_reports_fatal = false;  ///< from this heartbeat or fault report
+  };
+  struct Sent {
+    std::uint32_t id = 0;
+    double cycle_s = 0.0;
+    double next_due_s = 0.0;
+    can::AliveCounter counter;
+  };
+
+  void Handle(const can::CanFrame& frame, double now_s) noexcept;
+  template <class Message>
+  void Accept(Received& entry, const can::CanFrame& frame, double now_s, Message& out,
+              bool* has) noexcept;
+  void UpdateHealth(double now_s) noexcept;
+  template <class Message>
+  void SendDue(Sent& entry, double now_s, const Message& message) noexcept;
+
+  can::CanPort& port_;
+  VehicleIoConfig config_;
+  std::array<Received, kReceivedCount> received_{};
+  std::array<Sent, 4> sent_{};
+  MeasuredVehicle measured_;
+  CanHealth health_;
+  VehicleIoCounters counters_;
+  bool started_ = false;
+  double start_s_ = 0.0;
+  bool bus_off_ = false;
+  bool scheduled_ = false;
+  double last_write_s_ = 0.0;
+};
+
+}  // namespace teleop::slave

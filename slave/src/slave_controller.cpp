@@ -1,0 +1,283 @@
+#include "teleop/slave/slave_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "teleop/core/demand.hpp"
+
+namespace teleop::slave {
+namespace {
+
+DriverCommand ToCommand(const ReceivedDriverControls& sample) noexcept {
+  DriverCommand command;
+  command.sequence_number = sample.controls.header.sequence_number;
+  command.source_time_s = sample.source_time_s;
+  command.throttle_fraction = sample.controls.throttle_fraction;
+  command.brake_fraction = sample.controls.brake_fraction;
+  command.steering_angle_rad = sample.controls.steering_angle_rad;
+  // Both enums list park, reverse, neutral, drive in the IDL's order; an out-of-range value
+  // passes through unchanged so that the supervisor rejects it.
+  command.gear = static_cast<Gear>(static_cast<std::uint8_t>(sample.controls.gear));
+  command.enable = sample.controls.enable;
+  command.emergency_stop = sample.controls.emergency_stop;
+  return command;
+}
+
+can::EcuState HeartbeatState(SupervisorMode mode) noexcept {
+  switch (mode) {
+    case SupervisorMode::kStandby:
+    case SupervisorMode::kDriving:
+      return can::EcuState::kOperational;
+    case SupervisorMode::kStopping:
+    case SupervisorMode::kObstacleStop:
+    case SupervisorMode::kEmergencyStop:
+      return can::EcuState::kSafeStop;
+    case SupervisorMode::kFaultStop:
+      return can::EcuState::kFault;
+  }
+  return can::EcuState::kFault;
+}
+
+messages::SupervisorMode PublishedMode(SupervisorMode mode) noexcept {
+  switch (mode) {
+    case SupervisorMode::kStandby: return messages::SupervisorMode::kIdle;
+    case SupervisorMode::kDriving: return messages::SupervisorMode::kDriving;
+    case SupervisorMode::kStopping:
+    case SupervisorMode::kObstacleStop: return messages::SupervisorMode::kSafeStop;
+    case SupervisorMode::kEmergencyStop:
+    case SupervisorMode::kFaultStop: return messages::SupervisorMode::kEmergency;
+  }
+  return messages::SupervisorMode::kEmergency;
+}
+
+RangeReading ToSupervisor(const can::RangeReading& reading) noexcept {
+  return RangeReading{reading.range_m, reading.valid};
+}
+
+}  // namespace
+
+void SlaveController::Tracking::Update(bool over, double dt_s, double limit_s) noexcept {
+  over_s = over ? over_s + dt_s : 0.0;
+  error = over_s > limit_s;
+}
+
+SlaveController::SlaveController(const SlaveConfig& config, can::CanPort& port,
+                                 DriverControlsSource& driver)
+    : config_(config),
+      io_(port, config.can),
+      driver_(driver),
+      supervisor_(config.supervisor),
+      period_s_(1.0 / config.loop_rate_hz) {
+  TELEOP_DEMAND(std::isfinite(period_s_) && period_s_ > 0.0, "loop_rate_hz must be positive");
+}
+
+double SlaveController::SpeedEstimate() const noexcept {
+  const MeasuredVehicle& m = io_.measured();
+  if (!m.has_wheel_speeds) return 0.0;
+  const can::WheelSpeeds& w = m.wheel_speeds;
+  return 0.25 * (w.front_left_mps + w.front_right_mps + w.rear_left_mps + w.rear_right_mps);
+}
+
+void SlaveController::UpdateThrottle(const SupervisorOutput& out, double dt_s) noexcept {
+  if (out.mode != SupervisorMode::kDriving) {
+    throttle_fraction_ = 0.0;  // every stop closes the throttle at once, not at the rate limit
+  } else {
+    const double target = std::clamp(out.demand.throttle_fraction, 0.0, 1.0);
+    const double up = config_.throttle.rise_rate_per_s * dt_s;
+    const double down = config_.throttle.fall_rate_per_s * dt_s;
+    throttle_fraction_ += std::clamp(target - throttle_fraction_, -down, up);
+  }
+  can::DriveCommand& drive = result_.commands.drive;
+  const Gear gear = out.demand.gear;
+  drive.direction = gear == Gear::kDrive     ? can::DriveDirection::kForward
+                    : gear == Gear::kReverse ? can::DriveDirection::kReverse
+                                             : can::DriveDirection::kNeutral;
+  drive.enable =
+      out.mode == SupervisorMode::kDriving && drive.direction != can::DriveDirection::kNeutral;
+  drive.accelerator = drive.enable ? throttle_fraction_ : 0.0;
+  drive.speed_limit_mps = config_.throttle.speed_limit_mps;
+}
+
+void SlaveController::UpdateBrake(const SupervisorOutput& out, double dt_s) noexcept {
+  const BrakeConfig& brake = config_.brake;
+  const MeasuredVehicle& m = io_.measured();
+  const double deceleration_mps2 = m.has_imu ? -m.imu_specific_force.f_x_mps2 : 0.0;
+  result_.deceleration_mps2 = deceleration_mps2;
+
+  double fraction = 0.0;
+  if (out.demand.brake.mode == BrakeMode::kDeceleration) {
+    const double target_mps2 = out.demand.brake.deceleration_mps2;
+    const double feed_forward = target_mps2 / brake.max_deceleration_mps2;
+    if (!deceleration_pid_.enabled) {
+      // Start from the feed-forward, not bumplessly from the brake as it was: a controlled
+      // stop begins from driving (brake released), and a bumpless start would first have to
+      // integrate the whole feed-forward back up.
+      control::PidEnable(brake.deceleration_pid, deceleration_pid_, target_mps2,
+                         deceleration_mps2, std::max(brake_fraction_, feed_forward),
+                         feed_forward);
+    }
+    fraction = control::PidUpdate(brake.deceleration_pid, deceleration_pid_, target_mps2,
+                                  deceleration_mps2, dt_s, feed_forward)
+                   .output;
+  } else {
+    control::PidDisable(deceleration_pid_);
+    fraction = std::clamp(out.demand.brake.fraction, 0.0, 1.0);
+  }
+  brake_fraction_ = fraction;
+  const double setpoint_m =
+      fraction > 0.0 ? brake.cable_slack_m + fraction * (brake.full_stroke_m - brake.cable_slack_m)
+                     : 0.0;
+
+  double command_m = setpoint_m;
+  if (m.has_brake) {
+    const double measured_m = m.brake.cable_position_m;
+    if (!cable_pid_.enabled) {
+      control::PidEnable(brake.cable_pid, cable_pid_, setpoint_m, measured_m, setpoint_m,
+                         setpoint_m);
+    }
+    command_m =
+        control::PidUpdate(brake.cable_pid, cable_pid_, setpoint_m, measured_m, dt_s, setpoint_m)
+            .output;
+    // A stale measurement says nothing about tracking: the timeout reports that case.
+    if (!io_.health().ecus[static_cast<std::size_t>(Ecu::kBrake)].feedback_timeout) {
+      brake_tracking_.Update(std::abs(setpoint_m - measured_m) > brake.tracking_error_m, dt_s,
+                             brake.tracking_time_s);
+    }
+  }
+  can::BrakeCommand& command = result_.commands.brake;
+  command.enable = true;  // the brake is the safe actuator: it is always held
+  command.emergency_brake =
+      out.mode == SupervisorMode::kEmergencyStop || out.mode == SupervisorMode::kFaultStop;
+  command.cable_position_m = std::clamp(command_m, 0.0, brake.full_stroke_m);
+  result_.brake_fraction = fraction;
+  result_.brake_cable_setpoint_m = setpoint_m;
+}
+
+void SlaveController::UpdateSteering(const SupervisorOutput& out, double dt_s) noexcept {
+  const SteeringConfig& steering = config_.steering;
+  const MeasuredVehicle& m = io_.measured();
+  can::SteeringCommand& command = result_.commands.steering;
+  command.max_rate_radps = steering.max_rate_radps;
+  if (!m.has_steering) {
+    // Nothing measured yet: leave the motor off rather than drive it blind.
+    command.enable = false;
+    command.road_wheel_angle_rad = 0.0;
+    result_.steering_setpoint_rad = 0.0;
+    return;
+  }
+  const double measured_rad = m.steering.road_wheel_angle_rad;
+  if (!steering_initialised_) {
+    // Hold where the wheels are until the first command is applied (Drake's latch).
+    steering_initialised_ = true;
+    steering_setpoint_rad_ = measured_rad;
+    control::PidEnable(steering.pid, steering_pid_, measured_rad, measured_rad, measured_rad,
+                       measured_rad);
+  }
+  if (out.demand.steering_active) {
+    const double step = steering.max_rate_radps * dt_s;
+    steering_setpoint_rad_ +=
+        std::clamp(out.demand.steering_angle_rad - steering_setpoint_rad_, -step, step);
+  }
+  const double command_rad = control::PidUpdate(steering.pid, steering_pid_,
+                                                steering_setpoint_rad_, measured_rad, dt_s,
+                                                steering_setpoint_rad_)
+                                 .output;
+  if (!io_.health().ecus[static_cast<std::size_t>(Ecu::kSteering)].feedback_timeout) {
+    steering_tracking_.Update(
+        std::abs(steering_setpoint_rad_ - measured_rad) > steering.tracking_error_rad, dt_s,
+        steering.tracking_time_s);
+  }
+  command.enable = true;
+  command.road_wheel_angle_rad = command_rad;
+  result_.steering_setpoint_rad = steering_setpoint_rad_;
+}
+
+const SlaveStepResult& SlaveController::Step(double now_s) noexcept {
+  double dt_s = period_s_;
+  if (has_last_now_ && std::isfinite(now_s) && now_s > last_now_s_) dt_s = now_s - last_now_s_;
+  has_last_now_ = true;
+  last_now_s_ = now_s;
+
+  io_.Read(now_s);
+  const std::optional<ReceivedDriverControls> sample = driver_.TakeLatest(now_s);
+
+  SupervisorInput input;
+  input.now_s = now_s;
+  if (sample) input.command = ToCommand(*sample);
+  input.speed_mps = SpeedEstimate();
+  const MeasuredVehicle& m = io_.measured();
+  input.ranges.laser = ToSupervisor(m.laser.forward);
+  input.ranges.ultrasonic = {ToSupervisor(m.ultrasonic.front_left),
+                             ToSupervisor(m.ultrasonic.front_right),
+                             ToSupervisor(m.ultrasonic.rear_left),
+                             ToSupervisor(m.ultrasonic.rear_right)};
+  input.can = io_.health();
+  // The actuator loops' verdicts of the previous cycle (this cycle's come after the demand).
+  input.can.ecus[static_cast<std::size_t>(Ecu::kSteering)].tracking_error =
+      steering_tracking_.error;
+  input.can.ecus[static_cast<std::size_t>(Ecu::kBrake)].tracking_error = brake_tracking_.error;
+
+  result_.now_s = now_s;
+  result_.supervisor = supervisor_.Step(input);
+  result_.speed_mps = input.speed_mps;
+  result_.can_health = input.can;
+  const SupervisorOutput& out = result_.supervisor;
+
+  UpdateThrottle(out, dt_s);
+  UpdateBrake(out, dt_s);
+  UpdateSteering(out, dt_s);
+  result_.commands.slave_state = HeartbeatState(out.mode);
+  result_.throttle_applied_fraction = result_.commands.drive.accelerator;
+
+  io_.Write(now_s, result_.commands);
+  if (sample && out.command_accepted) {
+    last_command_sequence_ = sample->controls.header.sequence_number;
+    last_command_source_time_s_ = sample->source_time_s;
+  }
+  FillOutputs(sample, now_s, dt_s);
+  ++steps_;
+  return result_;
+}
+
+void SlaveController::FillOutputs(const std::optional<ReceivedDriverControls>& /*sample*/,
+                                  double now_s, double dt_s) noexcept {
+  const MeasuredVehicle& m = io_.measured();
+  if (m.has_imu) yaw_rad_ = std::remainder(yaw_rad_ + m.imu_angular_rate.w_z_radps * dt_s,
+                                           2.0 * std::numbers::pi);
+  messages::VehicleState& state = result_.vehicle_state;
+  state.header.sequence_number = steps_ + 1;
+  state.speed_mps = result_.speed_mps;
+  state.specific_force_V_mps2 = {m.imu_specific_force.f_x_mps2, m.imu_specific_force.f_y_mps2,
+                                 m.imu_specific_force.f_z_mps2};
+  state.angular_rate_V_radps = {m.imu_angular_rate.w_x_radps, m.imu_angular_rate.w_y_radps,
+                                m.imu_angular_rate.w_z_radps};
+  state.yaw_rad = yaw_rad_;
+  state.steering_angle_rad = m.steering.road_wheel_angle_rad;
+  state.brake_position_fraction =
+      std::clamp(m.brake.cable_position_m / config_.brake.full_stroke_m, 0.0, 1.0);
+  state.applied_throttle_fraction = result_.throttle_applied_fraction;
+  state.motor_speed_radps = m.drive.motor_speed_radps;
+  state.motor_current_a = m.drive.motor_current_a;
+  state.battery_voltage_v = m.battery.voltage_v;
+  state.battery_current_a = m.battery.current_a;
+  state.battery_charge_fraction = m.battery.state_of_charge;
+  state.supervisor_mode = PublishedMode(result_.supervisor.mode);
+  state.latched_faults = result_.supervisor.latched_faults;
+  state.last_command_sequence = last_command_sequence_;
+  state.last_command_age_s = last_command_sequence_ == 0 ? 0.0 : now_s - last_command_source_time_s_;
+
+  messages::Ranges& ranges = result_.ranges;
+  ranges.header.sequence_number = steps_ + 1;
+  ranges.laser_valid = m.laser.forward.valid;
+  ranges.laser_range_m = m.laser.forward.range_m;
+  const std::array<const can::RangeReading*, messages::kUltrasonicCount> us{
+      &m.ultrasonic.front_left, &m.ultrasonic.front_right, &m.ultrasonic.rear_left,
+      &m.ultrasonic.rear_right};
+  for (std::size_t i = 0; i < messages::kUltrasonicCount; ++i) {
+    ranges.ultrasonic_valid[i] = us[i]->valid;
+    ranges.ultrasonic_range_m[i] = us[i]->range_m;
+  }
+}
+
+}  // namespace teleop::slave

@@ -1,0 +1,245 @@
+#include "teleop/slave/vehicle_io.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "teleop/core/demand.hpp"
+
+namespace teleop::slave {
+namespace {
+
+namespace id = can::message_id;
+
+// Frames may be stamped a little late against a cycle's deadline; this keeps "due" from
+// slipping a whole loop period on floating-point noise.
+constexpr double kDueTolerance_s = 1e-6;
+
+double Seconds(std::chrono::milliseconds value) noexcept {
+  return std::chrono::duration<double>(value).count();
+}
+
+Ecu ToSupervisorEcu(can::Ecu ecu) noexcept {
+  switch (ecu) {
+    case can::Ecu::kSteering: return Ecu::kSteering;
+    case can::Ecu::kBrake: return Ecu::kBrake;
+    case can::Ecu::kDrive: return Ecu::kDrive;
+    case can::Ecu::kSensor: return Ecu::kSensor;
+    case can::Ecu::kImu: return Ecu::kImu;
+    case can::Ecu::kSlave: break;
+  }
+  return Ecu::kSteering;  // unreachable for the slave's receive table
+}
+
+}  // namespace
+
+VehicleIo::VehicleIo(can::CanPort& port, const VehicleIoConfig& config)
+    : port_(port), config_(config) {
+  TELEOP_DEMAND(std::isfinite(config.startup_grace_s) && config.startup_grace_s >= 0.0,
+                "VehicleIoConfig::startup_grace_s must be finite and >= 0");
+  TELEOP_DEMAND(std::isfinite(config.timeout_scale) && config.timeout_scale >= 1.0,
+                "VehicleIoConfig::timeout_scale must be finite and >= 1");
+  const std::array<std::uint32_t, kReceivedCount> ids{
+      id::kSteeringFeedback, id::kBrakeFeedback, id::kDriveFeedback, id::kBatteryStatus,
+      id::kWheelSpeeds, id::kImuSpecificForce, id::kImuAngularRate, id::kLaserRange,
+      id::kUltrasonicRanges,
+      id::Heartbeat(can::Ecu::kSteering), id::Heartbeat(can::Ecu::kBrake),
+      id::Heartbeat(can::Ecu::kDrive), id::Heartbeat(can::Ecu::kSensor),
+      id::Heartbeat(can::Ecu::kImu),
+      id::Fault(can::Ecu::kSteering), id::Fault(can::Ecu::kBrake), id::Fault(can::Ecu::kDrive),
+      id::Fault(can::Ecu::kSensor), id::Fault(can::Ecu::kImu)};
+  for (std::size_t i = 0; i < kReceivedCount; ++i) {
+    const can::MessageSpec* spec = can::FindMessage(ids[i]);
+    TELEOP_DEMAND(spec != nullptr, "VehicleIo: a received id is not in the protocol table");
+    received_[i].id = ids[i];
+    received_[i].ecu = ToSupervisorEcu(spec->sender);
+    received_[i].timeout_s = Seconds(spec->timeout) * config.timeout_scale;
+    received_[i].e2e = can::MakeE2eReceiver(ids[i]);
+  }
+  const std::array<std::uint32_t, 4> sent_ids{id::kSteeringCommand, id::kBrakeCommand,
+                                              id::kDriveCommand, id::Heartbeat(can::Ecu::kSlave)};
+  for (std::size_t i = 0; i < sent_.size(); ++i) {
+    const can::MessageSpec* spec = can::FindMessage(sent_ids[i]);
+    TELEOP_DEMAND(spec != nullptr, "VehicleIo: a sent id is not in the protocol table");
+    sent_[i].id = sent_ids[i];
+    sent_[i].cycle_s = Seconds(spec->cycle);
+  }
+  const std::vector<can::CanFilter> filters = can::ReceiveFiltersFor(can::Ecu::kSlave);
+  const can::CanStatus status = port_.SetReceiveFilters(filters);
+  if (status != can::CanStatus::kOk) {
+    throw can::CanSetupError("cannot set the slave's receive filters on " +
+                             std::string(port_.name()) + ": " +
+                             std::string(can::ToString(status)));
+  }
+}
+
+void VehicleIo::Read(double now_s) noexcept {
+  if (!started_) {
+    started_ = true;
+    start_s_ = now_s;
+  }
+  can::CanFrame frame;
+  // Bounded: a babbling node must not keep the loop here. 256 frames is more than a 5 ms
+  // period can carry at 500 kbit/s (about 20).
+  for (int n = 0; n < 256; ++n) {
+    const can::CanStatus status = port_.Receive(frame, std::chrono::nanoseconds{0});
+    if (status == can::CanStatus::kOk) {
+      ++counters_.frames_received;
+      Handle(frame, now_s);
+    } else if (status == can::CanStatus::kBusOff) {
+      bus_off_ = true;
+    } else if (status == can::CanStatus::kErrorPassive || status == can::CanStatus::kTimeout) {
+      continue;  // a state change reported, or an error frame: more may be waiting
+    } else {
+      break;  // kWouldBlock: drained; kClosed / kIoError: nothing more this step
+    }
+  }
+  UpdateHealth(now_s);
+}
+
+template <class Message>
+void VehicleIo::Accept(Received& entry, const can::CanFrame& frame, double now_s, Message& out,
+                       bool* has) noexcept {
+  const can::Checked<Message> checked = can::DecodeChecked<Message>(frame, entry.e2e);
+  if (checked.usable()) {
+    out = checked.message;
+    if (has != nullptr) *has = true;
+    entry.last_usable_s = now_s;
+    entry.ever_usable = true;
+    entry.errors_in_a_row = 0;
+    ++counters_.frames_usable;
+    return;
+  }
+  // Everything else counts against the sender: a corrupted frame, a stuck or replayed
+  // counter, a value out of its signal's range.
+  ++entry.errors_in_a_row;
+  if (checked.error == can::CodecError::kOutOfRange) {
+    ++counters_.out_of_range;
+  } else if (checked.e2e == can::E2eStatus::kRepeated) {
+    ++counters_.e2e_repeated;
+  } else if (checked.e2e == can::E2eStatus::kWrongSequence) {
+    ++counters_.e2e_wrong_sequence;
+  } else {
+    ++counters_.e2e_errors;
+  }
+}
+
+void VehicleIo::Handle(const can::CanFrame& frame, double now_s) noexcept {
+  Received* entry = nullptr;
+  for (Received& candidate : received_) {
+    if (candidate.id == frame.id && !frame.extended) {
+      entry = &candidate;
+      break;
+    }
+  }
+  if (entry == nullptr) {
+    ++counters_.unknown_frames;
+    return;
+  }
+  switch (frame.id) {
+    case id::kSteeringFeedback:
+      Accept(*entry, frame, now_s, measured_.steering, &measured_.has_steering);
+      return;
+    case id::kBrakeFeedback:
+      Accept(*entry, frame, now_s, measured_.brake, &measured_.has_brake);
+      return;
+    case id::kDriveFeedback:
+      Accept(*entry, frame, now_s, measured_.drive, &measured_.has_drive);
+      return;
+    case id::kBatteryStatus:
+      Accept(*entry, frame, now_s, measured_.battery, nullptr);
+      return;
+    case id::kWheelSpeeds:
+      Accept(*entry, frame, now_s, measured_.wheel_speeds, &measured_.has_wheel_speeds);
+      return;
+    case id::kImuSpecificForce:
+      Accept(*entry, frame, now_s, measured_.imu_specific_force, &measured_.has_imu);
+      return;
+    case id::kImuAngularRate:
+      Accept(*entry, frame, now_s, measured_.imu_angular_rate, nullptr);
+      return;
+    case id::kLaserRange:
+      Accept(*entry, frame, now_s, measured_.laser, nullptr);
+      return;
+    case id::kUltrasonicRanges:
+      Accept(*entry, frame, now_s, measured_.ultrasonic, nullptr);
+      return;
+    default:
+      break;
+  }
+  if (frame.id >= id::kHeartbeatBase) {
+    can::Heartbeat heartbeat;
+    Accept(*entry, frame, now_s, heartbeat, nullptr);
+    if (entry->errors_in_a_row == 0) {
+      entry->ecu_reports_fatal = heartbeat.state == can::EcuState::kFault;
+    }
+  } else {
+    can::FaultReport report;
+    Accept(*entry, frame, now_s, report, nullptr);
+    if (entry->errors_in_a_row == 0) {
+      entry->ecu_reports_fatal = report.severity == can::FaultSeverity::kFatal;
+    }
+  }
+}
+
+void VehicleIo::UpdateHealth(double now_s) noexcept {
+  CanHealth health;
+  for (const Received& entry : received_) {
+    EcuHealth& ecu = health.ecus[static_cast<std::size_t>(entry.ecu)];
+    if (entry.timeout_s > 0.0) {
+      const double reference_s =
+          entry.ever_usable ? entry.last_usable_s : start_s_ + config_.startup_grace_s;
+      if (now_s - reference_s > entry.timeout_s) ecu.feedback_timeout = true;
+    }
+    ecu.consecutive_e2e_errors = std::max(ecu.consecutive_e2e_errors, entry.errors_in_a_row);
+    if (entry.ecu_reports_fatal) ecu.reports_fault = true;
+  }
+  health.bus_off = bus_off_ || port_.bus_state() == can::CanBusState::kBusOff;
+  health_ = health;
+}
+
+template <class Message>
+void VehicleIo::SendDue(Sent& entry, double now_s, const Message& message) noexcept {
+  if (now_s + kDueTolerance_s < entry.next_due_s) return;
+  // On schedule: the next deadline follows the last; after a stall, restart from now rather
+  // than sending a burst of late frames.
+  entry.next_due_s += entry.cycle_s;
+  if (entry.next_due_s <= now_s) entry.next_due_s = now_s + entry.cycle_s;
+  const std::expected<can::CanFrame, can::CodecError> frame =
+      can::Encode(message, entry.counter.Next());
+  if (!frame) {
+    ++counters_.encode_failures;
+    return;
+  }
+  const can::CanStatus status = port_.Send(*frame);
+  if (status == can::CanStatus::kOk) {
+    ++counters_.frames_sent;
+  } else {
+    ++counters_.send_failures;
+    if (status == can::CanStatus::kBusOff) bus_off_ = true;
+  }
+}
+
+void VehicleIo::Write(double now_s, const ActuatorCommands& commands) noexcept {
+  if (!started_) {
+    started_ = true;
+    start_s_ = now_s;
+  }
+  if (!scheduled_) {
+    scheduled_ = true;
+    for (Sent& entry : sent_) entry.next_due_s = now_s;
+  }
+  SendDue(sent_[0], now_s, commands.steering);
+  SendDue(sent_[1], now_s, commands.brake);
+  SendDue(sent_[2], now_s, commands.drive);
+  can::Heartbeat heartbeat;
+  heartbeat.ecu = can::Ecu::kSlave;
+  heartbeat.state = commands.slave_state;
+  heartbeat.uptime_s = std::clamp(std::floor(now_s - start_s_), 0.0, 65535.0);
+  SendDue(sent_[3], now_s, heartbeat);
+  last_write_s_ = now_s;
+}
+
+}  // namespace teleop::slave

@@ -1,0 +1,360 @@
+// The slave's 200 Hz cycle against the ECU emulator on the in-process bus, in simulated time:
+// both Step functions are driven directly with injected time, so every run is deterministic
+// and bounded. Each test reads Given (scenario, faults) / When (the run) / Then (assertions).
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "teleop/can/in_process_can_bus.hpp"
+#include "teleop/can/vehicle_protocol.hpp"
+#include "teleop/slave/sim/scripted_driver.hpp"
+#include "teleop/slave/sim/vehicle_emulator.hpp"
+#include "teleop/slave/slave_config.hpp"
+#include "teleop/slave/slave_controller.hpp"
+#include "teleop/vehicle/scenario.hpp"
+
+namespace teleop::slave {
+namespace {
+
+constexpr double kPeriod_s = 0.005;
+
+// Armed at 0 s (foot on the brake), drive off at 0.5 s.
+constexpr const char* kArmAndGo = R"(
+timeline:
+  event_1: {time_s: 0, enable: true, gear: drive, throttle_fraction: 0, brake_fraction: 0.4,
+            steering_angle_deg: 0}
+  event_2: {time_s: 0.5, brake_fraction: 0, throttle_fraction: 0.5}
+)";
+
+std::string Scenario(const std::string& obstacles, const std::string& timeline_tail) {
+  return std::string("name: test\nduration_s: 60\nstart: {x_m: 0, y_m: 0, yaw_deg: 0}\n") +
+         "obstacles: " + obstacles + "\n" + kArmAndGo + timeline_tail;
+}
+
+// The slave, the emulated vehicle and an extra node (an attacker or a recorder) on one bus.
+class Rig {
+ public:
+  explicit Rig(const std::string& scenario_text, sim::ScriptedDriverOptions driver_options = {},
+               sim::EmulatorOptions emulator_options = {})
+      : config_(LoadSlaveConfig(TELEOP_SLAVE_YAML)),
+        scenario_(vehicle::ParseScenario(scenario_text, "test.yaml")),
+        bus_(can::InProcessCanBus::Create({[this] { return Nanoseconds(); }})),
+        slave_port_(bus_->Attach("slave")),
+        ecu_port_(bus_->Attach("ecus")),
+        other_port_(bus_->Attach("other", 4096)),
+        driver_(scenario_, driver_options),
+        emulator_(emulator_options, scenario_, ecu_port_),
+        controller_(config_, slave_port_, driver_) {}
+
+  void AddFault(const std::string& text) {
+    const auto fault = sim::ParseFault(text);
+    ASSERT_TRUE(fault) << fault.error();
+    emulator_.AddFault(*fault);
+  }
+
+  // One cycle: the ECUs, then the slave (which thus sees frames sent in the same cycle).
+  const SlaveStepResult& StepOnce() {
+    now_s_ = kPeriod_s * static_cast<double>(steps_++);
+    emulator_.Step(now_s_);
+    return controller_.Step(now_s_);
+  }
+
+  // Runs until `until_s`, calling `each` after every cycle.
+  template <class Each>
+  void RunUntil(double until_s, Each each) {
+    while (now_s_ + kPeriod_s <= until_s + 1e-9) each(StepOnce());
+  }
+  void RunUntil(double until_s) {
+    RunUntil(until_s, [](const SlaveStepResult&) {});
+  }
+
+  // The first time (s) `mode` is reached while running to `until_s`, if it is.
+  std::optional<double> RunUntilMode(double until_s, SupervisorMode mode) {
+    std::optional<double> reached;
+    RunUntil(until_s, [&](const SlaveStepResult& r) {
+      if (!reached && r.supervisor.mode == mode) reached = r.now_s;
+    });
+    return reached;
+  }
+
+  [[nodiscard]] double now_s() const { return now_s_; }
+  [[nodiscard]] const vehicle::VehicleState& vehicle() const { return emulator_.state(); }
+  [[nodiscard]] const SlaveStepResult& last() const { return controller_.last(); }
+  [[nodiscard]] const SlaveController& controller() const { return controller_; }
+  [[nodiscard]] const sim::VehicleEmulator& emulator() const { return emulator_; }
+  can::InProcessCanPort& other() { return other_port_; }
+
+ private:
+  std::chrono::nanoseconds Nanoseconds() const {
+    return std::chrono::nanoseconds{static_cast<std::int64_t>(std::llround(now_s_ * 1e9))};
+  }
+
+  double now_s_ = 0.0;
+  std::uint64_t steps_ = 0;
+  SlaveConfig config_;
+  vehicle::Scenario scenario_;
+  std::shared_ptr<can::InProcessCanBus> bus_;
+  can::InProcessCanPort slave_port_;
+  can::InProcessCanPort ecu_port_;
+  can::InProcessCanPort other_port_;
+  sim::ScriptedDriverSource driver_;
+  sim::VehicleEmulator emulator_;
+  SlaveController controller_;
+};
+
+TEST(SlaveVehicle, AcceleratesWithARateLimitedThrottle) {
+  // Given an armed vehicle and a driver who opens the throttle to 0.5 at 0.5 s.
+  Rig rig(Scenario("{}", ""));
+  double previous = 0.0;
+  double max_rise = 0.0;
+  // When it runs for 6 s.
+  rig.RunUntil(6.0, [&](const SlaveStepResult& r) {
+    max_rise = std::max(max_rise, r.throttle_applied_fraction - previous);
+    previous = r.throttle_applied_fraction;
+  });
+  // Then it drives, the throttle opened no faster than its limit and the vehicle sped up.
+  EXPECT_EQ(rig.last().supervisor.mode, SupervisorMode::kDriving);
+  EXPECT_EQ(rig.last().supervisor.latched_faults, 0U);
+  EXPECT_NEAR(rig.last().throttle_applied_fraction, 0.5, 1e-9);
+  EXPECT_LE(max_rise, rig.controller().config().throttle.rise_rate_per_s * kPeriod_s + 1e-9);
+  EXPECT_GT(rig.vehicle().speed_mps, 2.0);
+  // The slave's speed (from the wheel-speed frames) agrees with the physics.
+  EXPECT_NEAR(rig.last().speed_mps, rig.vehicle().speed_mps, 0.1);
+  EXPECT_EQ(rig.controller().io().counters().e2e_errors, 0U);
+  EXPECT_GT(rig.last().vehicle_state.battery_current_a, 1.0);
+}
+
+TEST(SlaveVehicle, SteersToTheCommandedAngleDespiteAnEcuZeroOffset) {
+  // Given a steering ECU whose zero is off by 0.03 rad and a driver who steers 15 deg left.
+  sim::EmulatorOptions emulator;
+  emulator.steering_zero_offset_rad = 0.03;
+  Rig rig(Scenario("{}", "  event_3: {time_s: 2, steering_angle_deg: 15}\n"), {}, emulator);
+  // When it runs for 6 s.
+  rig.RunUntil(6.0);
+  // Then the road wheels stand at 15 deg: the slave's loop trimmed the ECU's offset out.
+  const double target_rad = 15.0 * std::numbers::pi / 180.0;
+  EXPECT_NEAR(rig.vehicle().road_wheel_angle_rad, target_rad, 0.003);
+  EXPECT_NEAR(rig.last().commands.steering.road_wheel_angle_rad, target_rad - 0.03, 0.005);
+  EXPECT_GT(rig.vehicle().yaw_rate_radps, 0.1);  // turning left
+  EXPECT_EQ(rig.last().supervisor.mode, SupervisorMode::kDriving);
+  EXPECT_GT(rig.last().vehicle_state.angular_rate_V_radps[2], 0.1);
+}
+
+TEST(SlaveVehicle, BrakesToAStandstill) {
+  // Given a driver who accelerates, then brakes at half pedal from 5 s, on a stretched cable.
+  sim::EmulatorOptions emulator;
+  emulator.brake_cable_offset_m = -0.002;
+  Rig rig(Scenario("{}", "  event_3: {time_s: 5, throttle_fraction: 0, brake_fraction: 0.5}\n"),
+          {}, emulator);
+  rig.RunUntil(5.0);
+  const double speed_at_brake = rig.vehicle().speed_mps;
+  ASSERT_GT(speed_at_brake, 2.0);
+  // When it runs on for 5 s.
+  rig.RunUntil(10.0);
+  // Then the vehicle stands still, still in the operator's hands, and the cable stands where
+  // the pedal asks (the slave's loop made up the stretch).
+  EXPECT_LT(std::abs(rig.vehicle().speed_mps), 0.01);
+  EXPECT_EQ(rig.last().supervisor.mode, SupervisorMode::kDriving);
+  const BrakeConfig& brake = rig.controller().config().brake;
+  const double setpoint_m = brake.cable_slack_m + 0.5 * (brake.full_stroke_m - brake.cable_slack_m);
+  EXPECT_NEAR(rig.last().brake_cable_setpoint_m, setpoint_m, 1e-12);
+  EXPECT_NEAR(rig.vehicle().brake_cable_position_m, setpoint_m, 2e-4);
+}
+
+TEST(SlaveVehicle, StopsForAnObstacleTheDriverIgnores) {
+  // Given a pole 20 m ahead and a driver who keeps the throttle open.
+  Rig rig(Scenario("\n  obstacle_1: {shape: circle, center_m: [20, 0], radius_m: 0.3}", ""));
+  // When it runs for 20 s.
+  const std::optional<double> stop_s = rig.RunUntilMode(20.0, SupervisorMode::kObstacleStop);
+  // Then the supervisor stopped the vehicle short of the pole and holds it there.
+  ASSERT_TRUE(stop_s);
+  EXPECT_EQ(rig.last().supervisor.mode, SupervisorMode::kObstacleStop);
+  EXPECT_LT(std::abs(rig.vehicle().speed_mps), 0.01);
+  const double front_x_m = rig.vehicle().x_W_m + 1.95;  // the front bumper (laser mount)
+  EXPECT_LT(front_x_m, 20.0 - 0.3);
+  EXPECT_GT(front_x_m, 20.0 - 0.3 - 3.0);  // not absurdly early either
+  EXPECT_EQ(rig.last().throttle_applied_fraction, 0.0);
+  EXPECT_TRUE(rig.last().ranges.laser_valid);
+}
+
+TEST(SlaveVehicle, LinkLossStopsUnderControlAndHolds) {
+  // Given a driver whose samples stop at 5 s.
+  sim::ScriptedDriverOptions driver;
+  driver.link_loss_at_s = 5.0;
+  Rig rig(Scenario("{}", ""), driver);
+  rig.RunUntil(5.0);
+  ASSERT_GT(rig.vehicle().speed_mps, 2.0);
+  const double speed_at_loss = rig.vehicle().speed_mps;
+  // When it runs on.
+  std::optional<double> stop_s;
+  std::optional<double> standstill_s;
+  rig.RunUntil(12.0, [&](const SlaveStepResult& r) {
+    if (!stop_s && r.supervisor.mode == SupervisorMode::kStopping) stop_s = r.now_s;
+    if (!standstill_s && std::abs(rig.vehicle().speed_mps) < 0.01) standstill_s = r.now_s;
+  });
+  // Then the supervisor noticed within the link-loss timeout, stopped at about the controlled
+  // deceleration (2.5 m/s^2), and holds the brake; it is not a fault.
+  ASSERT_TRUE(stop_s);
+  EXPECT_LT(*stop_s - 5.0, 0.1 + 2 * kPeriod_s);
+  ASSERT_TRUE(standstill_s);
+  const double mean_deceleration = speed_at_loss / (*standstill_s - *stop_s);
+  EXPECT_NEAR(mean_deceleration, 2.5, 0.5);
+  EXPECT_EQ(rig.last().supervisor.mode, SupervisorMode::kStopping);
+  EXPECT_EQ(rig.last().supervisor.stop_cause, StopCause::kLinkLoss);
+  EXPECT_EQ(rig.last().supervisor.latched_faults, 0U);
+  EXPECT_GT(rig.vehicle().brake_cable_position_m, 0.02);  // the hold
+}
+
+TEST(SlaveVehicle, ACorruptedFeedbackCrcIsAFaultStopAfterThreeFrames) {
+  // Given a steering ECU whose feedback CRC goes bad at 3 s.
+  Rig rig(Scenario("{}", ""));
+  rig.AddFault("crc:0x181@3");
+  // When it runs.
+  const std::optional<double> fault_s = rig.RunUntilMode(6.0, SupervisorMode::kFaultStop);
+  // Then the third bad frame in a row (10 ms apart) latched a fault stop with full brake.
+  ASSERT_TRUE(fault_s);
+  EXPECT_NEAR(*fault_s, 3.0 + 0.02, 0.011);
+  EXPECT_NE(rig.last().supervisor.latched_faults & fault::E2eErrors(Ecu::kSteering), 0U);
+  EXPECT_TRUE(rig.last().commands.brake.emergency_brake);
+  EXPECT_LT(std::abs(rig.vehicle().speed_mps), 0.01);
+}
+
+TEST(SlaveVehicle, AStuckCounterIsAFaultStop) {
+  Rig rig(Scenario("{}", ""));
+  rig.AddFault("counter:0x185@3");
+  const std::optional<double> fault_s = rig.RunUntilMode(6.0, SupervisorMode::kFaultStop);
+  ASSERT_TRUE(fault_s);
+  EXPECT_NE(rig.last().supervisor.latched_faults & fault::E2eErrors(Ecu::kSensor), 0U);
+  EXPECT_GT(rig.controller().io().counters().e2e_repeated, 2U);
+}
+
+TEST(SlaveVehicle, ReplayedFramesAreAFaultStop) {
+  // Given a node on the bus that records the wheel speeds and replays the last one 3 times.
+  Rig rig(Scenario("{}", ""));
+  const std::array filters{can::CanFilter::Standard(can::message_id::kWheelSpeeds)};
+  ASSERT_EQ(rig.other().SetReceiveFilters(filters), can::CanStatus::kOk);
+  rig.RunUntil(3.0);
+  ASSERT_EQ(rig.last().supervisor.mode, SupervisorMode::kDriving);
+  can::CanFrame frame;
+  can::CanFrame last;
+  while (rig.other().Receive(frame, std::chrono::nanoseconds{0}) == can::CanStatus::kOk) last = frame;
+  ASSERT_EQ(last.id, can::message_id::kWheelSpeeds);
+  // When the replays reach the slave between two genuine frames.
+  for (int i = 0; i < 3; ++i) ASSERT_EQ(rig.other().Send(last), can::CanStatus::kOk);
+  rig.StepOnce();
+  // Then: three repeated counters in a row are a fault stop.
+  EXPECT_EQ(rig.last().supervisor.mode, SupervisorMode::kFaultStop);
+  EXPECT_NE(rig.last().supervisor.latched_faults & fault::E2eErrors(Ecu::kSensor), 0U);
+}
+
+TEST(SlaveVehicle, TwoReplayedFramesAreToleratedButCounted) {
+  Rig rig(Scenario("{}", ""));
+  const std::array filters{can::CanFilter::Standard(can::message_id::kWheelSpeeds)};
+  ASSERT_EQ(rig.other().SetReceiveFilters(filters), can::CanStatus::kOk);
+  rig.RunUntil(3.0);
+  can::CanFrame frame;
+  can::CanFrame last;
+  while (rig.other().Receive(frame, std::chrono::nanoseconds{0}) == can::CanStatus::kOk) last = frame;
+  for (int i = 0; i < 2; ++i) ASSERT_EQ(rig.other().Send(last), can::CanStatus::kOk);
+  rig.RunUntil(4.0);
+  EXPECT_EQ(rig.last().supervisor.mode, SupervisorMode::kDriving);
+  EXPECT_EQ(rig.controller().io().counters().e2e_repeated, 2U);
+}
+
+TEST(SlaveVehicle, CorruptFaultFramesFromANodeAreAFaultStop) {
+  // Given a node that sends three steering fault reports with a wrong CRC (the steering ECU
+  // sends none while it is healthy, so no good frame comes between them).
+  Rig rig(Scenario("{}", ""));
+  rig.RunUntil(3.0);
+  can::CanFrame corrupt;
+  corrupt.id = can::message_id::Fault(can::Ecu::kSteering);
+  corrupt.dlc = 8;
+  corrupt.data = {0x00, 0x01, 0, 0, 0, 0, 0, 0};
+  for (int i = 0; i < 3; ++i) ASSERT_EQ(rig.other().Send(corrupt), can::CanStatus::kOk);
+  rig.StepOnce();
+  EXPECT_EQ(rig.last().supervisor.mode, SupervisorMode::kFaultStop);
+  EXPECT_NE(rig.last().supervisor.latched_faults & fault::E2eErrors(Ecu::kSteering), 0U);
+}
+
+TEST(SlaveVehicle, AFeedbackFrameThatStopsIsATimeoutFault) {
+  // Given a brake ECU whose feedback stops at 3 s.
+  Rig rig(Scenario("{}", ""));
+  rig.AddFault("stop:0x182@3");
+  const std::optional<double> fault_s = rig.RunUntilMode(6.0, SupervisorMode::kFaultStop);
+  // Then the protocol's 50 ms timeout latched a feedback-timeout fault stop.
+  ASSERT_TRUE(fault_s);
+  EXPECT_NEAR(*fault_s - 3.0, 0.05, 0.011);
+  EXPECT_EQ(rig.last().supervisor.latched_faults, fault::FeedbackTimeout(Ecu::kBrake));
+  EXPECT_FALSE(rig.last().can_health.ecus[static_cast<std::size_t>(Ecu::kBrake)].tracking_error);
+  EXPECT_LT(std::abs(rig.vehicle().speed_mps), 0.01);
+}
+
+TEST(SlaveVehicle, AStalledSteeringMotorIsATrackingFault) {
+  // Given a steering motor that stalls at 2 s and a driver who steers at 3 s.
+  Rig rig(Scenario("{}", "  event_3: {time_s: 3, steering_angle_deg: 20}\n"));
+  rig.AddFault("stall@2");
+  const std::optional<double> fault_s = rig.RunUntilMode(8.0, SupervisorMode::kFaultStop);
+  ASSERT_TRUE(fault_s);
+  EXPECT_GT(*fault_s, 3.0);
+  EXPECT_NE(rig.last().supervisor.latched_faults & fault::TrackingError(Ecu::kSteering), 0U);
+  EXPECT_LT(std::abs(rig.vehicle().road_wheel_angle_rad), 0.01);
+}
+
+TEST(SlaveVehicle, CorruptCommandsMakeTheEcuReportAFatalFault) {
+  // Given a node that sends three steering commands with a wrong CRC.
+  Rig rig(Scenario("{}", ""));
+  rig.RunUntil(3.0);
+  can::CanFrame corrupt;
+  corrupt.id = can::message_id::kSteeringCommand;
+  corrupt.dlc = 5;
+  corrupt.data = {0x00, 0x11, 0, 0, 0, 0, 0, 0};
+  for (int i = 0; i < 3; ++i) ASSERT_EQ(rig.other().Send(corrupt), can::CanStatus::kOk);
+  // When the ECUs and the slave run on.
+  const std::optional<double> fault_s = rig.RunUntilMode(4.0, SupervisorMode::kFaultStop);
+  // Then the steering ECU latched its own fault, reported it, and the slave stopped.
+  ASSERT_TRUE(fault_s);
+  EXPECT_TRUE(rig.emulator().command_state(0).e2e_fault);
+  EXPECT_NE(rig.last().supervisor.latched_faults & fault::EcuReported(Ecu::kSteering), 0U);
+}
+
+TEST(SlaveVehicle, GarbageFromTheLaserStopsTheVehicle) {
+  // A laser that reads uniform garbage over its range reports obstacles that are not there;
+  // the supervisor cannot tell, and stopping is the safe side.
+  Rig rig(Scenario("{}", ""));
+  rig.AddFault("garbage:laser@3");
+  rig.RunUntil(12.0);
+  EXPECT_LT(std::abs(rig.vehicle().speed_mps), 0.01);
+  EXPECT_EQ(rig.last().supervisor.mode, SupervisorMode::kObstacleStop);
+}
+
+TEST(SlaveVehicle, NoEcusMeansTimeoutsAfterTheStartupGrace) {
+  // Given a slave alone on the bus.
+  const SlaveConfig config = LoadSlaveConfig(TELEOP_SLAVE_YAML);
+  auto bus = can::InProcessCanBus::Create();
+  can::InProcessCanPort port = bus->Attach("slave");
+  ManualDriverControlsSource driver;
+  SlaveController controller(config, port, driver);
+  // When it runs through the grace and past the longest timeout.
+  std::uint32_t faults_at_grace = 0;
+  for (int k = 0; k <= 400; ++k) {
+    const double t = kPeriod_s * k;
+    controller.Step(t);
+    if (t <= config.can.startup_grace_s) faults_at_grace = controller.last().supervisor.latched_faults;
+  }
+  // Then there was no fault within the grace, and every ECU timed out after it.
+  EXPECT_EQ(faults_at_grace, 0U);
+  for (std::size_t i = 0; i < kEcuCount; ++i) {
+    EXPECT_TRUE(controller.last().can_health.ecus[i].feedback_timeout) << i;
+  }
+  EXPECT_EQ(controller.last().supervisor.mode, SupervisorMode::kFaultStop);
+  EXPECT_FALSE(controller.last().commands.steering.enable);  // never drives a motor blind
+  EXPECT_TRUE(controller.last().commands.brake.emergency_brake);
+}
+
+}  // namespace
+}  // namespace teleop::slave
