@@ -297,10 +297,22 @@ TEST(Washout, StaleCueReturnsSmoothlyToNeutralAndStaysThere) {
     if (nan_instead_of_stale) lost.specific_force_V_mps2.x() = std::nan("");
     double last_engagement = 1.0;
     double max_tilt_rate = 0.0;
+    double max_acceleration_fraction = 0.0;  // of Table 2, worst axis
     Eigen::Vector2d last_tilt = state.tilt_rad;
+    PoseVector last_velocity = state.limiter.velocity;
     for (int k = 0; k < 15000; ++k) {
       const WashoutOutput out = recorder.Step(state, lost, nan_instead_of_stale);
       EXPECT_FALSE(out.cue_used);
+      // Smooth: the limiter never has to step in, and the accelerations stay far below
+      // Table 2's (the held cue washes out instead of jumping to neutral).
+      EXPECT_TRUE(out.limiter.on_request) << "cycle " << k;
+      for (Eigen::Index i = 0; i < 6; ++i) {
+        const double a = std::abs(state.limiter.velocity[i] - last_velocity[i]) / period;
+        max_acceleration_fraction = std::max(
+            max_acceleration_fraction,
+            a / washout.config.limits.axes[static_cast<std::size_t>(i)].acceleration);
+      }
+      last_velocity = state.limiter.velocity;
       EXPECT_LE(out.engagement, last_engagement);
       last_engagement = out.engagement;
       max_tilt_rate =
@@ -309,6 +321,7 @@ TEST(Washout, StaleCueReturnsSmoothlyToNeutralAndStaysThere) {
     }
     // The tilt went home within its own rate limit.
     EXPECT_LE(max_tilt_rate, DegToRad(3.0) * (1.0 + 1e-12));
+    EXPECT_LT(max_acceleration_fraction, 0.25);
     EXPECT_EQ(last_engagement, 0.0);
     EXPECT_LE((recorder.poses().back() - home).cwiseAbs().maxCoeff(), 1e-12);
     const std::size_t rested = recorder.poses().size();
@@ -320,6 +333,22 @@ TEST(Washout, StaleCueReturnsSmoothlyToNeutralAndStaysThere) {
       ASSERT_LE((recorder.poses()[k] - home).cwiseAbs().maxCoeff(), 1e-12) << "cycle " << k;
     }
   }
+}
+
+// After a full fade-out, a cue that comes back already sustained (the car still turning when
+// the link returns) restarts the channels at rest: no onset surge, only the tilt and a fade-in.
+TEST(Washout, ReturningSustainedCueGivesNoOnset) {
+  const Washout washout = MakeWashout(WashoutConfig{});
+  WashoutState state = WashoutStart(washout);
+  Recorder recorder(washout);
+  double peak_translation = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    const WashoutOutput out = recorder.Step(state, Force(1.0, 1.0), true);
+    peak_translation = std::max(peak_translation, out.request_offset.head<3>().cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(peak_translation, 1e-12);
+  EXPECT_NEAR(recorder.poses().back()[3], std::asin(1.0 / (kG * std::cos(std::asin(1.0 / kG)))),
+              1e-9);
 }
 
 // Seeded random input, with NaN and inf bursts, huge values and random staleness: every

@@ -154,6 +154,7 @@ Washout MakeWashout(const WashoutConfig& config) {
 WashoutState WashoutStart(const Washout& washout) noexcept {
   WashoutState state;
   state.fade_phase = 1.0;
+  state.held_cue.specific_force_V_mps2 = Eigen::Vector3d(0.0, 0.0, kStandardGravity_mps2);
   state.limiter = control::MotionLimiterStartAt(washout.config.limits, washout.config.limits.home);
   return state;
 }
@@ -166,23 +167,24 @@ WashoutOutput WashoutStep(const Washout& washout, WashoutState& state, const Veh
   WashoutOutput out;
   out.cue_used = cue_fresh && IsFinite(cue);
 
-  // Neutral input when there is no cue: a level vehicle at rest.
-  Eigen::Vector3d force = Eigen::Vector3d(0.0, 0.0, g);
-  Eigen::Vector3d rate = Eigen::Vector3d::Zero();
+  // Without a cue the translational and rotational channels keep the last cue they used
+  // (a held input washes out through the high-passes, where a jump to neutral would be a
+  // step: a jolt) while they fade; the tilt is fed a level vehicle and goes back to level.
   if (out.cue_used) {
-    force = cue.specific_force_V_mps2;
-    rate = cue.angular_rate_V_radps;
+    state.held_cue = cue;
   }
+  const Eigen::Vector3d& force = state.held_cue.specific_force_V_mps2;
+  const Eigen::Vector3d& rate = state.held_cue.angular_rate_V_radps;
+  const Eigen::Vector3d tilt_force =
+      out.cue_used ? cue.specific_force_V_mps2 : Eigen::Vector3d(0.0, 0.0, g);
 
+  // Fully faded out (at start-up, or after a loss): the channels are restarted at rest on
+  // this cycle's input, so a cue that returns mid-manoeuvre gives no onset of its own.
+  const bool restart = state.fade_phase >= 1.0;
   // Engagement: the phase walks towards 0 with a cue and towards 1 without, in fade_time_s.
   const double phase_step = period / config.fade_time_s;
   state.fade_phase = std::clamp(state.fade_phase + (out.cue_used ? -phase_step : phase_step),
                                 0.0, 1.0);
-  if (!out.cue_used && state.fade_phase >= 1.0) {
-    // Fully faded: forget the channels' history so that they restart from rest.
-    state.translation = {};
-    state.rotation = {};
-  }
   const double engagement = 0.5 * (1.0 + std::cos(std::numbers::pi * state.fade_phase));
   out.engagement = engagement;
 
@@ -191,12 +193,18 @@ WashoutOutput WashoutStep(const Washout& washout, WashoutState& state, const Veh
   for (std::size_t i = 0; i < 3; ++i) {
     const TranslationAxisConfig& axis = config.translation[i];
     TranslationAxisState& s = state.translation[i];
+    const auto& sections = washout.translation_high_pass[i];
     const double gravity = i == 2 ? g : 0.0;
     const double limit = axis.input_limit_mps2;
     const double input = std::clamp(axis.gain * (force[static_cast<Eigen::Index>(i)] - gravity),
                                     -limit, limit);
-    double a = FilterStep(washout.translation_high_pass[i][0], s.high_pass[0], input);
-    a = FilterStep(washout.translation_high_pass[i][1], s.high_pass[1], a);
+    if (restart) {
+      s = TranslationAxisState{};
+      s.high_pass[0] = FilterRestingState(sections[0], input);
+      s.high_pass[1] = FilterRestingState(sections[1], 0.0);
+    }
+    double a = FilterStep(sections[0], s.high_pass[0], input);
+    a = FilterStep(sections[1], s.high_pass[1], a);
     const double v = s.velocity_mps + 0.5 * period * (a + s.acceleration_mps2);
     s.position_m += 0.5 * period * (v + s.velocity_mps);
     s.velocity_mps = v;
@@ -207,9 +215,9 @@ WashoutOutput WashoutStep(const Washout& washout, WashoutState& state, const Veh
   // Tilt coordination: the tilt whose gravity component reads as the low-passed force.
   const TiltConfig& tilt = config.tilt;
   const double fx = FilterStep(washout.tilt_low_pass, state.tilt_low_pass[0],
-                               std::clamp(tilt.gain * force.x(), -g, g));
+                               std::clamp(tilt.gain * tilt_force.x(), -g, g));
   const double fy = FilterStep(washout.tilt_low_pass, state.tilt_low_pass[1],
-                               std::clamp(tilt.gain * force.y(), -g, g));
+                               std::clamp(tilt.gain * tilt_force.y(), -g, g));
   const double sin_max = std::sin(tilt.max_tilt_rad);
   const double pitch_target = -std::asin(std::clamp(fx / g, -sin_max, sin_max));
   const double roll_target =
@@ -226,10 +234,16 @@ WashoutOutput WashoutStep(const Washout& washout, WashoutState& state, const Veh
     const RotationAxisConfig& axis = config.rotation[i];
     RotationAxisState& s = state.rotation[i];
     const double limit = axis.input_limit_radps;
+    const auto& sections = washout.rotation_high_pass[i];
     const double input =
         std::clamp(axis.gain * rate[static_cast<Eigen::Index>(i)], -limit, limit);
-    double w = FilterStep(washout.rotation_high_pass[i][0], s.high_pass[0], input);
-    w = FilterStep(washout.rotation_high_pass[i][1], s.high_pass[1], w);
+    if (restart) {
+      s = RotationAxisState{};
+      s.high_pass[0] = FilterRestingState(sections[0], input);
+      s.high_pass[1] = FilterRestingState(sections[1], 0.0);
+    }
+    double w = FilterStep(sections[0], s.high_pass[0], input);
+    w = FilterStep(sections[1], s.high_pass[1], w);
     s.angle_rad += 0.5 * period * (w + s.rate_radps);
     s.rate_radps = w;
     rotation_rad[static_cast<Eigen::Index>(i)] = s.angle_rad;

@@ -39,11 +39,14 @@
 /// 1 - cos(25 deg) = 10 % at the tilt limit).
 ///
 /// A cue that is not fresh (the caller says so: a stale or missing source) or not finite is
-/// "no cue": the filters are fed neutral input (no acceleration, no rate), the translational
-/// and rotational channels are faded out by a raised-cosine engagement factor over
-/// `fade_time_s`, and the tilt returns to level at its own rate and acceleration limits. Once
-/// fully faded the channels' filters are cleared, so the platform rests at home exactly until
-/// a cue returns, then fades back in the same way. The washout also starts faded out.
+/// "no cue": the translational and rotational channels hold the last cue they used (so that
+/// their high-passes wash it out smoothly; a jump to a neutral input would be a step, i.e. a
+/// jolt) and are faded out by a raised-cosine engagement factor over `fade_time_s`; the tilt
+/// is fed a level vehicle and returns to level at its own rate and acceleration limits. Once
+/// fully faded, translation and rotation are exactly home, and the channels are restarted at
+/// rest on each cycle's input, so a cue that returns mid-manoeuvre (or is already sustained
+/// at start-up) gives no onset cue of its own; the channels then fade back in the same way.
+/// The washout starts faded out.
 
 #include <array>
 #include <string>
@@ -167,6 +170,7 @@ struct WashoutState {
   Eigen::Vector2d tilt_rad = Eigen::Vector2d::Zero();          ///< roll, pitch
   Eigen::Vector2d tilt_rate_radps = Eigen::Vector2d::Zero();   ///< roll, pitch
   double fade_phase = 1.0;  ///< 0 engaged .. 1 faded out
+  VehicleCue held_cue{};    ///< the last cue used (a level vehicle at rest before the first)
   control::MotionLimiterState limiter{};
 };
 
