@@ -136,33 +136,48 @@ TEST(Washout, StartsAtHomeFadedOutAndFadesIn) {
 // (tilt gain 1) and no translation; on the way the tilt rate never exceeds 3 deg/s and the
 // platform first surges forward.
 TEST(Washout, SustainedForwardAccelerationEndsAsNoseUpTiltAndNoTranslation) {
-  const Washout washout = MakeWashout(WashoutConfig{});
-  const double period = washout.config.period_s;
-  WashoutState state = WashoutStart(washout);
-  Recorder recorder(washout);
-  Engage(recorder, state, 3.0, period);
-  const std::size_t onset = recorder.poses().size();
-  double max_tilt_rate = 0.0;
-  double peak_x = 0.0;
-  Eigen::Vector2d last_tilt = state.tilt_rad;
-  for (int k = 0; k < 60000; ++k) {
-    const WashoutOutput out = recorder.Step(state, Force(2.0, 0.0), true);
-    max_tilt_rate = std::max(max_tilt_rate, ((out.tilt_rad - last_tilt) / period).cwiseAbs().maxCoeff());
-    last_tilt = out.tilt_rad;
-    peak_x = std::max(peak_x, out.pose_AB[0]);
+  for (const double period : {0.001, 0.01}) {  // the master's loop rate, and a 100 Hz one
+    WashoutConfig config;
+    config.period_s = period;
+    config.limits.period_s = period;
+    const Washout washout = MakeWashout(config);
+    WashoutState state = WashoutStart(washout);
+    Recorder recorder(washout);
+    Engage(recorder, state, 3.0, period);
+    const std::size_t onset = recorder.poses().size();
+    double max_tilt_rate = 0.0;
+    double peak_x = 0.0;
+    Eigen::Vector2d last_tilt = state.tilt_rad;
+    const int steps = static_cast<int>(std::lround(60.0 / period));
+    for (int k = 0; k < steps; ++k) {
+      const WashoutOutput out = recorder.Step(state, Force(2.0, 0.0), true);
+      max_tilt_rate =
+          std::max(max_tilt_rate, ((out.tilt_rad - last_tilt) / period).cwiseAbs().maxCoeff());
+      last_tilt = out.tilt_rad;
+      peak_x = std::max(peak_x, out.pose_AB[0]);
+    }
+    const PoseVector offset = recorder.poses().back() - washout.config.limits.home;
+    EXPECT_NEAR(offset[4], -std::asin(2.0 / kG), 1e-9) << "T = " << period;  // nose up
+    EXPECT_NEAR(offset[3], 0.0, 1e-12);
+    EXPECT_NEAR(offset[0], 0.0, 1e-6) << "T = " << period;
+    EXPECT_NEAR(offset[1], 0.0, 1e-12);
+    EXPECT_NEAR(offset[2], 0.0, 1e-12);
+    // The onset cue, a forward surge: the position's response to a step a = 0.5 * 2 m/s^2
+    // through s^3 / ((s + p)^2 (s + q)) and 1 / s^2 is a [e^{-qt} / (p - q)^2 - (1 / (p - q)^2
+    // + t / (p - q)) e^{-pt}], p = 2.5, q = 0.5 rad/s; its peak, sampled finely here.
+    double analytic_peak = 0.0;
+    for (double t = 0.0; t < 10.0; t += 1e-4) {
+      const double p = 2.5, q = 0.5, a = 1.0, d = p - q;
+      analytic_peak = std::max(
+          analytic_peak, a * (std::exp(-q * t) / (d * d) - (1.0 / (d * d) + t / d) * std::exp(-p * t)));
+    }
+    EXPECT_NEAR(peak_x - washout.config.limits.home[0], analytic_peak, 5e-4) << "T = " << period;
+    const double limit = DegToRad(3.0);
+    EXPECT_LE(max_tilt_rate, limit * (1.0 + 1e-12));
+    EXPECT_GT(max_tilt_rate, 0.99 * limit);  // the limit is what shapes the tilt here
+    // The output pitch is the tilt alone here, so its rate obeys the same limit.
+    EXPECT_LE(recorder.MaxRate(4, onset), limit * (1.0 + 1e-9));
   }
-  const PoseVector offset = recorder.poses().back() - washout.config.limits.home;
-  EXPECT_NEAR(offset[4], -std::asin(2.0 / kG), 1e-9);  // nose up
-  EXPECT_NEAR(offset[3], 0.0, 1e-12);
-  EXPECT_NEAR(offset[0], 0.0, 1e-6);
-  EXPECT_NEAR(offset[1], 0.0, 1e-12);
-  EXPECT_NEAR(offset[2], 0.0, 1e-12);
-  EXPECT_GT(peak_x - washout.config.limits.home[0], 0.02);  // the onset cue: a forward surge
-  const double limit = DegToRad(3.0);
-  EXPECT_LE(max_tilt_rate, limit * (1.0 + 1e-12));
-  EXPECT_GT(max_tilt_rate, 0.99 * limit);  // the limit is what shapes the tilt here
-  // The output pitch is the tilt alone here, so its rate obeys the same limit.
-  EXPECT_LE(recorder.MaxRate(4, onset), limit * (1.0 + 1e-9));
 }
 
 TEST(Washout, TiltGainScalesTheSustainedTilt) {
