@@ -250,6 +250,21 @@ TEST(Washout, SecondOrderTranslationLeavesTheAnalyticOffset) {
   EXPECT_NEAR(recorder.poses().back()[0], config.translation[0].gain * 0.4 / (wn * wn), 1e-6);
 }
 
+// With a first-order rotational high-pass, a sustained rate r leaves the angle r / w_c (the
+// reason the default is second order).
+TEST(Washout, FirstOrderRotationLeavesTheAnalyticAngle) {
+  WashoutConfig config;
+  config.rotation[0].high_pass_order = 1;
+  const Washout washout = MakeWashout(config);
+  WashoutState state = WashoutStart(washout);
+  Recorder recorder(washout);
+  Engage(recorder, state, 3.0, config.period_s);
+  VehicleCue rolling = Level();
+  rolling.angular_rate_V_radps.x() = 0.1;
+  for (int k = 0; k < 20000; ++k) recorder.Step(state, rolling, true);
+  EXPECT_NEAR(recorder.poses().back()[3], 0.1 / config.rotation[0].natural_frequency_radps, 1e-6);
+}
+
 // Heave: a step of vertical specific force lifts the platform and washes out to home.
 TEST(Washout, HeaveStepWashesOut) {
   const Washout washout = MakeWashout(WashoutConfig{});

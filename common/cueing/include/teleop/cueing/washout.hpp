@@ -81,8 +81,9 @@ struct TranslationAxisConfig {
 
 /// Tilt coordination (roll and pitch of B from f_y and f_x).
 ///
-/// Default choices: gain 1 (a sustained acceleration is felt at its full size, which Table 2
-/// allows up to g sin(20 deg) = 3.4 m/s^2); a second-order low-pass at 5 rad/s, zeta 1 (it
+/// Default choices: gain 1 (a sustained acceleration is felt at its full size, up to
+/// g sin(20 deg) = 3.4 m/s^2: the 20 deg cap leaves 5 deg of Table 2's 25 deg to the
+/// rotational channel); a second-order low-pass at 5 rad/s, zeta 1 (it
 /// only needs to keep the onset's high frequencies out, the rate limit does the rest);
 /// 3 deg/s, the usual rotation perception threshold; 10 deg/s^2, well inside Table 2's
 /// 60 deg/s^2 so that the limiter follows the tilt exactly.
@@ -110,7 +111,7 @@ struct RotationAxisConfig {
 
 /// Thesis Table 2 as a control::MotionLimiterConfig about `home` (m, rad): ±125 mm,
 /// 300 mm/s in x, y, z; 0.3 g in x, y and 0.5 g in z; ±25 deg, 20 deg/s, 60 deg/s^2 in roll,
-/// pitch, yaw. Not real-time safe only in that it is meant for configuration time.
+/// pitch, yaw. Real-time safe (but meant for configuration time).
 [[nodiscard]] control::MotionLimiterConfig Table2MotionLimits(double period_s,
                                                               const PoseVector& home) noexcept;
 
