@@ -18,7 +18,7 @@ target_include_directories(teleop_dds PUBLIC
 # Participant::Native() (the spy) link fastrtps themselves.
 target_link_libraries(teleop_dds
   PUBLIC teleop::messages
-  PRIVATE teleop::idl teleop::core fastrtps fastcdr Threads::Threads)
+  PRIVATE teleop::idl fastrtps fastcdr Threads::Threads)
 target_compile_definitions(teleop_dds PRIVATE
   TELEOP_SOURCE_DDS_DIR="${TELEOP_SOURCE_DDS_DIR}"
   TELEOP_INSTALLED_DDS_DIR="${TELEOP_INSTALLED_DDS_DIR}")
