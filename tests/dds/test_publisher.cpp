@@ -4,7 +4,10 @@
 //       [--key ID] [--writer-profile NAME --extra-profiles FILE]
 //       [--profile lan --interface IP --peer IP]
 
+#include <sys/prctl.h>
+
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -67,6 +70,8 @@ int Run(const Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Never outlive the test that started it, even when that test aborts.
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
   Args args;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
