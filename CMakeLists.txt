@@ -51,4 +51,5 @@ if(TELEOP_BUILD_TESTS OR TELEOP_BUILD_BENCHMARKS)
 endif()
 
 install(FILES deploy/config/platform.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/teleop)
+install(FILES deploy/config/slave.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/teleop)
 install(FILES deploy/dds/teleop_profiles.xml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/teleop/dds)

@@ -27,3 +27,18 @@ target_link_libraries(teleop_vehicle_sim
   PUBLIC teleop::slave_lib teleop::can teleop::vehicle
   PRIVATE teleop::core)
 teleop_set_warnings(teleop_vehicle_sim)
+
+add_executable(teleop-slave
+  src/main.cpp
+  src/step_log.cpp)
+target_link_libraries(teleop-slave PRIVATE
+  teleop::slave_lib teleop::vehicle_sim teleop::vehicle teleop::can teleop::core CLI11::CLI11
+  Threads::Threads)
+teleop_set_warnings(teleop-slave)
+install(TARGETS teleop-slave RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+add_executable(teleop-vehicle-sim sim/vehicle_sim_main.cpp)
+target_link_libraries(teleop-vehicle-sim PRIVATE
+  teleop::vehicle_sim teleop::vehicle teleop::can teleop::core CLI11::CLI11)
+teleop_set_warnings(teleop-vehicle-sim)
+install(TARGETS teleop-vehicle-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

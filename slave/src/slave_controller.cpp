@@ -222,6 +222,7 @@ const SlaveStepResult& SlaveController::Step(double now_s) noexcept {
   result_.supervisor = supervisor_.Step(input);
   result_.speed_mps = input.speed_mps;
   result_.can_health = input.can;
+  result_.measured = m;
   const SupervisorOutput& out = result_.supervisor;
 
   UpdateThrottle(out, dt_s);

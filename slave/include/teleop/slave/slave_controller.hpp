@@ -42,6 +42,7 @@ struct SlaveStepResult {
   messages::VehicleState vehicle_state;
   messages::Ranges ranges;
   CanHealth can_health;  ///< with the actuator loops' tracking errors
+  MeasuredVehicle measured;  ///< the decoded CAN values this cycle saw (for the log)
 };
 
 class SlaveController {

@@ -1,0 +1,30 @@
+# The slave's acceptance drive (issue 6): accelerate, an S-bend (steer left, then right), brake
+# to a standstill, drive off again towards a wall that the driver ignores: the supervisor
+# stops for it. World frame W: x east, y north, metres; start at the origin facing east.
+# Run with teleop-slave --link-loss-at S for the link-loss stop. Format:
+# common/vehicle/include/teleop/vehicle/scenario.hpp.
+
+name: slave_drive
+description: "Accelerate, S-bend, brake to a stop, drive on into an obstacle stop."
+duration_s: 24
+
+start: {x_m: 0, y_m: 0, yaw_deg: 0}
+
+obstacles:
+  # A wall across the road, 4 m wide, its face at x = 44 m.
+  obstacle_1: {shape: box, center_m: [44.3, 0.5], half_extents_m: [0.3, 2.0], yaw_deg: 0}
+
+timeline:
+  # Armed: dead-man held, drive, foot on the brake (the supervisor's safe first command).
+  event_1: {time_s: 0, enable: true, gear: drive, throttle_fraction: 0, brake_fraction: 0.4,
+            steering_angle_deg: 0}
+  # Accelerate.
+  event_2: {time_s: 1, brake_fraction: 0, throttle_fraction: 0.4}
+  # The S-bend: left, right, straight.
+  event_3: {time_s: 4, steering_angle_deg: 6}
+  event_4: {time_s: 5.5, steering_angle_deg: -6}
+  event_5: {time_s: 7, steering_angle_deg: 0}
+  # Brake to a standstill.
+  event_6: {time_s: 8, throttle_fraction: 0, brake_fraction: 0.5}
+  # Drive off again; the driver keeps the throttle open into the wall.
+  event_7: {time_s: 12, brake_fraction: 0, throttle_fraction: 0.3}

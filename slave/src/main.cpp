@@ -1,0 +1,204 @@
+// teleop-slave: the vehicle's side of teleop. Runs the 200 Hz cycle (SlaveController) on a
+// PeriodicLoop against the vehicle's CAN bus (--can IFACE, SocketCAN) or against the ECU
+// emulator in-process on the in-process bus (--sim, the default). Until the DDS link is wired,
+// the driver controls come from the scenario's timeline (a scripted driver). Ends by itself
+// after --duration. Exit status: 0 after a run, 2 for a bad setup (configuration, scenario,
+// interface) and CLI11's for a bad command line.
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "step_log.hpp"
+#include "teleop/can/in_process_can_bus.hpp"
+#include "teleop/can/socket_can_port.hpp"
+#include "teleop/core/config_reader.hpp"
+#include "teleop/core/default_paths.hpp"
+#include "teleop/core/periodic_loop.hpp"
+#include "teleop/slave/sim/scripted_driver.hpp"
+#include "teleop/slave/sim/vehicle_emulator.hpp"
+#include "teleop/slave/slave_config.hpp"
+#include "teleop/slave/slave_controller.hpp"
+#include "teleop/vehicle/scenario.hpp"
+#include "teleop/vehicle/vehicle_config.hpp"
+
+namespace {
+
+constexpr int kExitSetupError = 2;
+
+struct Options {
+  std::string config;
+  std::optional<std::string> can_interface;  // set: SocketCAN; "" = the config's
+  bool sim = false;
+  std::string scenario;
+  std::string vehicle_config;
+  std::optional<double> duration_s;
+  std::string log;
+  std::optional<double> link_loss_at_s;
+  std::vector<std::string> faults;
+  std::uint64_t seed = 1;
+  int priority = 80;
+};
+
+int Run(const Options& options) {
+  using namespace teleop;
+  const std::filesystem::path config_path = options.config.empty()
+                                                ? DefaultConfigPath("slave.yaml")
+                                                : std::filesystem::path{options.config};
+  const slave::SlaveConfig config = slave::LoadSlaveConfig(config_path);
+  const vehicle::Scenario scenario = vehicle::LoadScenario(options.scenario);
+  const double duration_s = options.duration_s.value_or(scenario.duration_s);
+
+  slave::sim::ScriptedDriverOptions driver_options;
+  driver_options.link_loss_at_s = options.link_loss_at_s;
+  slave::sim::ScriptedDriverSource driver(scenario, driver_options);
+
+  // The bus: SocketCAN, or the in-process bus with the emulated ECUs on it.
+  std::unique_ptr<can::CanPort> slave_port;
+  std::shared_ptr<can::InProcessCanBus> bus;
+  std::optional<can::InProcessCanPort> ecu_port;
+  std::optional<slave::sim::VehicleEmulator> emulator;
+  if (options.can_interface) {
+    const std::string name =
+        options.can_interface->empty() ? config.can_interface : *options.can_interface;
+    slave_port = std::make_unique<can::SocketCanPort>(name);
+  } else {
+    bus = can::InProcessCanBus::Create();
+    slave_port = std::make_unique<can::InProcessCanPort>(bus->Attach("slave"));
+    ecu_port.emplace(bus->Attach("ecus"));
+    slave::sim::EmulatorOptions emulator_options;
+    emulator_options.vehicle = vehicle::LoadVehicleConfig(
+        options.vehicle_config.empty() ? DefaultConfigPath("vehicle.yaml")
+                                       : std::filesystem::path{options.vehicle_config});
+    emulator_options.seed = options.seed;
+    emulator_options.timeout_scale = config.can.timeout_scale;
+    emulator.emplace(emulator_options, scenario, *ecu_port);
+  }
+  for (const std::string& text : options.faults) {
+    if (!emulator) throw std::runtime_error("--fault needs --sim (the emulator runs elsewhere)");
+    const auto fault = slave::sim::ParseFault(text);
+    if (!fault) throw std::runtime_error(fault.error());
+    emulator->AddFault(*fault);
+  }
+  slave::SlaveController controller(config, *slave_port, driver);
+
+  std::ofstream csv;
+  if (!options.log.empty()) {
+    csv.open(options.log);
+    if (!csv) throw std::runtime_error("cannot write the log file " + options.log);
+  }
+  slave::StepLog log(options.log.empty() ? nullptr : &csv, std::cout);
+
+  const auto period = std::chrono::nanoseconds{
+      static_cast<std::int64_t>(std::llround(1e9 / config.loop_rate_hz))};
+  // The loop thread: emulated ECUs (in-process), then the slave's cycle, then the hand-off.
+  PeriodicLoop loop(
+      period,
+      [&](double now_s) {
+        if (emulator) emulator->Step(now_s);
+        log.Push(controller.Step(now_s));
+      },
+      options.priority, options.priority > 0);
+  std::cout << "teleop-slave: " << (emulator ? "simulated vehicle (in-process bus)"
+                                             : "CAN interface " + std::string(slave_port->name()))
+            << ", scenario " << scenario.name << ", " << duration_s << " s at "
+            << config.loop_rate_hz << " Hz" << std::endl;
+  const LoopSetup setup = loop.Start();
+  if (!setup.warning.empty()) std::cerr << "teleop-slave: warning: " << setup.warning << '\n';
+  // The main thread only waits for the end of the run; the loop keeps its own deadlines.
+  std::this_thread::sleep_for(std::chrono::duration<double>(duration_s));
+  loop.Stop();
+  log.Stop();
+
+  const slave::SlaveStepResult& last = controller.last();
+  const LoopStatistics stats = loop.Statistics();
+  const slave::VehicleIoCounters& io = controller.io().counters();
+  char line[600];
+  std::snprintf(line, sizeof line,
+                "teleop-slave: end t=%.3f s mode=%s stop_cause=%s faults=%s speed_mps=%.3f "
+                "steering_rad=%.4f cable_m=%.4f rejected=%llu\n"
+                "teleop-slave: can frames_received=%llu usable=%llu e2e_errors=%llu "
+                "repeated=%llu wrong_sequence=%llu sent=%llu send_failures=%llu\n"
+                "teleop-slave: loop cycles=%llu overruns=%llu cycle_max_s=%.6f log_dropped=%llu\n",
+                last.now_s - log.origin_s(), slave::ToString(last.supervisor.mode),
+                slave::ToString(last.supervisor.stop_cause),
+                slave::FaultNames(last.supervisor.latched_faults).c_str(), last.speed_mps,
+                last.measured.steering.road_wheel_angle_rad, last.measured.brake.cable_position_m,
+                static_cast<unsigned long long>(
+                    last.supervisor.rejected_counts[0] + last.supervisor.rejected_counts[1] +
+                    last.supervisor.rejected_counts[2] + last.supervisor.rejected_counts[3] +
+                    last.supervisor.rejected_counts[4] + last.supervisor.rejected_counts[5]),
+                static_cast<unsigned long long>(io.frames_received),
+                static_cast<unsigned long long>(io.frames_usable),
+                static_cast<unsigned long long>(io.e2e_errors),
+                static_cast<unsigned long long>(io.e2e_repeated),
+                static_cast<unsigned long long>(io.e2e_wrong_sequence),
+                static_cast<unsigned long long>(io.frames_sent),
+                static_cast<unsigned long long>(io.send_failures),
+                static_cast<unsigned long long>(stats.cycles),
+                static_cast<unsigned long long>(stats.overruns), stats.cycle_max_s,
+                static_cast<unsigned long long>(log.dropped()));
+  std::cout << line;
+  if (emulator) {
+    const vehicle::VehicleState& v = emulator->state();
+    std::snprintf(line, sizeof line, "teleop-slave: vehicle x_m=%.3f y_m=%.3f yaw_rad=%.3f speed_mps=%.3f\n",
+                  v.x_W_m, v.y_W_m, v.yaw_WV_rad, v.speed_mps);
+    std::cout << line;
+  }
+  std::cout.flush();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"teleop-slave: the vehicle's side of teleop (200 Hz actuator loops on CAN, "
+               "safety supervisor)"};
+  Options options;
+  app.add_option("--config", options.config,
+                 "slave configuration file (default: deploy/config/slave.yaml of the source "
+                 "tree, or the installed copy)");
+  CLI::Option* can = app.add_option("--can", options.can_interface,
+                                    "run on this SocketCAN interface (no name: the config's)")
+                         ->expected(0, 1);
+  CLI::Option* sim =
+      app.add_flag("--sim", options.sim, "run the ECU emulator in-process (the default)");
+  can->excludes(sim);
+  app.add_option("--scenario", options.scenario,
+                 "scenario file: the driver's timeline and, with --sim, the world")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--vehicle-config", options.vehicle_config,
+                 "vehicle configuration for --sim (default: vehicle.yaml beside slave.yaml)");
+  app.add_option("--duration", options.duration_s, "run time in s (default: the scenario's)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--log", options.log, "CSV of every cycle's decoded CAN values and commands");
+  app.add_option("--link-loss-at", options.link_loss_at_s,
+                 "the scripted driver stops sending at this scenario time (s)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--fault", options.faults,
+                 "with --sim: inject a fault (stop:ID, crc:ID, counter:ID, stall, "
+                 "garbage:laser|ultrasonic|imu|wheels, each optionally @TIME_S)");
+  app.add_option("--seed", options.seed, "seed of the emulated sensors' noise");
+  app.add_option("--priority", options.priority, "SCHED_FIFO priority of the loop (0: none)")
+      ->check(CLI::Range(0, 99));
+  CLI11_PARSE(app, argc, argv);
+  if (can->count() > 0 && !options.can_interface) options.can_interface = std::string{};
+  try {
+    return Run(options);
+  } catch (const std::exception& error) {
+    std::cerr << "teleop-slave: " << error.what() << '\n';
+    return kExitSetupError;
+  }
+}

@@ -1,0 +1,145 @@
+#include "step_log.hpp"
+
+#include <chrono>
+#include <cstdio>
+
+namespace teleop::slave {
+namespace {
+
+constexpr const char* kEcuNames[kEcuCount] = {"steering", "brake", "drive", "sensor", "imu"};
+
+void AppendPerEcu(std::string& out, std::uint32_t faults, std::uint32_t base, const char* what) {
+  for (std::size_t i = 0; i < kEcuCount; ++i) {
+    if ((faults & (base << i)) != 0) {
+      if (!out.empty()) out += ',';
+      out += what;
+      out += ':';
+      out += kEcuNames[i];
+    }
+  }
+}
+
+}  // namespace
+
+std::string FaultNames(std::uint32_t faults) {
+  std::string out;
+  const auto add = [&out, faults](std::uint32_t bit, const char* name) {
+    if ((faults & bit) == 0) return;
+    if (!out.empty()) out += ',';
+    out += name;
+  };
+  add(fault::kEmergencyStopCommand, "estop_command");
+  add(fault::kEmergencyStopRemote, "estop_remote");
+  add(fault::kEmergencyStopLocal, "estop_local");
+  add(fault::kBusOff, "bus_off");
+  add(fault::kSpeedInvalid, "speed_invalid");
+  add(fault::kClockInvalid, "clock_invalid");
+  AppendPerEcu(out, faults, fault::kFeedbackTimeoutBase, "feedback_timeout");
+  AppendPerEcu(out, faults, fault::kE2eErrorsBase, "e2e");
+  AppendPerEcu(out, faults, fault::kTrackingErrorBase, "tracking");
+  AppendPerEcu(out, faults, fault::kEcuReportedBase, "ecu_reported");
+  return out.empty() ? "none" : out;
+}
+
+const char* ToString(StopCause cause) noexcept {
+  switch (cause) {
+    case StopCause::kNone: return "none";
+    case StopCause::kLinkLoss: return "link_loss";
+    case StopCause::kDeadManReleased: return "dead_man_released";
+  }
+  return "unknown";
+}
+
+StepLog::StepLog(std::ostream* csv, std::ostream& events, std::size_t capacity)
+    : csv_(csv), events_(events), ring_(capacity) {
+  if (csv_ != nullptr) {
+    // The decoded signal values carry the DBC's signal names (for the cross-check with
+    // candump's log decoded by independent tools), prefixed by their message.
+    *csv_ << "t_s,mode,stop_cause,latched_faults,throttle_applied,steering_setpoint_rad,"
+             "SteeringCommand.road_wheel_angle_rad,brake_fraction,brake_cable_setpoint_m,"
+             "BrakeCommand.cable_position_m,BrakeCommand.emergency_brake,DriveCommand.accelerator,"
+             "speed_mps,deceleration_mps2,"
+             "SteeringFeedback.road_wheel_angle_rad,SteeringFeedback.motor_current_a,"
+             "BrakeFeedback.cable_position_m,BrakeFeedback.motor_current_a,"
+             "DriveFeedback.motor_speed_radps,DriveFeedback.motor_current_a,"
+             "BatteryStatus.voltage_v,BatteryStatus.current_a,BatteryStatus.state_of_charge,"
+             "WheelSpeeds.front_left_mps,WheelSpeeds.front_right_mps,"
+             "WheelSpeeds.rear_left_mps,WheelSpeeds.rear_right_mps,"
+             "ImuSpecificForce.f_x_mps2,ImuSpecificForce.f_y_mps2,ImuSpecificForce.f_z_mps2,"
+             "ImuAngularRate.w_x_radps,ImuAngularRate.w_y_radps,ImuAngularRate.w_z_radps,"
+             "LaserRange.forward_valid,LaserRange.forward_range_m,"
+             "UltrasonicRanges.front_left_range_m,UltrasonicRanges.front_right_range_m,"
+             "UltrasonicRanges.rear_left_range_m,UltrasonicRanges.rear_right_range_m\n";
+  }
+  thread_ = std::thread([this] { Run(); });
+}
+
+StepLog::~StepLog() { Stop(); }
+
+void StepLog::Stop() {
+  stop_.store(true);
+  if (thread_.joinable()) thread_.join();
+  if (csv_ != nullptr) csv_->flush();
+  events_.flush();
+}
+
+void StepLog::Run() {
+  SlaveStepResult r;
+  for (;;) {
+    bool any = false;
+    while (ring_.TryPop(r)) {
+      any = true;
+      Write(r);
+    }
+    if (!any) {
+      if (stop_.load()) return;
+      // The log thread may wait: it is not the loop.
+      std::this_thread::sleep_for(std::chrono::milliseconds{10});
+    }
+  }
+}
+
+void StepLog::Write(const SlaveStepResult& r) {
+  const SupervisorOutput& s = r.supervisor;
+  if (!has_previous_) origin_s_ = r.now_s;
+  const double t_s = r.now_s - origin_s_;
+  if (!has_previous_ || s.mode != previous_mode_ || s.stop_cause != previous_cause_ ||
+      s.latched_faults != previous_faults_) {
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "t=%.3f s: mode %s, stop cause %s, faults %s, speed %.2f m/s\n", t_s,
+                  slave::ToString(s.mode), ToString(s.stop_cause),
+                  FaultNames(s.latched_faults).c_str(), r.speed_mps);
+    events_ << line;
+    has_previous_ = true;
+    previous_mode_ = s.mode;
+    previous_cause_ = s.stop_cause;
+    previous_faults_ = s.latched_faults;
+  }
+  if (csv_ == nullptr) return;
+  const MeasuredVehicle& m = r.measured;
+  const auto range = [](const can::RangeReading& reading) { return reading.valid ? reading.range_m : -1.0; };
+  char row[1400];
+  std::snprintf(
+      row, sizeof row,
+      "%.4f,%s,%s,%u,%.5f,%.5f,%.5f,%.5f,%.6f,%.6f,%d,%.5f,%.4f,%.4f,"
+      "%.5f,%.3f,%.6f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,"
+      "%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%d,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+      t_s, slave::ToString(s.mode), ToString(s.stop_cause), s.latched_faults,
+      r.throttle_applied_fraction, r.steering_setpoint_rad,
+      r.commands.steering.road_wheel_angle_rad, r.brake_fraction, r.brake_cable_setpoint_m,
+      r.commands.brake.cable_position_m, r.commands.brake.emergency_brake ? 1 : 0,
+      r.commands.drive.accelerator, r.speed_mps, r.deceleration_mps2,
+      m.steering.road_wheel_angle_rad, m.steering.motor_current_a, m.brake.cable_position_m,
+      m.brake.motor_current_a, m.drive.motor_speed_radps, m.drive.motor_current_a,
+      m.battery.voltage_v, m.battery.current_a, m.battery.state_of_charge,
+      m.wheel_speeds.front_left_mps, m.wheel_speeds.front_right_mps, m.wheel_speeds.rear_left_mps,
+      m.wheel_speeds.rear_right_mps, m.imu_specific_force.f_x_mps2, m.imu_specific_force.f_y_mps2,
+      m.imu_specific_force.f_z_mps2, m.imu_angular_rate.w_x_radps, m.imu_angular_rate.w_y_radps,
+      m.imu_angular_rate.w_z_radps, m.laser.forward.valid ? 1 : 0, range(m.laser.forward),
+      range(m.ultrasonic.front_left), range(m.ultrasonic.front_right),
+      range(m.ultrasonic.rear_left), range(m.ultrasonic.rear_right));
+  *csv_ << row;
+}
+
+}  // namespace teleop::slave

@@ -1,0 +1,88 @@
+#pragma once
+// The hand-off from the slave's loop thread to its log thread: the loop pushes each cycle's
+// result into a fixed ring without blocking or allocating (a full ring drops the record and
+// counts it); the log thread writes the CSV and reports mode changes.
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <ostream>
+#include <string>
+#include <thread>
+
+#include "teleop/slave/slave_controller.hpp"
+
+namespace teleop::slave {
+
+/// Single producer, single consumer, fixed capacity.
+template <class T>
+class SpscRing {
+ public:
+  explicit SpscRing(std::size_t capacity)
+      : capacity_(capacity), items_(std::make_unique<T[]>(capacity)) {}
+
+  /// Real-time safe: false when full.
+  bool TryPush(const T& item) noexcept {
+    const std::size_t head = head_.load(std::memory_order_relaxed);
+    const std::size_t next = (head + 1) % capacity_;
+    if (next == tail_.load(std::memory_order_acquire)) return false;
+    items_[head] = item;
+    head_.store(next, std::memory_order_release);
+    return true;
+  }
+  bool TryPop(T& item) noexcept {
+    const std::size_t tail = tail_.load(std::memory_order_relaxed);
+    if (tail == head_.load(std::memory_order_acquire)) return false;
+    item = items_[tail];
+    tail_.store((tail + 1) % capacity_, std::memory_order_release);
+    return true;
+  }
+
+ private:
+  std::size_t capacity_;
+  std::unique_ptr<T[]> items_;
+  std::atomic<std::size_t> head_{0};
+  std::atomic<std::size_t> tail_{0};
+};
+
+/// Names of the latched fault bits, e.g. "feedback_timeout:brake,e2e:steering".
+[[nodiscard]] std::string FaultNames(std::uint32_t faults);
+[[nodiscard]] const char* ToString(StopCause cause) noexcept;
+
+/// The log thread: CSV rows to `csv` (if any), mode changes to `events`.
+class StepLog {
+ public:
+  StepLog(std::ostream* csv, std::ostream& events, std::size_t capacity = 8192);
+  ~StepLog();
+  StepLog(const StepLog&) = delete;
+  StepLog& operator=(const StepLog&) = delete;
+
+  /// From the loop thread. Real-time safe.
+  void Push(const SlaveStepResult& result) noexcept {
+    if (!ring_.TryPush(result)) dropped_.fetch_add(1, std::memory_order_relaxed);
+  }
+  /// Writes what is left and joins the thread.
+  void Stop();
+  [[nodiscard]] std::uint64_t dropped() const noexcept { return dropped_.load(); }
+  /// The loop time of the first record (times in the log count from it); read after Stop().
+  [[nodiscard]] double origin_s() const noexcept { return origin_s_; }
+
+ private:
+  void Run();
+  void Write(const SlaveStepResult& r);
+
+  std::ostream* csv_;
+  std::ostream& events_;
+  SpscRing<SlaveStepResult> ring_;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> dropped_{0};
+  bool has_previous_ = false;
+  double origin_s_ = 0.0;
+  SupervisorMode previous_mode_ = SupervisorMode::kStandby;
+  StopCause previous_cause_ = StopCause::kNone;
+  std::uint32_t previous_faults_ = 0;
+  std::thread thread_;
+};
+
+}  // namespace teleop::slave
