@@ -1,1 +1,2 @@
-teleop_add_gtest(core_tests SOURCES config_reader_test.cpp periodic_loop_test.cpp LIBS teleop::core)
+teleop_add_gtest(core_tests SOURCES config_reader_test.cpp latest_value_test.cpp periodic_loop_test.cpp
+  LIBS teleop::core)
