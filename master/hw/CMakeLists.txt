@@ -6,4 +6,9 @@ add_library(teleop::master_hw ALIAS teleop_master_hw)
 target_include_directories(teleop_master_hw PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(teleop_master_hw PUBLIC teleop::kinematics teleop::dynamics)
+# The operator input (issue 7): wheel and pedals through evdev, the scripted driver playing a
+# scenario's timeline, and the 100 Hz driver-controls cycle that makes messages::DriverControls.
+target_sources(teleop_master_hw PRIVATE
+  src/operator_input.cpp src/scripted_driver.cpp src/driver_controls_generator.cpp)
+target_link_libraries(teleop_master_hw PUBLIC teleop::core teleop::messages teleop::vehicle)
 teleop_set_warnings(teleop_master_hw)

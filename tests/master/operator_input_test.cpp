@@ -1,0 +1,650 @@
+// EvdevOperatorInput fed real `struct input_event` records through named pipes (FIFOs), so
+// that the reader opens them by path exactly as it opens /dev/input/event* nodes; and, where
+// /dev/uinput works, through a real virtual input device.
+
+#include <fcntl.h>
+#include <linux/input.h>
+#include <linux/uinput.h>
+#include <poll.h>
+#include <sys/ioctl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <utility>
+
+#include "teleop/core/config_reader.hpp"
+#include "teleop/core/units.hpp"
+#include "teleop/master/hw/operator_input.hpp"
+
+namespace teleop::master::hw {
+namespace {
+
+namespace fs = std::filesystem;
+using messages::Gear;
+
+constexpr std::uint16_t kEnableButton = BTN_TRIGGER;
+constexpr std::uint16_t kStopButton = BTN_THUMB;
+constexpr std::uint16_t kClearButton = BTN_THUMB2;
+constexpr std::uint16_t kGearUpButton = BTN_TOP;
+constexpr std::uint16_t kGearDownButton = BTN_TOP2;
+constexpr std::uint16_t kDriveButton = BTN_PINKIE;
+
+constexpr double kMaxAngle_rad = DegToRad(30.0);  // max_road_wheel_angle_deg of the test configs
+constexpr double kReopenInterval_s = 0.5;
+
+// A private directory for the FIFOs of one test.
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (fs::temp_directory_path() / "teleop_opi_XXXXXX").string();
+    const char* made = ::mkdtemp(pattern.data());
+    if (made == nullptr) throw std::runtime_error("mkdtemp failed");
+    path_ = made;
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  [[nodiscard]] const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+// The writing end of a FIFO that stands in for an evdev node. It is opened O_RDWR so that it
+// never blocks and the reader never sees end of file until Unplug() closes it.
+class FakeDevice {
+ public:
+  explicit FakeDevice(fs::path path) : path_{std::move(path)} {
+    if (::mkfifo(path_.c_str(), 0600) != 0) throw std::runtime_error("mkfifo failed");
+    Plug();
+  }
+  ~FakeDevice() { Unplug(); }
+  FakeDevice(const FakeDevice&) = delete;
+  FakeDevice& operator=(const FakeDevice&) = delete;
+
+  void Plug() {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
+    if (fd_ < 0) throw std::runtime_error("cannot open the FIFO");
+  }
+  void Unplug() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+  }
+  void Event(std::uint16_t type, std::uint16_t code, std::int32_t value) {
+    input_event event{};
+    event.type = type;
+    event.code = code;
+    event.value = value;
+    Write(&event, sizeof event);
+  }
+  void Abs(std::uint16_t code, std::int32_t value) { Event(EV_ABS, code, value); }
+  void Key(std::uint16_t code, std::int32_t value) { Event(EV_KEY, code, value); }
+  void Syn() { Event(EV_SYN, SYN_REPORT, 0); }
+  void Press(std::uint16_t code) {
+    Key(code, 1);
+    Syn();
+  }
+  void Release(std::uint16_t code) {
+    Key(code, 0);
+    Syn();
+  }
+  void Write(const void* data, std::size_t size) {
+    ASSERT_EQ(::write(fd_, data, size), static_cast<ssize_t>(size));
+  }
+  [[nodiscard]] const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+  int fd_ = -1;
+};
+
+// A config whose one device is `path`: steering raw 0..1000 inverted with a 10 % dead zone,
+// throttle 0..255 with 5 %, brake 0..255 inverted without one.
+std::string OneDeviceYaml(const fs::path& path, const std::string& extra_buttons = "",
+                          const std::string& steering_range = "raw_min: 0, raw_max: 1000, ") {
+  return "devices:\n"
+         "  device_1: {path: \"" + path.string() + "\"}\n"
+         "axes:\n"
+         "  steering: {device: 1, code: 0, " + steering_range +
+         "dead_zone_fraction: 0.1, inverted: true}\n"
+         "  throttle: {device: 1, code: 2, raw_min: 0, raw_max: 255, dead_zone_fraction: 0.05,"
+         " inverted: false}\n"
+         "  brake: {device: 1, code: 5, raw_min: 0, raw_max: 255, dead_zone_fraction: 0,"
+         " inverted: true}\n"
+         "max_road_wheel_angle_deg: 30\n"
+         "buttons:\n"
+         "  enable: {device: 1, code: 288}\n"
+         "  emergency_stop: {device: 1, code: 289}\n"
+         "  emergency_stop_clear: {device: 1, code: 290}\n"
+         "  gear_up: {device: 1, code: 291}\n"
+         "  gear_down: {device: 1, code: 292}\n" + extra_buttons +
+         "reopen_interval_s: 0.5\n";
+}
+
+class EvdevTest : public ::testing::Test {
+ protected:
+  EvdevTest() : device_{dir_.path() / "event0"} {}
+
+  EvdevOperatorInput MakeInput(const std::string& extra_buttons = "") {
+    return EvdevOperatorInput{ParseOperatorInputConfig(OneDeviceYaml(device_.path(), extra_buttons),
+                                                       "test.yaml"),
+                              now_s_};
+  }
+  messages::DriverControls PollOk(EvdevOperatorInput& input) {
+    const InputResult result = input.Poll(now_s_);
+    EXPECT_TRUE(result.has_value()) << input.Describe();
+    return result.value_or(messages::DriverControls{});
+  }
+
+  TempDir dir_;
+  FakeDevice device_;
+  double now_s_ = 100.0;
+};
+
+TEST_F(EvdevTest, BeforeAnyEventTheControlsRestReleasedAndCentred) {
+  EvdevOperatorInput input = MakeInput();
+  const messages::DriverControls c = PollOk(input);
+  EXPECT_EQ(c.throttle_fraction, 0.0);
+  EXPECT_EQ(c.brake_fraction, 0.0);
+  EXPECT_EQ(c.steering_angle_rad, 0.0);
+  EXPECT_EQ(c.gear, Gear::kPark);
+  EXPECT_FALSE(c.enable);
+  EXPECT_FALSE(c.emergency_stop);
+}
+
+TEST_F(EvdevTest, AxesMapThroughRangeDeadZoneAndInversion) {
+  EvdevOperatorInput input = MakeInput();
+  struct Case {
+    std::int32_t steering_raw, throttle_raw, brake_raw;
+    double steering_rad, throttle, brake;
+  };
+  const Case cases[] = {
+      // Centre, released, released (the brake is inverted: raw max is released).
+      {500, 0, 255, 0.0, 0.0, 0.0},
+      // Inside the dead zones: 10 % of a half-travel of the wheel, 5 % of the throttle.
+      {540, 12, 255, 0.0, 0.0, 0.0},
+      // Full: raw 0 is full left after inversion; full throttle; full brake.
+      {0, 255, 0, kMaxAngle_rad, 1.0, 1.0},
+      {1000, 255, 0, -kMaxAngle_rad, 1.0, 1.0},
+      // A quarter of the travel to the right: centred -0.5, past the dead zone 0.4 / 0.9.
+      {750, 128, 51, -kMaxAngle_rad * (0.4 / 0.9), (128.0 / 255.0 - 0.05) / 0.95,
+       1.0 - 51.0 / 255.0},
+      // Beyond the configured range: clamped.
+      {-20, 300, -5, kMaxAngle_rad, 1.0, 1.0},
+  };
+  for (const Case& k : cases) {
+    device_.Abs(ABS_X, k.steering_raw);
+    device_.Abs(ABS_Z, k.throttle_raw);
+    device_.Abs(ABS_RZ, k.brake_raw);
+    device_.Syn();
+    const messages::DriverControls c = PollOk(input);
+    EXPECT_NEAR(c.steering_angle_rad, k.steering_rad, 1e-12) << k.steering_raw;
+    EXPECT_NEAR(c.throttle_fraction, k.throttle, 1e-12) << k.throttle_raw;
+    EXPECT_NEAR(c.brake_fraction, k.brake, 1e-12) << k.brake_raw;
+  }
+}
+
+TEST_F(EvdevTest, SeededSweepStaysInRangeAndIsMonotonic) {
+  EvdevOperatorInput input = MakeInput();
+  std::mt19937 rng{7};
+  std::uniform_int_distribution<std::int32_t> raw{-100, 1100};
+  for (int i = 0; i < 500; ++i) {
+    const std::int32_t a = raw(rng);
+    const std::int32_t b = raw(rng);
+    device_.Abs(ABS_X, a);
+    device_.Abs(ABS_Z, a / 4);
+    device_.Syn();
+    const messages::DriverControls ca = PollOk(input);
+    device_.Abs(ABS_X, b);
+    device_.Abs(ABS_Z, b / 4);
+    device_.Syn();
+    const messages::DriverControls cb = PollOk(input);
+    EXPECT_LE(std::abs(ca.steering_angle_rad), kMaxAngle_rad);
+    EXPECT_GE(ca.throttle_fraction, 0.0);
+    EXPECT_LE(ca.throttle_fraction, 1.0);
+    // Inverted wheel: more raw is further right (a smaller angle); throttle grows with raw.
+    if (a <= b) {
+      EXPECT_GE(ca.steering_angle_rad, cb.steering_angle_rad);
+      EXPECT_LE(ca.throttle_fraction, cb.throttle_fraction);
+    }
+  }
+}
+
+TEST_F(EvdevTest, ChangesTakeEffectAtTheEndOfTheirFrame) {
+  EvdevOperatorInput input = MakeInput();
+  device_.Abs(ABS_Z, 255);
+  device_.Key(kEnableButton, 1);
+  EXPECT_EQ(PollOk(input).throttle_fraction, 0.0);
+  EXPECT_FALSE(PollOk(input).enable);
+  device_.Syn();
+  const messages::DriverControls c = PollOk(input);
+  EXPECT_EQ(c.throttle_fraction, 1.0);
+  EXPECT_TRUE(c.enable);
+}
+
+TEST_F(EvdevTest, RecordsSplitAcrossReadsAreReassembled) {
+  EvdevOperatorInput input = MakeInput();
+  input_event events[2]{};
+  events[0].type = EV_ABS;
+  events[0].code = ABS_Z;
+  events[0].value = 255;
+  events[1].type = EV_SYN;
+  events[1].code = SYN_REPORT;
+  const auto* bytes = reinterpret_cast<const char*>(events);
+  device_.Write(bytes, 5);
+  EXPECT_EQ(PollOk(input).throttle_fraction, 0.0);
+  device_.Write(bytes + 5, sizeof events - 5);
+  EXPECT_EQ(PollOk(input).throttle_fraction, 1.0);
+}
+
+TEST_F(EvdevTest, TheDeadManEnablesOnlyWhileHeld) {
+  EvdevOperatorInput input = MakeInput();
+  device_.Press(kEnableButton);
+  EXPECT_TRUE(PollOk(input).enable);
+  device_.Key(kEnableButton, 2);  // autorepeat: still held
+  device_.Syn();
+  EXPECT_TRUE(PollOk(input).enable);
+  device_.Release(kEnableButton);
+  EXPECT_FALSE(PollOk(input).enable);
+}
+
+TEST_F(EvdevTest, TheEmergencyStopLatchesUntilClearedWhileNotHeld) {
+  EvdevOperatorInput input = MakeInput();
+  // A press latches at once, even before its frame ends.
+  device_.Key(kStopButton, 1);
+  EXPECT_TRUE(PollOk(input).emergency_stop);
+  device_.Syn();
+  device_.Release(kStopButton);
+  EXPECT_TRUE(PollOk(input).emergency_stop);
+  // Clearing while the stop is held does nothing.
+  device_.Press(kStopButton);
+  device_.Press(kClearButton);
+  device_.Release(kClearButton);
+  EXPECT_TRUE(PollOk(input).emergency_stop);
+  device_.Release(kStopButton);
+  EXPECT_TRUE(PollOk(input).emergency_stop);
+  device_.Press(kClearButton);
+  EXPECT_FALSE(PollOk(input).emergency_stop);
+  device_.Release(kClearButton);
+  EXPECT_FALSE(PollOk(input).emergency_stop);
+}
+
+TEST_F(EvdevTest, GearButtonsStepAndSelect) {
+  EvdevOperatorInput input = MakeInput("  gear_drive: {device: 1, code: 293}\n");
+  const auto tap = [&](std::uint16_t code) {
+    device_.Press(code);
+    device_.Release(code);
+    return PollOk(input).gear;
+  };
+  EXPECT_EQ(tap(kGearDownButton), Gear::kPark);  // stays at the end
+  EXPECT_EQ(tap(kGearUpButton), Gear::kReverse);
+  EXPECT_EQ(tap(kGearUpButton), Gear::kNeutral);
+  EXPECT_EQ(tap(kGearUpButton), Gear::kDrive);
+  EXPECT_EQ(tap(kGearUpButton), Gear::kDrive);
+  EXPECT_EQ(tap(kGearDownButton), Gear::kNeutral);
+  EXPECT_EQ(tap(kDriveButton), Gear::kDrive);
+  // A hold (autorepeat) is one step, not many.
+  device_.Press(kGearDownButton);
+  for (int i = 0; i < 5; ++i) {
+    device_.Key(kGearDownButton, 2);
+    device_.Syn();
+  }
+  device_.Release(kGearDownButton);
+  EXPECT_EQ(PollOk(input).gear, Gear::kNeutral);
+}
+
+TEST_F(EvdevTest, SynDroppedDiscardsTheFrameAndReleasesTheDeadMan) {
+  EvdevOperatorInput input = MakeInput();
+  device_.Press(kEnableButton);
+  ASSERT_TRUE(PollOk(input).enable);
+  device_.Abs(ABS_Z, 255);
+  device_.Event(EV_SYN, SYN_DROPPED, 0);
+  device_.Abs(ABS_Z, 200);
+  device_.Syn();
+  const messages::DriverControls c = PollOk(input);
+  EXPECT_FALSE(c.enable);
+  EXPECT_EQ(c.throttle_fraction, 0.0);
+  EXPECT_EQ(input.DeviceStatus(0).events_dropped, 1U);
+  // The next full frame counts again.
+  device_.Abs(ABS_Z, 255);
+  device_.Syn();
+  EXPECT_EQ(PollOk(input).throttle_fraction, 1.0);
+}
+
+TEST_F(EvdevTest, ClosingTheWriterIsDeviceLostAndStaysSafe) {
+  EvdevOperatorInput input = MakeInput();
+  device_.Press(kEnableButton);
+  device_.Abs(ABS_Z, 255);
+  device_.Syn();
+  ASSERT_TRUE(PollOk(input).enable);
+  device_.Unplug();
+  for (int i = 0; i < 10; ++i) {
+    now_s_ += 0.01;
+    const InputResult result = input.Poll(now_s_);
+    ASSERT_FALSE(result.has_value());
+    EXPECT_EQ(result.error(), InputFault::kDeviceLost);
+  }
+  const InputDeviceStatus status = input.DeviceStatus(0);
+  EXPECT_FALSE(status.open);
+  EXPECT_EQ(status.times_lost, 1U);
+  EXPECT_NE(input.Describe().find(device_.path().string()), std::string::npos);
+  EXPECT_NE(input.Describe().find("lost"), std::string::npos);
+}
+
+TEST_F(EvdevTest, ALostDeviceIsReopenedAtABoundedRateAndNeedsAFreshDeadManPress) {
+  EvdevOperatorInput input = MakeInput();
+  device_.Press(kEnableButton);
+  device_.Press(kStopButton);
+  ASSERT_TRUE(PollOk(input).enable);
+  device_.Unplug();
+  ASSERT_FALSE(input.Poll(now_s_).has_value());
+  const double lost_at_s = now_s_;
+  const std::uint64_t attempts = input.DeviceStatus(0).open_attempts;
+  // Each attempt at a FIFO without a writer opens it and reads end of file: lost again.
+  // Polled at 100 Hz for 2 s, attempts happen once per reopen interval at most.
+  for (int i = 0; i < 200; ++i) {
+    now_s_ += 0.01;
+    EXPECT_FALSE(input.Poll(now_s_).has_value());
+  }
+  const std::uint64_t made = input.DeviceStatus(0).open_attempts - attempts;
+  EXPECT_GE(made, 3U);
+  EXPECT_LE(made, static_cast<std::uint64_t>((now_s_ - lost_at_s) / kReopenInterval_s) + 1U);
+  // Plugged in again: back within one interval, the stop still latched, the dead-man released
+  // although it was held when the device went away.
+  device_.Plug();
+  bool back = false;
+  for (int i = 0; i < 60 && !back; ++i) {
+    now_s_ += 0.01;
+    back = input.Poll(now_s_).has_value();
+  }
+  ASSERT_TRUE(back);
+  messages::DriverControls c = PollOk(input);
+  EXPECT_FALSE(c.enable);
+  EXPECT_TRUE(c.emergency_stop);
+  device_.Press(kEnableButton);
+  c = PollOk(input);
+  EXPECT_TRUE(c.enable);
+}
+
+TEST(EvdevOperatorInput, ANonexistentDeviceIsLostFromTheStartNotAConstructionError) {
+  TempDir dir;
+  const fs::path missing = dir.path() / "no_such_event";
+  const OperatorInputConfig config = ParseOperatorInputConfig(OneDeviceYaml(missing), "t.yaml");
+  EvdevOperatorInput input{config, 0.0};
+  const InputResult result = input.Poll(0.01);
+  ASSERT_FALSE(result.has_value());
+  EXPECT_EQ(result.error(), InputFault::kDeviceLost);
+  EXPECT_EQ(input.DeviceStatus(0).last_errno, ENOENT);
+  EXPECT_EQ(input.DeviceStatus(0).times_lost, 0U);
+  EXPECT_NE(input.Describe().find("No such file"), std::string::npos) << input.Describe();
+  EXPECT_EQ(ToString(result.error()), "device lost");
+}
+
+TEST(EvdevOperatorInput, AReadErrorIsDeviceLost) {
+  // A directory opens read-only but every read fails (EISDIR): a device whose reads fail.
+  TempDir dir;
+  const OperatorInputConfig config = ParseOperatorInputConfig(OneDeviceYaml(dir.path()), "t.yaml");
+  EvdevOperatorInput input{config, 0.0};
+  ASSERT_TRUE(input.DeviceStatus(0).open);
+  EXPECT_FALSE(input.Poll(0.01).has_value());
+  EXPECT_EQ(input.DeviceStatus(0).last_errno, EISDIR);
+  EXPECT_EQ(input.DeviceStatus(0).times_lost, 1U);
+}
+
+TEST(EvdevOperatorInput, ARangeLeftToADeviceThatCannotReportItMeansNotOpened) {
+  TempDir dir;
+  FakeDevice device{dir.path() / "event0"};
+  const OperatorInputConfig config =
+      ParseOperatorInputConfig(OneDeviceYaml(device.path(), "", ""), "t.yaml");
+  EXPECT_FALSE(config.steering.raw_min.has_value());
+  EvdevOperatorInput input{config, 0.0};
+  EXPECT_FALSE(input.Poll(0.01).has_value());
+  EXPECT_EQ(input.DeviceStatus(0).last_errno, ENOTTY);  // EVIOCGABS on a FIFO
+}
+
+TEST(EvdevOperatorInput, LosingOneOfTwoDevicesLosesTheControls) {
+  TempDir dir;
+  FakeDevice wheel{dir.path() / "event0"};
+  FakeDevice pedals{dir.path() / "event1"};
+  std::string yaml = OneDeviceYaml(wheel.path());
+  yaml.replace(yaml.find("axes:"), 0, "  device_2: {path: \"" + pedals.path().string() + "\"}\n");
+  const std::string on_wheel = "throttle: {device: 1";
+  yaml.replace(yaml.find(on_wheel), on_wheel.size(), "throttle: {device: 2");
+  EvdevOperatorInput input{ParseOperatorInputConfig(yaml, "t.yaml"), 0.0};
+  pedals.Abs(ABS_Z, 255);
+  pedals.Syn();
+  wheel.Abs(ABS_Z, 0);  // the wheel's ABS_Z is not the throttle any more
+  wheel.Syn();
+  InputResult result = input.Poll(0.01);
+  ASSERT_TRUE(result.has_value());
+  EXPECT_EQ(result->throttle_fraction, 1.0);
+  pedals.Unplug();
+  result = input.Poll(0.02);
+  EXPECT_FALSE(result.has_value());
+  EXPECT_TRUE(input.DeviceStatus(0).open);
+  EXPECT_FALSE(input.DeviceStatus(1).open);
+}
+
+TEST(EvdevOperatorInput, MovingTransfersTheDevicesAndTheDestructorClosesThem) {
+  TempDir dir;
+  FakeDevice device{dir.path() / "event0"};
+  const OperatorInputConfig config = ParseOperatorInputConfig(OneDeviceYaml(device.path()), "t");
+  const auto open_fds = [] {
+    std::size_t n = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator{"/proc/self/fd"}) ++n;
+    return n;
+  };
+  const std::size_t before = open_fds();
+  {
+    EvdevOperatorInput first{config, 0.0};
+    EXPECT_EQ(open_fds(), before + 1);
+    EvdevOperatorInput second{std::move(first)};
+    EXPECT_EQ(open_fds(), before + 1);
+    device.Press(kEnableButton);
+    const InputResult result = second.Poll(0.01);
+    ASSERT_TRUE(result.has_value());
+    EXPECT_TRUE(result->enable);
+  }
+  EXPECT_EQ(open_fds(), before);
+}
+
+// --- configuration ---------------------------------------------------------------------------
+
+TEST(OperatorInputConfig, TheShippedFileLoadsWithoutAnyDevice) {
+  const OperatorInputConfig config =
+      LoadOperatorInputConfig(fs::path{TELEOP_SOURCE_DIR} / "deploy/config/operator.yaml");
+  ASSERT_EQ(config.devices.size(), 1U);
+  EXPECT_FALSE(config.devices[0].name.empty());
+  EXPECT_TRUE(config.steering.inverted);
+  EXPECT_NEAR(config.max_road_wheel_angle_rad, DegToRad(30.0), 1e-12);
+  EXPECT_TRUE(config.gear_up.has_value());
+  EXPECT_DOUBLE_EQ(config.reopen_interval_s, 0.5);
+  // By name, in a directory without devices: lost, no exception.
+  OperatorInputConfig here = config;
+  TempDir dir;
+  here.search_directory = dir.path();
+  EvdevOperatorInput input{here, 0.0};
+  EXPECT_FALSE(input.Poll(0.0).has_value());
+  EXPECT_EQ(input.DeviceStatus(0).last_errno, ENODEV);
+}
+
+// The error of a config that differs from the good one by one edit.
+std::string ErrorOf(const std::string& from, const std::string& to) {
+  std::string yaml = OneDeviceYaml("/dev/null");
+  const std::size_t at = yaml.find(from);
+  if (at == std::string::npos) return "test bug: '" + from + "' not found";
+  yaml.replace(at, from.size(), to);
+  try {
+    (void)ParseOperatorInputConfig(yaml, "op.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(OperatorInputConfig, ErrorsNameTheFileLineAndKey) {
+  const std::string unknown =
+      ErrorOf("reopen_interval_s: 0.5", "reopen_interval_s: 0.5\nreopen_intervall_s: 1");
+  EXPECT_NE(unknown.find("op.yaml:"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("reopen_intervall_s: unknown key"), std::string::npos) << unknown;
+  EXPECT_NE(ErrorOf("reopen_interval_s: 0.5", "").find("reopen_interval_s"), std::string::npos);
+  EXPECT_NE(ErrorOf("raw_min: 0, raw_max: 1000, ", "raw_min: 0, ").find("raw_max"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("raw_min: 0, raw_max: 1000", "raw_min: 10, raw_max: 10").find("raw_max"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("dead_zone_fraction: 0.1", "dead_zone_fraction: 0.5")
+                .find("dead_zone_fraction"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("enable: {device: 1", "enable: {device: 2").find("device"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("  gear_down: {device: 1, code: 292}\n", "").find("gear_down"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("  gear_up: {device: 1, code: 291}\n  gear_down: {device: 1, code: 292}\n",
+                    "")
+                .find("no button selects a gear"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("{path: \"/dev/null\"}", "{path: \"/dev/null\", name: x}").find("exactly one"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("code: 0,", "code: 4096,").find("code"), std::string::npos);
+  EXPECT_NE(ErrorOf("max_road_wheel_angle_deg: ", "max_road_wheel_angle_deg: 60 #").find(
+                "max_road_wheel_angle_deg"),
+            std::string::npos);
+  EXPECT_EQ(ErrorOf("reopen_interval_s", "reopen_interval_s"), "no error");
+}
+
+// --- a real virtual device -------------------------------------------------------------------
+
+// A uinput device with a wheel, two pedals and the buttons, or the reason there is none.
+class UinputDevice {
+ public:
+  UinputDevice() {
+    fd_ = ::open("/dev/uinput", O_WRONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd_ < 0) {
+      reason_ = std::string{"/dev/uinput: "} + std::strerror(errno);
+      return;
+    }
+    bool ok = ::ioctl(fd_, UI_SET_EVBIT, EV_KEY) == 0 && ::ioctl(fd_, UI_SET_EVBIT, EV_ABS) == 0;
+    for (int code : {BTN_TRIGGER, BTN_THUMB, BTN_THUMB2, BTN_TOP, BTN_TOP2}) {
+      ok = ok && ::ioctl(fd_, UI_SET_KEYBIT, code) == 0;
+    }
+    for (std::uint16_t code : {std::uint16_t{ABS_X}, std::uint16_t{ABS_Z}, std::uint16_t{ABS_RZ}}) {
+      uinput_abs_setup abs{};
+      abs.code = code;
+      abs.absinfo.minimum = 0;
+      abs.absinfo.maximum = code == ABS_X ? 1000 : 255;
+      abs.absinfo.value = code == ABS_X ? 500 : (code == ABS_RZ ? 255 : 0);
+      ok = ok && ::ioctl(fd_, UI_SET_ABSBIT, code) == 0 && ::ioctl(fd_, UI_ABS_SETUP, &abs) == 0;
+    }
+    uinput_setup setup{};
+    setup.id.bustype = BUS_VIRTUAL;
+    name_ = "teleop test wheel " + std::to_string(::getpid());
+    std::memcpy(setup.name, name_.c_str(), name_.size() + 1);
+    ok = ok && ::ioctl(fd_, UI_DEV_SETUP, &setup) == 0 && ::ioctl(fd_, UI_DEV_CREATE) == 0;
+    if (!ok) {
+      reason_ = std::string{"uinput setup: "} + std::strerror(errno);
+      return;
+    }
+    // The event node of the new device: /sys/devices/virtual/input/inputN/eventM.
+    std::array<char, 64> sysname{};
+    if (::ioctl(fd_, UI_GET_SYSNAME(sysname.size()), sysname.data()) < 0) {
+      reason_ = std::string{"UI_GET_SYSNAME: "} + std::strerror(errno);
+      return;
+    }
+    std::error_code error;
+    for (const auto& entry :
+         fs::directory_iterator{fs::path{"/sys/devices/virtual/input"} / sysname.data(), error}) {
+      if (entry.path().filename().string().starts_with("event")) {
+        node_ = fs::path{"/dev/input"} / entry.path().filename();
+      }
+    }
+    // devtmpfs makes the node before UI_DEV_CREATE returns; a /dev without devtmpfs (a
+    // container) never gets one.
+    if (node_.empty() || !fs::exists(node_)) {
+      reason_ = "the uinput device has no node under /dev/input (no devtmpfs?)";
+    }
+  }
+  ~UinputDevice() {
+    if (fd_ >= 0) {
+      ::ioctl(fd_, UI_DEV_DESTROY);
+      ::close(fd_);
+    }
+  }
+  UinputDevice(const UinputDevice&) = delete;
+  UinputDevice& operator=(const UinputDevice&) = delete;
+
+  [[nodiscard]] const std::string& unavailable_reason() const { return reason_; }
+  [[nodiscard]] const std::string& name() const { return name_; }
+  [[nodiscard]] const fs::path& node() const { return node_; }
+  void Emit(std::uint16_t type, std::uint16_t code, std::int32_t value) {
+    input_event event{};
+    event.type = type;
+    event.code = code;
+    event.value = value;
+    ASSERT_EQ(::write(fd_, &event, sizeof event), static_cast<ssize_t>(sizeof event));
+  }
+  void Destroy() {
+    ::ioctl(fd_, UI_DEV_DESTROY);
+    ::close(fd_);
+    fd_ = -1;
+  }
+
+ private:
+  int fd_ = -1;
+  std::string reason_;
+  std::string name_;
+  fs::path node_;
+};
+
+TEST(EvdevOperatorInput, ARealUinputDeviceFoundByNameWithItsOwnRanges) {
+  UinputDevice device;
+  if (!device.unavailable_reason().empty()) {
+    GTEST_SKIP() << "no usable uinput device here (" << device.unavailable_reason()
+                 << "); the FIFO tests cover the reader";
+  }
+  std::string yaml = OneDeviceYaml("/unused", "", "");
+  const std::string by_path = "{path: \"/unused\"}";
+  yaml.replace(yaml.find(by_path), by_path.size(), "{name: \"" + device.name() + "\"}");
+  // The pedals' ranges, too, from the device.
+  const std::string range = "raw_min: 0, raw_max: 255, ";
+  for (int i = 0; i < 2; ++i) yaml.erase(yaml.find(range), range.size());
+  const OperatorInputConfig config = ParseOperatorInputConfig(yaml, "uinput.yaml");
+  EvdevOperatorInput input{config, 0.0};
+  ASSERT_TRUE(input.DeviceStatus(0).open) << input.Describe();
+  // A second reader of the same node: evdev hands each event to every reader in the same
+  // call, so once this one can read, so can the input's.
+  const int watcher = ::open(device.node().c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  ASSERT_GE(watcher, 0);
+  device.Emit(EV_ABS, ABS_X, 0);
+  device.Emit(EV_ABS, ABS_Z, 255);
+  device.Emit(EV_KEY, BTN_TRIGGER, 1);
+  device.Emit(EV_SYN, SYN_REPORT, 0);
+  pollfd ready{watcher, POLLIN, 0};
+  ASSERT_EQ(::poll(&ready, 1, 5000), 1);
+  ::close(watcher);
+  const InputResult result = input.Poll(0.01);
+  ASSERT_TRUE(result.has_value()) << input.Describe();
+  EXPECT_TRUE(result->enable);
+  EXPECT_NEAR(result->steering_angle_rad, kMaxAngle_rad, 1e-12);
+  EXPECT_NEAR(result->throttle_fraction, 1.0, 1e-12);
+  EXPECT_NEAR(result->brake_fraction, 0.0, 1e-12);  // device's value: raw 255, inverted 0..255
+  // Unplugged: evdev fails the next read with ENODEV.
+  device.Destroy();
+  EXPECT_FALSE(input.Poll(0.02).has_value());
+  EXPECT_EQ(input.DeviceStatus(0).last_errno, ENODEV);
+}
+
+}  // namespace
+}  // namespace teleop::master::hw
