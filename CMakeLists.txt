@@ -52,4 +52,5 @@ endif()
 
 install(FILES deploy/config/platform.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/teleop)
 install(FILES deploy/config/slave.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/teleop)
+install(FILES deploy/config/operator.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/teleop)
 install(FILES deploy/dds/teleop_profiles.xml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/teleop/dds)
