@@ -23,6 +23,8 @@ if(TELEOP_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
 
+add_subdirectory(support)
+
 if(TELEOP_BUILD_TESTS)
   add_subdirectory(core)
   add_subdirectory(kinematics)

@@ -17,6 +17,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "allocation_counter.hpp"
+
 #include "teleop/core/default_paths.hpp"
 #include "teleop/dynamics/inverse_dynamics.hpp"
 #include "teleop/dynamics/pose_rates.hpp"
@@ -25,35 +27,6 @@
 
 // Every allocation of the process goes through these, so the benchmarks can count the ones
 // made inside the timed loop. The count is process-wide state by nature.
-namespace {
-std::atomic<long> allocation_count{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  allocation_count.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) {
-    return p;
-  }
-  throw std::bad_alloc{};
-}
-void* operator new[](std::size_t size) { return ::operator new(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  allocation_count.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept {
-  return ::operator new(size, tag);
-}
-// g++ 12 sees malloc in the replaced operator new and free in the replaced operator delete,
-// inlines both into callers and then reports them as a mismatched pair; they are a matched
-// pair by construction here.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace teleop::dynamics {
 namespace {
@@ -104,7 +77,7 @@ void RunInverseDynamics(benchmark::State& state, const Vector6d& wrench) {
   InverseDynamicsResult result;
   std::size_t k = 0;
   long failures = 0;
-  const long allocations_before = allocation_count.load();
+  const long allocations_before = teleop::testing::AllocationCount();
   for (auto _ : state) {
     const Sample& sample = samples[k];
     const DynamicsStatus status =
@@ -113,7 +86,7 @@ void RunInverseDynamics(benchmark::State& state, const Vector6d& wrench) {
     failures += status == DynamicsStatus::kOk ? 0 : 1;
     k = k + 1 < samples.size() ? k + 1 : 0;
   }
-  const long allocations = allocation_count.load() - allocations_before;
+  const long allocations = teleop::testing::AllocationCount() - allocations_before;
   state.counters["allocations"] = benchmark::Counter(static_cast<double>(allocations) /
                                                      static_cast<double>(state.iterations()));
   if (failures != 0) {
@@ -138,7 +111,7 @@ void BM_FeedForwardFromPoseRates(benchmark::State& state) {
   InverseDynamicsWorkspace workspace;
   InverseDynamicsResult result;
   std::size_t k = 0;
-  const long allocations_before = allocation_count.load();
+  const long allocations_before = teleop::testing::AllocationCount();
   for (auto _ : state) {
     const Sample& sample = samples[k];
     Vector6d V;
@@ -150,7 +123,7 @@ void BM_FeedForwardFromPoseRates(benchmark::State& state) {
     k = k + 1 < samples.size() ? k + 1 : 0;
   }
   state.counters["allocations"] =
-      benchmark::Counter(static_cast<double>(allocation_count.load() - allocations_before) /
+      benchmark::Counter(static_cast<double>(teleop::testing::AllocationCount() - allocations_before) /
                          static_cast<double>(state.iterations()));
 }
 BENCHMARK(BM_FeedForwardFromPoseRates);

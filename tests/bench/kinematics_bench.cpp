@@ -18,6 +18,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "allocation_counter.hpp"
+
 #include "teleop/core/default_paths.hpp"
 #include "teleop/kinematics/forward_kinematics.hpp"
 #include "teleop/kinematics/inverse_kinematics.hpp"
@@ -25,35 +27,6 @@
 
 // Every allocation of the process goes through these, so the benchmarks can count the ones
 // made inside the timed loop. The count is process-wide state by nature.
-namespace {
-std::atomic<long> allocation_count{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  allocation_count.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) {
-    return p;
-  }
-  throw std::bad_alloc{};
-}
-void* operator new[](std::size_t size) { return ::operator new(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  allocation_count.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept {
-  return ::operator new(size, tag);
-}
-// g++ 12 sees malloc in the replaced operator new and free in the replaced operator delete,
-// inlines both into callers and then reports them as a mismatched pair; they are a matched
-// pair by construction here.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace teleop::kinematics {
 namespace {
@@ -78,14 +51,14 @@ void SetCounters(benchmark::State& state, long newton_iterations, long allocatio
 
 // The counter's own check: one escaping allocation per iteration must read as 1.
 void BM_AllocationCounterSelfCheck(benchmark::State& state) {
-  const long allocations_before = allocation_count.load();
+  const long allocations_before = teleop::testing::AllocationCount();
   for (auto _ : state) {
     auto* value = new double{1.0};
     benchmark::DoNotOptimize(value);
     delete value;
   }
   state.counters["allocations"] =
-      benchmark::Counter(static_cast<double>(allocation_count.load() - allocations_before) /
+      benchmark::Counter(static_cast<double>(teleop::testing::AllocationCount() - allocations_before) /
                          static_cast<double>(state.iterations()));
 }
 BENCHMARK(BM_AllocationCounterSelfCheck);
@@ -95,14 +68,14 @@ void BM_InverseKinematics(benchmark::State& state) {
   PoseVector X_AB = Config().home;
   X_AB += PoseVector{0.05, -0.03, 0.02, 5 * kDeg, -3 * kDeg, 8 * kDeg};
   LegSolution legs;
-  const long allocations_before = allocation_count.load();
+  const long allocations_before = teleop::testing::AllocationCount();
   for (auto _ : state) {
     benchmark::DoNotOptimize(X_AB);
     SolveInverseKinematics(hexapod, X_AB, legs);
     benchmark::DoNotOptimize(legs);
   }
   state.counters["allocations"] =
-      benchmark::Counter(static_cast<double>(allocation_count.load() - allocations_before) /
+      benchmark::Counter(static_cast<double>(teleop::testing::AllocationCount() - allocations_before) /
                          static_cast<double>(state.iterations()));
 }
 BENCHMARK(BM_InverseKinematics);
@@ -157,7 +130,7 @@ void RunForwardKinematicsWarm(benchmark::State& state, const Hexapod& hexapod) {
   std::size_t k = 1;
   long newton_iterations = 0;
   long failures = 0;
-  const long allocations_before = allocation_count.load();
+  const long allocations_before = teleop::testing::AllocationCount();
   for (auto _ : state) {
     const FkResult fk =
         SolveForwardKinematics(hexapod, trajectory.lengths_m[k], trajectory.poses[k - 1]);
@@ -166,7 +139,7 @@ void RunForwardKinematicsWarm(benchmark::State& state, const Hexapod& hexapod) {
     failures += fk.converged() ? 0 : 1;
     k = k + 1 < samples ? k + 1 : 1;
   }
-  const long allocations = allocation_count.load() - allocations_before;
+  const long allocations = teleop::testing::AllocationCount() - allocations_before;
   SetCounters(state, newton_iterations, allocations);
   if (failures != 0) {
     state.SkipWithError("a forward-kinematics solve did not converge");
@@ -203,7 +176,7 @@ void BM_ForwardKinematicsFromHome(benchmark::State& state) {
   std::size_t k = 0;
   long newton_iterations = 0;
   long failures = 0;
-  const long allocations_before = allocation_count.load();
+  const long allocations_before = teleop::testing::AllocationCount();
   for (auto _ : state) {
     const FkResult fk = SolveForwardKinematics(hexapod, targets[k], home);
     benchmark::DoNotOptimize(fk);
@@ -211,7 +184,7 @@ void BM_ForwardKinematicsFromHome(benchmark::State& state) {
     failures += fk.converged() ? 0 : 1;
     k = k + 1 < targets.size() ? k + 1 : 0;
   }
-  const long allocations = allocation_count.load() - allocations_before;
+  const long allocations = teleop::testing::AllocationCount() - allocations_before;
   SetCounters(state, newton_iterations, allocations);
   if (failures != 0) {
     state.SkipWithError("a forward-kinematics solve did not converge");

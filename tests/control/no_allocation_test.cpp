@@ -10,34 +10,20 @@
 
 #include <gtest/gtest.h>
 
+#include "allocation_counter.hpp"
+
 #include "teleop/control/motion_limiter.hpp"
 #include "teleop/control/pid.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// g++ 12 sees malloc inside the replaced operator new and then flags the free in operator
-// delete as mismatched; for a replacement pair that is exactly right, so silence it here.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace teleop::control {
 namespace {
 
 // The counter itself works (else the tests below would pass for nothing).
 TEST(NoAllocation, CounterSeesAnAllocation) {
-  const long before = g_allocations.load();
+  const long before = teleop::testing::AllocationCount();
   std::vector<double> buffer(100, 1.0);
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(teleop::testing::AllocationCount() - before, 0);
   EXPECT_EQ(buffer[99], 1.0);
 }
 
@@ -52,11 +38,11 @@ TEST(NoAllocation, PidUpdateDoesNotAllocate) {
   gains.back_calculation_gain_per_s = 1.0;
   ASSERT_EQ(PidGainsError(gains), "");
   PidState state;
-  const long before = g_allocations.load();
+  const long before = teleop::testing::AllocationCount();
   PidEnable(gains, state, 1.0, 0.0, 0.0);
   double sum = 0.0;
   for (int k = 0; k < 1000; ++k) sum += PidUpdate(gains, state, 1.0, 0.001 * k, 0.001).output;
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(teleop::testing::AllocationCount() - before, 0);
   EXPECT_TRUE(std::isfinite(sum));
 }
 
@@ -66,13 +52,13 @@ TEST(NoAllocation, LimitMotionDoesNotAllocate) {
   config.period_s = 0.001;
   ASSERT_EQ(MotionLimiterConfigError(config), "");
   PoseVector request = PoseVector::Constant(0.05);
-  const long before = g_allocations.load();
+  const long before = teleop::testing::AllocationCount();
   MotionLimiterState state = MotionLimiterStartAt(config, PoseVector::Zero());
   for (int k = 0; k < 1000; ++k) {
     request[k % 6] = -request[k % 6];
     (void)LimitMotion(config, state, request);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(teleop::testing::AllocationCount() - before, 0);
 }
 
 }  // namespace

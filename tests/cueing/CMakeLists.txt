@@ -4,4 +4,4 @@ teleop_add_gtest(cueing_tests
 # Its own binary: it replaces the global operator new to count allocations.
 teleop_add_gtest(cueing_no_allocation_tests
   SOURCES no_allocation_test.cpp
-  LIBS teleop::cueing)
+  LIBS teleop::cueing teleop::test_allocation_counter)

@@ -8,4 +8,4 @@ teleop_add_gtest(dynamics_tests
     inverse_dynamics_no_allocation_test.cpp
     platform_model_test.cpp
     pose_rates_test.cpp
-  LIBS teleop::dynamics teleop::kinematics)
+  LIBS teleop::dynamics teleop::kinematics teleop::test_allocation_counter)

@@ -1,5 +1,5 @@
 // SolveInverseDynamics must not allocate: it runs in the 1 kHz loop. Global operator new is
-// replaced in this test executable to count allocations while a flag is set.
+// replaced in this test executable (teleop::test_allocation_counter) to count allocations.
 
 #include <atomic>
 #include <cstdlib>
@@ -7,43 +7,12 @@
 
 #include <gtest/gtest.h>
 
+#include "allocation_counter.hpp"
+
 #include "dynamics_test_support.hpp"
 #include "teleop/dynamics/inverse_dynamics.hpp"
 #include "teleop/dynamics/pose_rates.hpp"
 
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-  if (void* p = std::malloc(size == 0 ? 1 : size)) {
-    return p;
-  }
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return ::operator new(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept {
-  return ::operator new(size, tag);
-}
-// The replaced operator new takes its memory from malloc, so free is the matching release
-// (GCC cannot see that and warns).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace teleop::dynamics {
 namespace {
@@ -55,8 +24,7 @@ TEST(InverseDynamicsNoAllocation, ALoopOfEvaluationsAllocatesNothing) {
   InverseDynamicsWorkspace workspace;
   InverseDynamicsResult result;
   double sum = 0.0;
-  g_allocations = 0;
-  g_counting = true;
+  const long before = teleop::testing::AllocationCount();
   for (int k = 0; k < 1000; ++k) {
     const double t = 0.001 * k;
     Vector6d V;
@@ -67,8 +35,7 @@ TEST(InverseDynamicsNoAllocation, ALoopOfEvaluationsAllocatesNothing) {
       sum += result.actuator_forces_N.sum();
     }
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(teleop::testing::AllocationCount() - before, 0);
   EXPECT_TRUE(std::isfinite(sum));
 }
 

@@ -6,25 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include "allocation_counter.hpp"
+
 #include "teleop/master/hw/simulated_platform.hpp"
 #include "teleop/master/platform_config.hpp"
 #include "teleop/master/platform_controller.hpp"
 #include "teleop/master/platform_setup.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// Counts every allocation of the process, so that a test can prove a loop makes none.
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* memory = std::malloc(size == 0 ? 1 : size)) {
-    return memory;
-  }
-  throw std::bad_alloc();
-}
-void operator delete(void* memory) noexcept { std::free(memory); }
-void operator delete(void* memory, std::size_t) noexcept { std::free(memory); }
 
 namespace teleop::master {
 namespace {
@@ -138,7 +126,7 @@ TEST(PlatformController, AStepOfTheLoopDoesNotAllocate) {
   ASSERT_TRUE(rig.RunUntil(PlatformMode::kParked));
   rig.controller.RequestEngage();
   rig.Step();
-  const long before = g_allocations.load();
+  const long before = teleop::testing::AllocationCount();
   for (int i = 0; i < 5000; ++i) {  // 5 s of following a moving setpoint
     kinematics::PoseVector request = rig.config.home;
     request[1] += 0.05 * std::sin(rig.t_s);
@@ -146,7 +134,7 @@ TEST(PlatformController, AStepOfTheLoopDoesNotAllocate) {
     rig.controller.SetPoseRequest(request, rig.t_s);
     rig.Step();
   }
-  const long after = g_allocations.load();
+  const long after = teleop::testing::AllocationCount();
   EXPECT_EQ(rig.controller.status().mode, PlatformMode::kEngaged);
   EXPECT_EQ(after - before, 0) << "allocations over 5000 cycles of controller and plant";
 }

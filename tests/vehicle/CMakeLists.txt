@@ -12,4 +12,4 @@ target_compile_definitions(vehicle_tests PRIVATE
 # Its own binary: it replaces the global operator new to count allocations.
 teleop_add_gtest(vehicle_no_allocation_tests
   SOURCES no_allocation_test.cpp
-  LIBS teleop::vehicle)
+  LIBS teleop::vehicle teleop::test_allocation_counter)

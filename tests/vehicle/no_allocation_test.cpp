@@ -10,35 +10,21 @@
 
 #include <gtest/gtest.h>
 
+#include "allocation_counter.hpp"
+
 #include "teleop/vehicle/motion_sensors.hpp"
 #include "teleop/vehicle/range_sensors.hpp"
 #include "teleop/vehicle/scenario.hpp"
 #include "teleop/vehicle/vehicle_model.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// g++ 12 sees malloc inside the replaced operator new and then flags the free in operator
-// delete as mismatched; for a replacement pair that is exactly right, so silence it here.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace teleop::vehicle {
 namespace {
 
 TEST(NoAllocation, CounterSeesAnAllocation) {
-  const long before = g_allocations.load();
+  const long before = teleop::testing::AllocationCount();
   std::vector<double> buffer(100, 1.0);
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(teleop::testing::AllocationCount() - before, 0);
   EXPECT_EQ(buffer[99], 1.0);
 }
 
@@ -65,7 +51,7 @@ timeline:
   SensorFaults faults;
   faults.imu = SensorFault::kGarbage;
   double sum = 0.0;
-  const long before = g_allocations.load();
+  const long before = teleop::testing::AllocationCount();
   for (int k = 0; k < 2000; ++k) {
     const ScriptState script = ScriptAt(scenario, 0.005 * k);
     ActuatorInputs in;
@@ -81,7 +67,7 @@ timeline:
     sum += readings.laser.range_m + readings.ultrasonic[0].range_m;
     sum += FootprintCollides(body, scenario.world, state) ? 1.0 : 0.0;
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(teleop::testing::AllocationCount() - before, 0);
   EXPECT_TRUE(std::isfinite(sum));
 }
 
