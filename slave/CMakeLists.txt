@@ -5,7 +5,8 @@ add_library(teleop_slave_lib
   src/safety_supervisor.cpp
   src/vehicle_io.cpp
   src/slave_config.cpp
-  src/slave_controller.cpp)
+  src/slave_controller.cpp
+  src/run_until.cpp)
 add_library(teleop::slave_lib ALIAS teleop_slave_lib)
 target_include_directories(teleop_slave_lib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
@@ -39,6 +40,6 @@ install(TARGETS teleop-slave RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 add_executable(teleop-vehicle-sim sim/vehicle_sim_main.cpp)
 target_link_libraries(teleop-vehicle-sim PRIVATE
-  teleop::vehicle_sim teleop::vehicle teleop::can teleop::core CLI11::CLI11)
+  teleop::slave_lib teleop::vehicle_sim teleop::vehicle teleop::can teleop::core CLI11::CLI11)
 teleop_set_warnings(teleop-vehicle-sim)
 install(TARGETS teleop-vehicle-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -11,7 +11,6 @@
 #include <iostream>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -19,6 +18,7 @@
 #include "teleop/can/socket_can_port.hpp"
 #include "teleop/core/default_paths.hpp"
 #include "teleop/core/periodic_loop.hpp"
+#include "teleop/slave/run_until.hpp"
 #include "teleop/slave/sim/vehicle_emulator.hpp"
 #include "teleop/vehicle/scenario.hpp"
 #include "teleop/vehicle/vehicle_config.hpp"
@@ -59,16 +59,21 @@ int Run(const Options& options) {
             << duration_s << " s" << std::endl;
   const LoopSetup setup = loop.Start();
   if (!setup.warning.empty()) std::cerr << "teleop-vehicle-sim: warning: " << setup.warning << '\n';
-  std::this_thread::sleep_for(std::chrono::duration<double>(duration_s));
+  if (teleop::slave::WaitForEndOfRun(duration_s)) {
+    std::cout << "teleop-vehicle-sim: stopped by a signal" << std::endl;
+  }
   loop.Stop();
 
   const vehicle::VehicleState& v = emulator.state();
   const slave::sim::EmulatorCounters& c = emulator.counters();
-  char line[400];
+  const LoopStatistics stats = loop.Statistics();
+  char line[600];
   std::snprintf(line, sizeof line,
                 "teleop-vehicle-sim: end t=%.3f s x_m=%.3f y_m=%.3f yaw_rad=%.3f speed_mps=%.3f "
                 "cable_m=%.4f\nteleop-vehicle-sim: frames_sent=%llu send_failures=%llu "
-                "commands_usable=%llu command_errors=%llu e2e_fault=%d%d%d\n",
+                "commands_usable=%llu command_errors=%llu e2e_fault=%d%d%d\n"
+                "teleop-vehicle-sim: loop cycles=%llu overruns=%llu cycle_max_s=%.6f "
+                "start_lateness_max_s=%.6f\n",
                 emulator.scenario_time_s(), v.x_W_m, v.y_W_m, v.yaw_WV_rad, v.speed_mps,
                 v.brake_cable_position_m, static_cast<unsigned long long>(c.frames_sent),
                 static_cast<unsigned long long>(c.send_failures),
@@ -76,7 +81,10 @@ int Run(const Options& options) {
                 static_cast<unsigned long long>(c.command_errors),
                 emulator.command_state(0).e2e_fault ? 1 : 0,
                 emulator.command_state(1).e2e_fault ? 1 : 0,
-                emulator.command_state(2).e2e_fault ? 1 : 0);
+                emulator.command_state(2).e2e_fault ? 1 : 0,
+                static_cast<unsigned long long>(stats.cycles),
+                static_cast<unsigned long long>(stats.overruns), stats.cycle_max_s,
+                stats.start_lateness_max_s);
   std::cout << line << std::flush;
   return 0;
 }
@@ -104,6 +112,8 @@ int main(int argc, char** argv) {
   app.add_option("--priority", options.priority, "SCHED_FIFO priority of the loop (0: none)")
       ->check(CLI::Range(0, 99));
   CLI11_PARSE(app, argc, argv);
+  // Before any thread starts, so that every thread leaves SIGINT / SIGTERM to the main one.
+  teleop::slave::BlockTerminationSignals();
   try {
     return Run(options);
   } catch (const std::exception& error) {

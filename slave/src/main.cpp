@@ -15,7 +15,6 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -26,6 +25,7 @@
 #include "teleop/core/config_reader.hpp"
 #include "teleop/core/default_paths.hpp"
 #include "teleop/core/periodic_loop.hpp"
+#include "teleop/slave/run_until.hpp"
 #include "teleop/slave/sim/scripted_driver.hpp"
 #include "teleop/slave/sim/vehicle_emulator.hpp"
 #include "teleop/slave/slave_config.hpp"
@@ -116,8 +116,11 @@ int Run(const Options& options) {
             << config.loop_rate_hz << " Hz" << std::endl;
   const LoopSetup setup = loop.Start();
   if (!setup.warning.empty()) std::cerr << "teleop-slave: warning: " << setup.warning << '\n';
-  // The main thread only waits for the end of the run; the loop keeps its own deadlines.
-  std::this_thread::sleep_for(std::chrono::duration<double>(duration_s));
+  // The main thread only waits for the end of the run (or a signal); the loop keeps its own
+  // deadlines.
+  if (teleop::slave::WaitForEndOfRun(duration_s)) {
+    std::cout << "teleop-slave: stopped by a signal" << std::endl;
+  }
   loop.Stop();
   log.Stop();
 
@@ -194,6 +197,8 @@ int main(int argc, char** argv) {
   app.add_option("--priority", options.priority, "SCHED_FIFO priority of the loop (0: none)")
       ->check(CLI::Range(0, 99));
   CLI11_PARSE(app, argc, argv);
+  // Before any thread starts, so that every thread leaves SIGINT / SIGTERM to the main one.
+  teleop::slave::BlockTerminationSignals();
   if (can->count() > 0 && !options.can_interface) options.can_interface = std::string{};
   try {
     return Run(options);

@@ -55,6 +55,8 @@ RangeReading ToSupervisor(const can::RangeReading& reading) noexcept {
   return RangeReading{reading.range_m, reading.valid};
 }
 
+constexpr double kMaxStepPeriods = 4.0;
+
 }  // namespace
 
 void SlaveController::Tracking::Update(bool over, double dt_s, double limit_s) noexcept {
@@ -194,8 +196,13 @@ void SlaveController::UpdateSteering(const SupervisorOutput& out, double dt_s) n
 }
 
 const SlaveStepResult& SlaveController::Step(double now_s) noexcept {
+  // After an overrun the step is longer than a period; the loops use at most a few periods
+  // of it, so that a stalled loop neither jumps the steering setpoint nor counts the stall
+  // as time an actuator had to follow (a false tracking fault).
   double dt_s = period_s_;
-  if (has_last_now_ && std::isfinite(now_s) && now_s > last_now_s_) dt_s = now_s - last_now_s_;
+  if (has_last_now_ && std::isfinite(now_s) && now_s > last_now_s_) {
+    dt_s = std::min(now_s - last_now_s_, kMaxStepPeriods * period_s_);
+  }
   has_last_now_ = true;
   last_now_s_ = now_s;
 

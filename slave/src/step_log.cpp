@@ -110,7 +110,9 @@ void StepLog::Write(const SlaveStepResult& r) {
                   "t=%.3f s: mode %s, stop cause %s, faults %s, speed %.2f m/s\n", t_s,
                   slave::ToString(s.mode), ToString(s.stop_cause),
                   FaultNames(s.latched_faults).c_str(), r.speed_mps);
-    events_ << line;
+    // Flushed at once: whoever watches the run (an operator, a test) sees changes as they
+    // happen.
+    events_ << line << std::flush;
     has_previous_ = true;
     previous_mode_ = s.mode;
     previous_cause_ = s.stop_cause;

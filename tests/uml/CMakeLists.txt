@@ -62,3 +62,10 @@ else()
 endif()
 set_tests_properties(uml.can_dbc_crosscheck PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180
   LABELS uml)
+
+# teleop-slave and teleop-vehicle-sim as two processes on vcan0: the slave_drive scenario (an
+# obstacle stop), a link-loss stop, and cansend's corrupt and replayed frames -> fault stops.
+teleop_add_uml_test(uml.slave_vehicle TIMEOUT 300
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slave_vehicle_test.sh $<TARGET_FILE:teleop-slave>
+    $<TARGET_FILE:teleop-vehicle-sim> ${PROJECT_SOURCE_DIR}/deploy/scenarios/slave_drive.yaml
+    ${PROJECT_SOURCE_DIR}/deploy/config/slave.yaml)

@@ -1,0 +1,48 @@
+#include "teleop/slave/run_until.hpp"
+
+#include <pthread.h>
+#include <signal.h>
+#include <time.h>
+
+#include <cerrno>
+#include <cmath>
+
+namespace teleop::slave {
+namespace {
+
+sigset_t TerminationSignals() noexcept {
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  return signals;
+}
+
+double MonotonicSeconds() noexcept {
+  timespec now{};
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
+}  // namespace
+
+void BlockTerminationSignals() noexcept {
+  const sigset_t signals = TerminationSignals();
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+}
+
+bool WaitForEndOfRun(double duration_s) noexcept {
+  const sigset_t signals = TerminationSignals();
+  const double end_s = MonotonicSeconds() + duration_s;
+  for (;;) {
+    const double left_s = end_s - MonotonicSeconds();
+    if (!(left_s > 0.0)) return false;
+    timespec timeout{};
+    timeout.tv_sec = static_cast<time_t>(std::floor(left_s));
+    timeout.tv_nsec = static_cast<long>((left_s - std::floor(left_s)) * 1e9);
+    if (sigtimedwait(&signals, nullptr, &timeout) > 0) return true;
+    if (errno != EINTR && errno != EAGAIN) return false;
+  }
+}
+
+}  // namespace teleop::slave
