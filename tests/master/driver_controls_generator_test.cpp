@@ -4,9 +4,12 @@
 
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <limits>
 #include <random>
 #include <vector>
+
+#include "allocation_counter.hpp"
 
 #include "teleop/master/hw/driver_controls_generator.hpp"
 #include "teleop/master/hw/scripted_driver.hpp"
@@ -142,6 +145,20 @@ TEST(DriverControlsGenerator, PlaysAScriptAtOneHundredHertz) {
     EXPECT_NEAR(sample.controls.throttle_fraction, script_time_s, 1e-9);
     EXPECT_EQ(sample.controls.header.sequence_number, k + 1);
   }
+}
+
+TEST(DriverControlsGenerator, StepAndTheScriptAllocateNothing) {
+  const vehicle::Scenario demo = vehicle::LoadScenario(std::filesystem::path{TELEOP_SOURCE_DIR} /
+                                                       "deploy/scenarios/demo.yaml");
+  ScriptedDriver driver{demo.timeline, ScriptInterpolation::kLinear};
+  DriverControlsGenerator generator{driver, 7};
+  std::uint64_t valid = 0;
+  const long before = testing::AllocationCount();
+  for (std::uint64_t k = 0; k < 4000; ++k) {  // 40 s at 100 Hz, past the demo's end
+    valid += generator.Step(static_cast<double>(k) * kPeriod_s, k).valid ? 1U : 0U;
+  }
+  EXPECT_EQ(testing::AllocationCount() - before, 0);
+  EXPECT_EQ(valid, 4000U);
 }
 
 }  // namespace

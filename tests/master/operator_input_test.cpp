@@ -22,6 +22,8 @@
 #include <string>
 #include <utility>
 
+#include "allocation_counter.hpp"
+
 #include "teleop/core/config_reader.hpp"
 #include "teleop/core/units.hpp"
 #include "teleop/master/hw/operator_input.hpp"
@@ -377,6 +379,42 @@ TEST_F(EvdevTest, ALostDeviceIsReopenedAtABoundedRateAndNeedsAFreshDeadManPress)
   device_.Press(kEnableButton);
   c = PollOk(input);
   EXPECT_TRUE(c.enable);
+}
+
+TEST_F(EvdevTest, PollAllocatesNothingWhileReadingLosingAndReopeningByPath) {
+  EvdevOperatorInput input = MakeInput();
+  // Raw records, written without the helpers' assertions, so that nothing but Poll runs
+  // between the counts.
+  input_event frame[3]{};
+  frame[0].type = EV_ABS;
+  frame[0].code = ABS_Z;
+  frame[1].type = EV_KEY;
+  frame[1].code = kEnableButton;
+  frame[2].type = EV_SYN;
+  frame[2].code = SYN_REPORT;
+  int fifo_fd = ::open(device_.path().c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
+  ASSERT_GE(fifo_fd, 0);
+  device_.Unplug();  // the raw fd is the writer now
+  long written_bytes = 0;
+  bool all_ok = true;
+  const long before = testing::AllocationCount();
+  for (int i = 0; i < 1000; ++i) {
+    frame[0].value = i % 256;
+    frame[1].value = i % 2;
+    written_bytes += ::write(fifo_fd, frame, sizeof frame);
+    now_s_ += 0.01;
+    all_ok = input.Poll(now_s_).has_value() && all_ok;
+  }
+  ::close(fifo_fd);  // lost, then reopened (and lost again) every interval
+  for (int i = 0; i < 200; ++i) {
+    now_s_ += 0.01;
+    all_ok = !input.Poll(now_s_).has_value() && all_ok;
+  }
+  const long allocations = testing::AllocationCount() - before;
+  EXPECT_EQ(allocations, 0);
+  EXPECT_TRUE(all_ok);
+  EXPECT_EQ(written_bytes, 1000L * static_cast<long>(sizeof frame));
+  EXPECT_GE(input.DeviceStatus(0).open_attempts, 4U);
 }
 
 TEST(EvdevOperatorInput, ANonexistentDeviceIsLostFromTheStartNotAConstructionError) {
