@@ -625,6 +625,7 @@ InputDeviceStatus EvdevOperatorInput::DeviceStatus(std::size_t index) const noex
 }
 
 std::string EvdevOperatorInput::Describe() const {
+  TELEOP_DEMAND(impl_ != nullptr, "Describe on a moved-from EvdevOperatorInput");
   std::string text;
   for (const Device& device : impl_->devices) {
     if (!text.empty()) text += "; ";
