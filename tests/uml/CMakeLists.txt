@@ -64,8 +64,16 @@ set_tests_properties(uml.can_dbc_crosscheck PROPERTIES SKIP_RETURN_CODE 77 TIMEO
   LABELS uml)
 
 # teleop-slave and teleop-vehicle-sim as two processes on vcan0: the slave_drive scenario (an
-# obstacle stop), a link-loss stop, and cansend's corrupt and replayed frames -> fault stops.
-teleop_add_uml_test(uml.slave_vehicle TIMEOUT 300
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slave_vehicle_test.sh $<TARGET_FILE:teleop-slave>
-    $<TARGET_FILE:teleop-vehicle-sim> ${PROJECT_SOURCE_DIR}/deploy/scenarios/slave_drive.yaml
-    ${PROJECT_SOURCE_DIR}/deploy/config/slave.yaml)
+# obstacle stop), a link-loss stop, and cansend's corrupt and replayed frames -> fault stops;
+# then, on the host, the DBC cross-check of candump's recording against the slave's CSV.
+if(TELEOP_SANITIZE)
+  add_test(NAME uml.slave_vehicle COMMAND ${TELEOP_UML_SANITIZER_SKIP})
+else()
+  add_test(NAME uml.slave_vehicle
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slave_vehicle_crosscheck_test.sh
+      $<TARGET_FILE:teleop-slave> $<TARGET_FILE:teleop-vehicle-sim>
+      ${PROJECT_SOURCE_DIR}/deploy/scenarios/slave_drive.yaml
+      ${PROJECT_SOURCE_DIR}/deploy/config/slave.yaml ${PROJECT_SOURCE_DIR}/deploy/can/vehicle.dbc
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()
+set_tests_properties(uml.slave_vehicle PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 360 LABELS uml)

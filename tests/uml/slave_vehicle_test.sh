@@ -2,12 +2,15 @@
 # Runs inside user-mode Linux (see CMakeLists.txt): teleop-slave and teleop-vehicle-sim as two
 # processes on vcan0 drive the slave_drive scenario; candump records the bus; cansend injects
 # corrupt and replayed frames and the supervisor reacts.
-#   slave_vehicle_test.sh TELEOP_SLAVE TELEOP_VEHICLE_SIM SCENARIO SLAVE_YAML
+#   slave_vehicle_test.sh TELEOP_SLAVE TELEOP_VEHICLE_SIM SCENARIO SLAVE_YAML [OUT_DIR]
+# With OUT_DIR, the drive's candump log and the slave's CSV are left there (drive.candump.log,
+# drive.csv) for the DBC cross-check on the host (slave_dbc_crosscheck.py).
 # Every run ends by itself (--duration); waits for a condition are bounded polls.
 set -euo pipefail
 slave=$1
 vehicle_sim=$2
 scenario=$3
+out_dir=${5:-}
 bus=vcan0
 work=$(mktemp -d)
 trap 'kill "${candump_pid:-}" 2> /dev/null || true; rm -rf "$work"' EXIT
@@ -55,7 +58,8 @@ finish_run() {
 end_line() { grep -F "teleop-slave: end" "$work/$1.slave.out"; }
 
 # 1. The drive: accelerate, S-bend, brake to a standstill, drive on into an obstacle stop.
-candump -L "$bus" > "$work/drive.candump.log" &
+# A large socket buffer: candump must keep up with the whole bus while the guest stalls.
+candump -L -r 8388608 "$bus" > "$work/drive.candump.log" &
 candump_pid=$!
 start_run drive 24 --log "$work/drive.csv"
 finish_run drive
@@ -80,6 +84,7 @@ for id in 101 102 103 181 182 183 184 185 186 187 190 191 701 702 703 704 705 70
   grep -qE " $bus $id#" "$work/drive.candump.log" || fail "drive: candump never saw $id"
 done
 gap=$(awk -v x="$x" 'BEGIN { printf "%.2f", 44 - (x + 1.95) }')
+if [[ -n $out_dir ]]; then cp "$work/drive.candump.log" "$work/drive.csv" "$out_dir/"; fi
 echo "drive: obstacle stop with the bumper $gap m from the wall; candump recorded $(wc -l < "$work/drive.candump.log") frames"
 
 # 2. The link loss: the driver's samples stop at 5 s; a controlled stop, not a fault.
