@@ -3,6 +3,8 @@ add_subdirectory(hw)
 # The master: a library with everything but main() (so tests reach it), and the executable.
 add_library(teleop_master_lib
   src/analyze_command.cpp
+  src/drive_command.cpp
+  src/drive_loop.cpp
   src/dynamics_command.cpp
   src/dynamics_model.cpp
   src/gnuplot.cpp
@@ -17,7 +19,7 @@ target_include_directories(teleop_master_lib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(teleop_master_lib
   PUBLIC teleop::core teleop::kinematics teleop::dynamics teleop::control teleop::master_hw
-  PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11)
+  PRIVATE teleop::cueing teleop::dds nlohmann_json::nlohmann_json CLI11::CLI11)
 teleop_set_warnings(teleop_master_lib)
 
 add_executable(teleop-master src/main.cpp)

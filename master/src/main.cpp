@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "analyze_command.hpp"
+#include "drive_command.hpp"
 #include "dynamics_command.hpp"
 #include "kinematics_commands.hpp"
 #include "teleop/master/platform_run.hpp"
@@ -167,6 +168,39 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   run->callback([&] {
     status = teleop::master::RunRunCommand(load_config(), run_options, std::cout);
+  });
+
+  CLI::App* drive = app.add_subcommand(
+      "drive", "the live master: the simulated platform on the 1 kHz loop, moved by motion cues "
+               "from the vehicle state on DDS; publishes platform state and health");
+  add_config_option(drive);
+  teleop::master::DriveOptions drive_options;
+  std::string drive_profiles_file;
+  drive->add_option("--profile", drive_options.profile,
+                    "DDS participant profile: loopback | lan | discovery-client")
+      ->capture_default_str();
+  drive->add_option("--profiles-file", drive_profiles_file,
+                    "DDS profiles file (default: deploy/dds/teleop_profiles.xml of the source "
+                    "tree, or the installed copy)");
+  drive->add_option("--domain", drive_options.domain_id, "DDS domain id")->capture_default_str();
+  drive->add_option("--duration", drive_options.duration_s,
+                    "seconds from the start until parking (homing included); 0: until SIGINT "
+                    "or SIGTERM")
+      ->capture_default_str();
+  drive->add_option("--vehicle-id", drive_options.vehicle_id,
+                    "the vehicle whose state drives the cues")
+      ->capture_default_str();
+  drive->add_option("--platform-id", drive_options.platform_id,
+                    "key of the published platform state and health")
+      ->capture_default_str();
+  drive->add_option("--stale-after", drive_options.vehicle_state_timeout_s,
+                    "a vehicle state older than this (s) is stale: the cue washes out")
+      ->capture_default_str();
+  drive->add_flag("--ideal-sensors", drive_options.ideal_sensors,
+                  "potentiometers without noise, hysteresis, dead band or quantisation");
+  drive->callback([&] {
+    drive_options.profiles_file = drive_profiles_file;
+    status = teleop::master::RunDriveCommand(load_config(), drive_options, std::cout);
   });
 
   try {

@@ -1,0 +1,346 @@
+#include "drive_command.hpp"
+
+#include <signal.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <ostream>
+#include <stdexcept>
+#include <thread>
+
+#include "drive_loop.hpp"
+#include "teleop/core/latest_value.hpp"
+#include "teleop/core/periodic_loop.hpp"
+#include "teleop/dds/health_publisher.hpp"
+#include "teleop/dds/participant.hpp"
+#include "teleop/dds/reader.hpp"
+#include "teleop/dds/writer.hpp"
+#include "teleop/messages/platform_state.hpp"
+#include "teleop/messages/vehicle_state.hpp"
+
+namespace teleop::master {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Homing and parking each end well within this, or the run gives up on them.
+constexpr double kSettleTimeout_s = 30.0;
+// Loop statistics scan two histograms of 20000 bins: read them at this rate, not every tick.
+constexpr int kStatisticsEveryTicks = 25;
+
+std::int64_t MonotonicNowNs() noexcept {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+      .count();
+}
+
+messages::PoseMessage ToPoseMessage(const Array6& pose) noexcept {
+  return {pose[0], pose[1], pose[2], pose[3], pose[4], pose[5]};
+}
+
+messages::PlatformMode ToMessageMode(PlatformMode mode, std::uint32_t faults) noexcept {
+  switch (mode) {
+    case PlatformMode::kOff: return messages::PlatformMode::kInit;
+    case PlatformMode::kHoming: return messages::PlatformMode::kHoming;
+    case PlatformMode::kParked:
+      return faults == kFaultNone ? messages::PlatformMode::kParked : messages::PlatformMode::kFault;
+    case PlatformMode::kEngaged: return messages::PlatformMode::kRunning;
+    case PlatformMode::kParking: return messages::PlatformMode::kParking;
+  }
+  return messages::PlatformMode::kFault;
+}
+
+const char* ModeName(PlatformMode mode) noexcept {
+  switch (mode) {
+    case PlatformMode::kOff: return "off";
+    case PlatformMode::kHoming: return "homing";
+    case PlatformMode::kParked: return "parked";
+    case PlatformMode::kEngaged: return "engaged";
+    case PlatformMode::kParking: return "parking";
+  }
+  return "unknown";
+}
+
+std::string FaultList(std::uint32_t faults) {
+  if (faults == kFaultNone) {
+    return "none";
+  }
+  std::string list;
+  for (std::uint32_t bit = 1; bit != 0 && bit <= faults; bit <<= 1) {
+    if ((faults & bit) != 0) {
+      list += std::string{list.empty() ? "" : ", "} + FaultName(bit);
+    }
+  }
+  return list;
+}
+
+void CheckOptions(const DriveOptions& options) {
+  if (!(options.duration_s >= 0.0) || options.duration_s > 86400.0) {
+    throw std::invalid_argument("--duration must be in [0, 86400] s (0: until stopped)");
+  }
+  if (!(options.vehicle_state_timeout_s > 0.0) || options.vehicle_state_timeout_s > 10.0) {
+    throw std::invalid_argument("the vehicle-state timeout must be in (0, 10] s");
+  }
+  if (!(options.platform_state_rate_hz >= 10.0) || options.platform_state_rate_hz > 200.0) {
+    throw std::invalid_argument("the platform-state rate must be in [10, 200] Hz");
+  }
+  if (options.fifo_priority < 0 || options.fifo_priority > 99) {
+    throw std::invalid_argument("the SCHED_FIFO priority must be in [0, 99]");
+  }
+}
+
+messages::PlatformState ToPlatformState(const LoopSnapshot& snapshot, std::uint32_t platform_id,
+                                        double period_s, const LoopStatistics& statistics) {
+  messages::PlatformState state;
+  state.header.key = platform_id;
+  state.mode = ToMessageMode(snapshot.mode, snapshot.faults);
+  state.X_AB_commanded = ToPoseMessage(snapshot.commanded_pose);
+  state.X_AB_encoder = ToPoseMessage(snapshot.encoder_pose);
+  state.X_AB_potentiometer = ToPoseMessage(snapshot.potentiometer_pose);
+  state.fk_iterations = static_cast<std::uint32_t>(std::max(snapshot.fk_iterations, 0));
+  state.fk_residual_m = std::sqrt(std::max(snapshot.fk_residual_m2, 0.0));
+  state.leg_length_commanded_m = snapshot.commanded_legs_m;
+  state.leg_length_encoder_m = snapshot.encoder_legs_m;
+  // The actuator leg lengths the potentiometer pose implies (IK of it): comparable with the
+  // other two leg-length arrays, unlike the raw lengths of the measurement hexapod.
+  state.potentiometer_length_m = snapshot.potentiometer_legs_m;
+  // The force feed-forward the controller commands (inverse dynamics of the setpoint).
+  state.actuator_force_n = snapshot.feedforward_forces_N;
+  state.latched_faults = snapshot.faults;
+  state.loop_period_s = period_s;
+  state.loop_cycle_time_max_s = statistics.cycle_max_s;
+  state.loop_overruns = statistics.overruns;
+  return state;
+}
+
+}  // namespace
+
+DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
+                      const std::atomic<bool>& stop, std::ostream& log) {
+  CheckOptions(options);
+  const double period_s = config.controller.period_s;
+
+  // DDS first: a missing profiles file or an unknown profile fails before anything moves.
+  dds::ParticipantOptions participant_options;
+  if (!options.profiles_file.empty()) {
+    if (!std::filesystem::exists(options.profiles_file)) {
+      throw dds::SetupError("DDS profiles file " + options.profiles_file.string() +
+                            " does not exist (--profiles-file)");
+    }
+    participant_options.profiles_file = options.profiles_file;
+  }
+  participant_options.profile = options.profile;
+  participant_options.domain_id = options.domain_id;
+  participant_options.name = "teleop-master";
+  dds::Participant participant{participant_options};
+
+  LatestValue<VehicleSample> vehicle_in;
+  LatestValue<LoopSnapshot> snapshots;
+  // Fast DDS may call the reader back from more than one thread (UDP and shared memory);
+  // LatestValue wants one writer, so they take turns here. The loop never takes this lock.
+  std::mutex vehicle_writer_mutex;
+  dds::ReaderOptions reader_options;
+  reader_options.key = options.vehicle_id;
+  reader_options.queue_capacity = 0;  // the callback below is the only hand-off
+  dds::Reader<messages::VehicleState> vehicle_reader{
+      participant, reader_options, [&](const dds::Received<messages::VehicleState>& received) {
+        const VehicleSample sample{received.message, received.reception_stamp_ns,
+                                   MonotonicNowNs()};
+        const std::lock_guard lock{vehicle_writer_mutex};
+        vehicle_in.Write(sample);
+      }};
+  dds::Writer<messages::PlatformState> platform_writer{participant};
+  dds::HealthPublisher health{participant, {.system_id = options.platform_id,
+                                            .role = messages::Role::kMaster,
+                                            .period = std::chrono::milliseconds{500}}};
+  health.Update(static_cast<std::uint16_t>(PlatformMode::kOff), ModeName(PlatformMode::kOff),
+                kFaultNone, kFaultNone);
+
+  auto drive_loop = std::make_unique<DriveLoop>(config, options, vehicle_in, snapshots);
+  PeriodicLoop loop{std::chrono::nanoseconds{std::llround(period_s * 1e9)},
+                    [&drive_loop](double now_s) { drive_loop->Cycle(now_s); },
+                    options.fifo_priority, options.lock_memory};
+
+  DriveSummary summary;
+  drive_loop->controller().RequestStart();
+  const LoopSetup setup = loop.Start();
+  summary.realtime_priority = setup.realtime_priority;
+  summary.memory_locked = setup.memory_locked;
+  summary.setup_warning = setup.warning;
+  if (!setup.warning.empty()) {
+    log << "teleop-master drive: warning: " << setup.warning << std::endl;
+  }
+
+  // The supervisor: fixed ticks on the monotonic clock.
+  enum class Phase { kHoming, kDriving, kParking, kDone };
+  Phase phase = Phase::kHoming;
+  const auto start = Clock::now();
+  const auto tick = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(1.0 / options.platform_state_rate_hz));
+  auto next_tick = start;
+  auto park_started = start;
+  std::uint64_t park_request_cycle = 0;
+  bool engage_requested = false;
+  LoopSnapshot snapshot;
+  LoopStatistics statistics;
+  PlatformMode last_mode = PlatformMode::kOff;
+  std::uint32_t last_faults = kFaultNone;
+  int tick_count = 0;
+
+  const auto publish = [&](const LoopSnapshot& s) {
+    messages::PlatformState state = ToPlatformState(s, options.platform_id, period_s, statistics);
+    if (platform_writer.Publish(state)) {
+      ++summary.platform_states_published;
+    }
+    if (s.mode != last_mode || s.faults != last_faults) {
+      log << "teleop-master drive: " << ModeName(s.mode) << ", faults: " << FaultList(s.faults)
+          << std::endl;  // flushed: whoever watches the log sees the mode change now
+      last_mode = s.mode;
+      last_faults = s.faults;
+    }
+    health.Update(static_cast<std::uint16_t>(s.mode), ModeName(s.mode), s.faults, s.faults);
+  };
+
+  while (phase != Phase::kDone) {
+    next_tick += tick;
+    std::this_thread::sleep_until(next_tick);
+    if (tick_count++ % kStatisticsEveryTicks == 0) {
+      statistics = loop.Statistics();
+    }
+    if (!snapshots.Read(snapshot)) {
+      continue;  // the loop has not run a cycle yet
+    }
+    publish(snapshot);
+    const double elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
+    const bool time_up = options.duration_s > 0.0 && elapsed_s >= options.duration_s;
+    const bool stop_requested = stop.load();
+
+    switch (phase) {
+      case Phase::kHoming:
+        if (snapshot.mode == PlatformMode::kParked && snapshot.cycle > 1) {
+          summary.homed = snapshot.faults == kFaultNone;
+          if (summary.homed && !engage_requested) {
+            drive_loop->controller().RequestEngage();
+            engage_requested = true;
+          }
+        }
+        if (snapshot.mode == PlatformMode::kEngaged) {
+          summary.engaged = true;
+          phase = Phase::kDriving;
+        }
+        if (stop_requested || time_up || elapsed_s > kSettleTimeout_s ||
+            (snapshot.mode == PlatformMode::kParked && snapshot.faults != kFaultNone)) {
+          phase = Phase::kParking;
+        }
+        break;
+      case Phase::kDriving:
+        if (stop_requested || time_up) {
+          phase = Phase::kParking;
+        }
+        break;
+      case Phase::kParking:
+      case Phase::kDone:
+        break;
+    }
+    if (phase == Phase::kParking && park_request_cycle == 0) {
+      summary.stopped_by_request = stop_requested;
+      drive_loop->controller().RequestPark();
+      park_request_cycle = snapshot.cycle + 1;
+      park_started = Clock::now();
+      continue;
+    }
+    if (phase == Phase::kParking) {
+      // Only a snapshot taken after the controller saw the request counts as parked.
+      const bool seen = snapshot.cycle > park_request_cycle + 1;
+      const bool at_rest =
+          snapshot.mode == PlatformMode::kParked || snapshot.mode == PlatformMode::kOff;
+      const double parking_s = std::chrono::duration<double>(Clock::now() - park_started).count();
+      if ((seen && at_rest) || parking_s > kSettleTimeout_s) {
+        phase = Phase::kDone;
+      }
+    }
+  }
+  loop.Stop();
+
+  snapshots.Read(snapshot);
+  statistics = loop.Statistics();
+  publish(snapshot);
+  summary.parked_at_end = snapshot.mode == PlatformMode::kParked;
+  summary.faults = snapshot.faults;
+  summary.cycles = statistics.cycles;
+  summary.overruns = statistics.overruns;
+  summary.cycle_median_s = statistics.cycle_median_s;
+  summary.cycle_max_s = statistics.cycle_max_s;
+  summary.start_lateness_p99_s = statistics.start_lateness_p99_s;
+  summary.vehicle_samples = snapshot.vehicle_samples;
+  summary.cue_active_s = snapshot.cue_active_s;
+  return summary;
+}
+
+namespace {
+
+// The one place a global is unavoidable: a signal handler can only reach static storage.
+// A lock-free atomic is async-signal-safe to store to.
+std::atomic<bool> g_stop_signalled{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+extern "C" void OnStopSignal(int) { g_stop_signalled.store(true); }
+
+// Installs the handler for SIGINT and SIGTERM for its lifetime, restoring the old ones.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signalled.store(false);
+    struct sigaction action{};
+    action.sa_handler = OnStopSignal;
+    sigemptyset(&action.sa_mask);
+    ::sigaction(SIGINT, &action, &old_int_);
+    ::sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~StopSignals() {
+    ::sigaction(SIGINT, &old_int_, nullptr);
+    ::sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_{};
+  struct sigaction old_term_{};
+};
+
+}  // namespace
+
+int RunDriveCommand(const PlatformConfig& config, const DriveOptions& options, std::ostream& out) {
+  DriveSummary summary;
+  {
+    const StopSignals signals;
+    summary = RunDrive(config, options, g_stop_signalled, out);
+  }
+  out << "drive: vehicle " << options.vehicle_id << " on DDS domain " << options.domain_id
+      << " (profile " << options.profile << "), "
+      << (summary.stopped_by_request ? "stopped by signal" : "duration over") << "\n";
+  out << "  homed: " << (summary.homed ? "yes" : "no")
+      << ", engaged: " << (summary.engaged ? "yes" : "no")
+      << ", parked at the end: " << (summary.parked_at_end ? "yes" : "no")
+      << ", latched faults: " << FaultList(summary.faults) << "\n";
+  out << "  vehicle states received: " << summary.vehicle_samples << ", cue active for "
+      << summary.cue_active_s << " s; platform states published: "
+      << summary.platform_states_published << "\n";
+  out << "  loop: " << summary.cycles << " cycles, " << summary.overruns
+      << " overruns, cycle time median " << summary.cycle_median_s * 1e6 << " us, max "
+      << summary.cycle_max_s * 1e6 << " us, start lateness p99 "
+      << summary.start_lateness_p99_s * 1e6 << " us; SCHED_FIFO "
+      << (summary.realtime_priority ? "yes" : "no") << ", memory locked "
+      << (summary.memory_locked ? "yes" : "no") << "\n";
+  const bool ok = summary.homed && summary.engaged && summary.parked_at_end &&
+                  summary.faults == kFaultNone;
+  return ok ? 0 : 1;
+}
+
+}  // namespace teleop::master

@@ -1,0 +1,89 @@
+#pragma once
+// `teleop-master drive`: the master's live process (issue 7). The simulated platform on the
+// real 1 kHz loop, driven by motion cues from the vehicle state on DDS.
+//
+// Threads:
+// - the loop thread (PeriodicLoop, 1 kHz, SCHED_FIFO where permitted) runs DriveLoop::Cycle
+//   (drive_loop.hpp): newest vehicle state (from a LatestValue) -> age check -> IMU cue ->
+//   classical washout -> pose request -> PlatformController::Step ->
+//   SimulatedPlatform::Advance -> a snapshot into a LatestValue. It never touches DDS, never
+//   allocates, locks or logs after the start.
+// - Fast DDS's threads: the vehicle-state reader's callback writes each valid sample, with
+//   its arrival time, into the loop's LatestValue (serialised by a mutex among themselves,
+//   never against the loop).
+// - the calling thread, the supervisor: homes, engages, publishes platform state (50 Hz) and
+//   the health heartbeat (on change, and every 0.5 s by its own thread) from the loop's
+//   snapshots and PeriodicLoop::Statistics, stops after the duration or on request, parks,
+//   and sums up.
+//
+// The cue: the vehicle's IMU (specific force and angular rate in V) through the classical
+// washout (common/cueing) within Table 2. A vehicle state older than the bound (by its
+// source stamp at arrival plus the time since), or none at all, is no cue: the washout fades
+// out to home. The washout is fed no cue unless the platform is engaged, so it engages at home
+// and fades in.
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+
+#include "teleop/master/platform_config.hpp"
+#include "teleop/master/platform_controller.hpp"
+
+namespace teleop::master {
+
+struct DriveOptions {
+  /// DDS: the profiles file, the participant profile (loopback by default: nothing leaves the
+  /// host) and the domain. An empty profiles file means dds::DefaultProfilesPath().
+  std::filesystem::path profiles_file;
+  std::string profile = "loopback";
+  std::uint32_t domain_id = 42;
+  /// Seconds from the start until parking begins (homing included); 0: until stopped.
+  double duration_s = 0.0;
+  /// The vehicle whose state drives the cues (the key of its samples).
+  std::uint32_t vehicle_id = 1;
+  /// The key of the platform state and of the health heartbeat.
+  std::uint32_t platform_id = 1;
+  /// A vehicle state older than this is stale: the cue washes out (s).
+  double vehicle_state_timeout_s = 0.1;
+  /// How often platform state is published (Hz, 50..100 by the topic's deadline).
+  double platform_state_rate_hz = 50.0;
+  /// SCHED_FIFO priority tried for the loop (0: leave the scheduler alone) and mlockall.
+  int fifo_priority = 80;
+  bool lock_memory = true;
+  /// Potentiometers without noise, hysteresis, dead band or quantisation.
+  bool ideal_sensors = false;
+};
+
+struct DriveSummary {
+  bool homed = false;
+  bool engaged = false;
+  bool parked_at_end = false;
+  bool stopped_by_request = false;  ///< a signal (or the caller) ended it, not the duration
+  std::uint32_t faults = 0;
+  std::uint64_t cycles = 0;
+  std::uint64_t overruns = 0;
+  double cycle_median_s = 0.0;
+  double cycle_max_s = 0.0;
+  double start_lateness_p99_s = 0.0;
+  std::uint64_t vehicle_samples = 0;   ///< valid vehicle states received
+  double cue_active_s = 0.0;           ///< loop time with a fresh cue while engaged
+  std::uint64_t platform_states_published = 0;
+  bool realtime_priority = false;
+  bool memory_locked = false;
+  std::string setup_warning;
+};
+
+/// Runs the live process until `options.duration_s` has passed or `stop` becomes true, then
+/// parks and returns. Log lines (setup warnings, mode changes) go to `log`. Throws
+/// dds::SetupError (missing profiles file, unknown profile) or std::invalid_argument (bad
+/// options) before anything moves.
+[[nodiscard]] DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
+                                    const std::atomic<bool>& stop, std::ostream& log);
+
+/// The command: stops cleanly on SIGINT and SIGTERM (park, then return), prints a summary.
+/// Returns the exit status: 0 when it homed, engaged and parked without a fault, else 1.
+int RunDriveCommand(const PlatformConfig& config, const DriveOptions& options, std::ostream& out);
+
+}  // namespace teleop::master

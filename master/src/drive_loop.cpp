@@ -1,0 +1,115 @@
+#include "drive_loop.hpp"
+
+#include <algorithm>
+
+#include "teleop/cueing/cue_sources.hpp"
+#include "teleop/master/platform_setup.hpp"
+
+namespace teleop::master {
+namespace {
+
+Array6 ToArray(const kinematics::Vector6d& vector) noexcept {
+  Array6 out{};
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    out[i] = vector[static_cast<Eigen::Index>(i)];
+  }
+  return out;
+}
+
+// The platform powers up resting 50 mm below home (legs shortened), as it sits when off;
+// homing finds the leg lengths and moves it home.
+kinematics::PoseVector RestPose(const PlatformConfig& config) {
+  kinematics::PoseVector rest = config.home;
+  rest[2] -= 0.05;
+  return rest;
+}
+
+// The washout's defaults, at the loop's period, inside the platform's own Table 2 about its
+// home (the controller limits the same envelope again).
+cueing::WashoutConfig WashoutConfigOf(const PlatformConfig& config) {
+  cueing::WashoutConfig washout;
+  washout.period_s = config.controller.period_s;
+  washout.limits = MakeControllerConfig(config).limits;
+  return washout;
+}
+
+}  // namespace
+
+DriveLoop::DriveLoop(const PlatformConfig& config, const DriveOptions& options,
+                     LatestValue<VehicleSample>& vehicle_in,
+                     LatestValue<LoopSnapshot>& snapshot_out)
+    : plant_(MakeSimulatedPlatformConfig(config, RestPose(config), options.ideal_sensors)),
+      controller_(MakeControllerConfig(config), plant_, plant_),
+      washout_(cueing::MakeWashout(WashoutConfigOf(config))),
+      washout_state_(cueing::WashoutStart(washout_)),
+      period_s_(config.controller.period_s),
+      vehicle_timeout_s_(options.vehicle_state_timeout_s),
+      overrun_streak_limit_(config.controller.overrun_streak_limit),
+      vehicle_in_(vehicle_in),
+      snapshot_out_(snapshot_out) {}
+
+void DriveLoop::Cycle(double now_s) noexcept {
+  // The loop skips the deadlines an overrun missed, so a gap of more than one period
+  // between deadlines means the previous cycle overran.
+  if (cycles_ > 0 && now_s - last_now_s_ > 1.5 * period_s_) {
+    ++overrun_streak_;
+  } else {
+    overrun_streak_ = 0;
+  }
+  last_now_s_ = now_s;
+  ++cycles_;
+  controller_.ReportOverrunStreak(overrun_streak_, overrun_streak_limit_);
+
+  if (vehicle_in_.ReadNew(vehicle_)) {
+    have_vehicle_ = true;
+    ++vehicle_samples_;
+  }
+  double age_s = std::numeric_limits<double>::infinity();
+  if (have_vehicle_) {
+    // Age: in transit (source stamp to arrival, both CLOCK_REALTIME) plus since arrival
+    // (CLOCK_MONOTONIC, the loop's clock).
+    const double transit_s =
+        1e-9 * (static_cast<double>(vehicle_.reception_stamp_ns) -
+                static_cast<double>(vehicle_.state.header.source_stamp_ns));
+    const double since_arrival_s =
+        now_s - 1e-9 * static_cast<double>(vehicle_.received_monotonic_ns);
+    age_s = std::max(transit_s, 0.0) + std::max(since_arrival_s, 0.0);
+  }
+  const bool engaged = controller_.status().mode == PlatformMode::kEngaged;
+  const bool cue_fresh = engaged && age_s <= vehicle_timeout_s_;
+  const cueing::VehicleCue cue = cueing::CueFromImu(vehicle_.state.specific_force_V_mps2,
+                                                    vehicle_.state.angular_rate_V_radps);
+  const cueing::WashoutOutput cue_out =
+      cueing::WashoutStep(washout_, washout_state_, cue, cue_fresh);
+  if (cue_out.cue_used) {
+    cue_active_s_ += period_s_;
+  }
+  controller_.SetPoseRequest(cue_out.pose_AB, now_s);
+  controller_.Step(now_s);
+  // The simulated plant shares the cycle and advances by one period, so that it and the
+  // controller keep one time base whatever the loop's jitter.
+  plant_.Advance(period_s_);
+
+  const PlatformStatus& status = controller_.status();
+  snapshot_.mode = status.mode;
+  snapshot_.faults = status.faults;
+  snapshot_.cycle = status.cycle;
+  snapshot_.now_s = now_s;
+  snapshot_.commanded_pose = ToArray(status.commanded_pose);
+  snapshot_.encoder_pose = ToArray(status.encoder_pose);
+  snapshot_.potentiometer_pose = ToArray(status.potentiometer_pose);
+  snapshot_.commanded_legs_m = ToArray(status.commanded_legs_m);
+  snapshot_.encoder_legs_m = ToArray(status.encoder_legs_m);
+  snapshot_.potentiometer_legs_m = ToArray(status.potentiometer_legs_m);
+  snapshot_.feedforward_forces_N = ToArray(status.feedforward_forces_N);
+  snapshot_.fk_iterations = status.potentiometer_fk_iterations;
+  snapshot_.fk_residual_m2 = status.potentiometer_fk_residual_m2;
+  snapshot_.cue_fresh = cue_out.cue_used;
+  snapshot_.cue_engagement = cue_out.engagement;
+  snapshot_.vehicle_age_s = age_s;
+  snapshot_.vehicle_samples = vehicle_samples_;
+  snapshot_.cue_active_s = cue_active_s_;
+  snapshot_out_.Write(snapshot_);
+}
+
+}  // namespace teleop::master
