@@ -64,6 +64,12 @@ class Rig {
     return controller_.Step(now_s_);
   }
 
+  // One cycle of the ECUs alone: the slave has gone silent.
+  void StepEcusOnly() {
+    now_s_ = kPeriod_s * static_cast<double>(steps_++);
+    emulator_.Step(now_s_);
+  }
+
   // Runs until `until_s`, calling `each` after every cycle.
   template <class Each>
   void RunUntil(double until_s, Each each) {
@@ -320,6 +326,25 @@ TEST(SlaveVehicle, CorruptCommandsMakeTheEcuReportAFatalFault) {
   ASSERT_TRUE(fault_s);
   EXPECT_TRUE(rig.emulator().command_state(0).e2e_fault);
   EXPECT_NE(rig.last().supervisor.latched_faults & fault::EcuReported(Ecu::kSteering), 0U);
+}
+
+TEST(SlaveVehicle, EcusGoToTheirSafeStateWhenTheSlaveFallsSilent) {
+  // Given a vehicle driving at speed.
+  Rig rig(Scenario("{}", ""));
+  rig.RunUntil(4.0);
+  ASSERT_GT(rig.vehicle().speed_mps, 1.5);
+  // When the slave sends nothing more for 3 s.
+  for (int k = 0; k < 600; ++k) rig.StepEcusOnly();
+  // Then every actuator ECU timed out: the brake pulled the cable fully and stopped the vehicle,
+  // the drive cut its torque, and none latched a fatal fault (a timeout clears with the next
+  // good command).
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_TRUE(rig.emulator().command_state(i).timed_out) << i;
+    EXPECT_FALSE(rig.emulator().command_state(i).e2e_fault) << i;
+  }
+  EXPECT_NEAR(rig.vehicle().brake_cable_position_m, 0.05, 1e-6);
+  EXPECT_LT(std::abs(rig.vehicle().speed_mps), 0.01);
+  EXPECT_LE(rig.vehicle().motor_torque_Nm, 0.0);
 }
 
 TEST(SlaveVehicle, GarbageFromTheLaserStopsTheVehicle) {
