@@ -1,5 +1,5 @@
-// `teleop-master drive`: its core (RunDrive) on a thread with a test publisher of vehicle
-// state, and the binary as a child process. Every participant uses the loopback profile, each
+// `teleop-master drive` as a child process with a test publisher of vehicle state, and its
+// core's setup errors. Every participant uses the loopback profile, each
 // test its own domain id; every wait has a deadline.
 
 #include <signal.h>
@@ -7,7 +7,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <future>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -67,26 +66,20 @@ double RotationFromHome_rad(const m::PoseMessage& pose, const kinematics::PoseVe
                    std::abs(pose.yaw_rad - home[5])});
 }
 
-// Given the drive core running and a vehicle publishing a steady acceleration and left turn,
-// the platform engages and tilts (nose up, left side up); when the vehicle goes quiet the cue
-// washes out to home while the platform stays engaged; a stop request parks it and returns.
-TEST(DriveCore, CuesMoveThePlatformAndWashOutWhenTheVehicleStops) {
+// Given the drive process running (a child process: two Fast DDS 2.9.1 participants in one
+// process can deadlock when one deletes a writer while the other's liveliness timer delivers
+// to it in-process) and a vehicle publishing a steady acceleration and left turn, the
+// platform engages and tilts (nose up, left side up); when the vehicle goes quiet the cue
+// washes out to home while the platform stays engaged; SIGTERM parks it and it exits 0.
+TEST(DriveProcess, CuesMoveThePlatformAndWashOutWhenTheVehicleStops) {
   const PlatformConfig config = LoadPlatformConfig(TELEOP_DEFAULT_PLATFORM_CONFIG);
-  DriveOptions options;
-  options.domain_id = 176;
-  options.vehicle_id = kVehicleId;
-  options.platform_id = kPlatformId;
-  std::atomic<bool> stop{false};
-  std::ostringstream log;
-  auto drive = std::async(std::launch::async,
-                          [&] { return RunDrive(config, options, stop, log); });
-  // Whatever fails below, the drive is told to stop before the future's destructor waits.
-  struct StopOnExit {
-    std::atomic<bool>& stop;
-    ~StopOnExit() { stop.store(true); }
-  } stop_on_exit{stop};
+  constexpr std::uint32_t kDomain = 176;
+  test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--config",
+                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", std::to_string(kDomain),
+                          "--vehicle-id", std::to_string(kVehicleId), "--platform-id",
+                          std::to_string(kPlatformId)}};
 
-  dds::Participant participant{Loopback(options.domain_id, "drive-test")};
+  dds::Participant participant{Loopback(kDomain, "drive-test")};
   dds::Writer<m::VehicleState> vehicle_writer{participant};
   dds::ReaderOptions reader_options;
   reader_options.key = kPlatformId;
@@ -97,10 +90,11 @@ TEST(DriveCore, CuesMoveThePlatformAndWashOutWhenTheVehicleStops) {
   // Engaged, with platform state flowing.
   ASSERT_TRUE(test::WaitFor(
       [&] {
+        drive.Drain(0ms);
         states.Take(platform_reader);
         return states.latest.mode == m::PlatformMode::kRunning;
       },
-      40s)) << log.str();
+      40s)) << drive.Out() << drive.Err();
   const std::uint64_t engaged_count = states.count;
 
   // Accelerating at 1 m/s^2 and turning left at 0.5 m/s^2: tilt coordination pitches the
@@ -112,51 +106,51 @@ TEST(DriveCore, CuesMoveThePlatformAndWashOutWhenTheVehicleStops) {
   const bool tilted = test::WaitFor(
       [&] {
         vehicle_writer.Publish(vehicle);
-        std::this_thread::sleep_for(10ms);  // pacing the 100 Hz stream, not synchronisation
+        drive.Drain(10ms);  // also paces the 100 Hz stream; not synchronisation
         states.Take(platform_reader);
         return states.latest.X_AB_commanded.pitch_rad < -0.02 &&
                states.latest.X_AB_commanded.roll_rad > 0.01;
       },
       20s);
   ASSERT_TRUE(tilted) << "pitch " << states.latest.X_AB_commanded.pitch_rad << " roll "
-                      << states.latest.X_AB_commanded.roll_rad << "\n" << log.str();
+                      << states.latest.X_AB_commanded.roll_rad << "\n" << drive.Out();
   EXPECT_EQ(states.latest.mode, m::PlatformMode::kRunning);
 
   // The vehicle goes quiet: the commanded pose returns to home, still engaged.
   const bool home = test::WaitFor(
       [&] {
+        drive.Drain(0ms);
         states.Take(platform_reader);
         return PositionFromHome_m(states.latest.X_AB_commanded, config.home) < 1e-4 &&
                RotationFromHome_rad(states.latest.X_AB_commanded, config.home) < 1e-4;
       },
       30s);
   ASSERT_TRUE(home) << "commanded pitch " << states.latest.X_AB_commanded.pitch_rad << "\n"
-                    << log.str();
+                    << drive.Out();
   EXPECT_EQ(states.latest.mode, m::PlatformMode::kRunning);
   EXPECT_EQ(states.latest.latched_faults, 0U);
   EXPECT_GT(states.count, engaged_count + 50);
   EXPECT_EQ(states.not_increasing, 0U);
   EXPECT_GT(states.latest.loop_period_s, 0.0);
 
-  // Stop: it parks and returns.
-  stop.store(true);
-  ASSERT_EQ(drive.wait_for(60s), std::future_status::ready) << log.str();
-  const DriveSummary summary = drive.get();
-  EXPECT_TRUE(summary.homed);
-  EXPECT_TRUE(summary.engaged);
-  EXPECT_TRUE(summary.parked_at_end);
-  EXPECT_TRUE(summary.stopped_by_request);
-  EXPECT_EQ(summary.faults, 0U) << log.str();
-  EXPECT_GT(summary.vehicle_samples, 20U);
-  EXPECT_GT(summary.cue_active_s, 0.2);
-  EXPECT_GT(summary.platform_states_published, states.count / 2);
-  // The last state published says parked.
+  // Stop: it parks, says so on platform state, and exits 0.
+  ASSERT_EQ(::kill(drive.Pid(), SIGTERM), 0);
   EXPECT_TRUE(test::WaitFor(
       [&] {
+        drive.Drain(0ms);
         states.Take(platform_reader);
         return states.latest.mode == m::PlatformMode::kParked;
       },
-      5s));
+      30s));
+  const std::optional<int> code = drive.Wait(60s);
+  ASSERT_TRUE(code.has_value()) << drive.Out() << drive.Err();
+  EXPECT_EQ(*code, 0) << drive.Out() << drive.Err();
+  EXPECT_NE(drive.Out().find("stopped by signal"), std::string::npos) << drive.Out();
+  EXPECT_NE(drive.Out().find("homed: yes, engaged: yes, parked at the end: yes, latched "
+                             "faults: none"),
+            std::string::npos)
+      << drive.Out();
+  EXPECT_EQ(drive.Out().find("vehicle states received: 0,"), std::string::npos) << drive.Out();
 }
 
 TEST(DriveCore, AMissingProfilesFileIsASetupError) {
