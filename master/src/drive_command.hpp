@@ -38,7 +38,7 @@ struct DriveOptions {
   /// host) and the domain. An empty profiles file means dds::DefaultProfilesPath().
   std::filesystem::path profiles_file;
   std::string profile = "loopback";
-  std::uint32_t domain_id = 42;
+  std::uint32_t domain_id = 42;  // dds::kDefaultDomainId (this header stays free of DDS)
   /// Seconds from the start until parking begins (homing included); 0: until stopped.
   double duration_s = 0.0;
   /// The vehicle whose state drives the cues (the key of its samples).
