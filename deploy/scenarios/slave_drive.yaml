@@ -11,8 +11,9 @@ duration_s: 24
 start: {x_m: 0, y_m: 0, yaw_deg: 0}
 
 obstacles:
-  # A wall across the road, 4 m wide, its face at x = 44 m.
-  obstacle_1: {shape: box, center_m: [44.3, 0.5], half_extents_m: [0.3, 2.0], yaw_deg: 0}
+  # A wall across the road, 8 m wide (wide enough whatever the S-bend leaves of the lateral
+  # offset), its face at x = 44 m.
+  obstacle_1: {shape: box, center_m: [44.3, 0.5], half_extents_m: [0.3, 4.0], yaw_deg: 0}
 
 timeline:
   # Armed: dead-man held, drive, foot on the brake (the supervisor's safe first command).
