@@ -17,9 +17,9 @@ teleop_add_gtest(slave_vehicle_tests
   LIBS teleop::slave_lib teleop::vehicle_sim teleop::vehicle)
 target_compile_definitions(slave_vehicle_tests PRIVATE
   TELEOP_SLAVE_YAML="${PROJECT_SOURCE_DIR}/deploy/config/slave.yaml")
-# Its own binary: it replaces the global operator new to count allocations.
+# Its own binary: the allocation counter replaces the global operator new.
 teleop_add_gtest(slave_loop_no_allocation_tests
   SOURCES slave_loop_no_allocation_test.cpp
-  LIBS teleop::slave_lib teleop::vehicle_sim teleop::vehicle)
+  LIBS teleop::slave_lib teleop::vehicle_sim teleop::vehicle teleop::test_allocation_counter)
 target_compile_definitions(slave_loop_no_allocation_tests PRIVATE
   TELEOP_SLAVE_YAML="${PROJECT_SOURCE_DIR}/deploy/config/slave.yaml")

@@ -1,38 +1,19 @@
 // The slave's cycle (SlaveController::Step) and the ECU emulator's (VehicleEmulator::Step) must
-// not allocate: they run on real-time loops. This binary replaces the global operator new with
-// a counting one and drives both through a whole scenario on the in-process bus: arming,
-// driving, steering, braking, an obstacle stop, injected faults and a link loss.
+// not allocate: they run on real-time loops. This binary counts allocations
+// (teleop::test_allocation_counter) and drives both through a whole scenario on the in-process
+// bus: arming, driving, steering, braking, an obstacle stop, injected faults and a link loss.
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "allocation_counter.hpp"
 #include "teleop/can/in_process_can_bus.hpp"
 #include "teleop/slave/sim/scripted_driver.hpp"
 #include "teleop/slave/sim/vehicle_emulator.hpp"
 #include "teleop/slave/slave_config.hpp"
 #include "teleop/slave/slave_controller.hpp"
 #include "teleop/vehicle/scenario.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// g++ 12 sees malloc inside the replaced operator new and then flags the free in operator
-// delete as mismatched; for a replacement pair that is exactly right, so silence it here.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace teleop::slave {
 namespace {
@@ -55,9 +36,9 @@ timeline:
 )";
 
 TEST(SlaveLoopNoAllocation, CounterSeesAnAllocation) {
-  const long before = g_allocations.load();
+  const long before = teleop::testing::AllocationCount();
   std::vector<double> buffer(100, 1.0);
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(teleop::testing::AllocationCount() - before, 0);
   EXPECT_EQ(buffer[99], 1.0);
 }
 
@@ -84,7 +65,7 @@ TEST(SlaveLoopNoAllocation, SlaveAndEmulatorStepsDoNotAllocate) {
 
   bool drove = false;
   bool obstacle_stop = false;
-  const long before = g_allocations.load();
+  const long before = teleop::testing::AllocationCount();
   for (int k = 0; k < 6000; ++k) {
     now_s = 0.005 * k;
     emulator.Step(now_s);
@@ -92,7 +73,7 @@ TEST(SlaveLoopNoAllocation, SlaveAndEmulatorStepsDoNotAllocate) {
     drove = drove || result.supervisor.mode == SupervisorMode::kDriving;
     obstacle_stop = obstacle_stop || result.supervisor.mode == SupervisorMode::kObstacleStop;
   }
-  const long allocations = g_allocations.load() - before;
+  const long allocations = teleop::testing::AllocationCount() - before;
   EXPECT_EQ(allocations, 0);
   // The run went through what it was meant to.
   EXPECT_TRUE(drove);
