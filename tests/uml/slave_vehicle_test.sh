@@ -112,5 +112,7 @@ for _ in 1 2 3 4; do cansend "$bus" 082#AB00000000000000; done
 finish_run replay
 end_line replay | grep -qF "mode=fault_stop stop_cause=none faults=e2e:steering" ||
   fail "replay: no E2E fault stop"
-grep -qF "repeated=3" "$work/replay.slave.out" || fail "replay: the slave did not count 3 repeats"
+# At least the three replays (a run of 14 frames lost to a stall can alias to a repeat too).
+repeats=$(sed -n 's/.* repeated=\([0-9]*\) .*/\1/p' "$work/replay.slave.out")
+[[ -n $repeats && $repeats -ge 3 ]] || fail "replay: the slave counted ${repeats:-no} repeats, not 3"
 echo "slave and vehicle emulator on $bus: ok"
