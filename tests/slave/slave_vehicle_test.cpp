@@ -94,6 +94,7 @@ class Rig {
   [[nodiscard]] const SlaveController& controller() const { return controller_; }
   [[nodiscard]] const sim::VehicleEmulator& emulator() const { return emulator_; }
   can::InProcessCanPort& other() { return other_port_; }
+  can::InProcessCanPort& slave_port() { return slave_port_; }
 
  private:
   std::chrono::nanoseconds Nanoseconds() const {
@@ -326,6 +327,19 @@ TEST(SlaveVehicle, CorruptCommandsMakeTheEcuReportAFatalFault) {
   ASSERT_TRUE(fault_s);
   EXPECT_TRUE(rig.emulator().command_state(0).e2e_fault);
   EXPECT_NE(rig.last().supervisor.latched_faults & fault::EcuReported(Ecu::kSteering), 0U);
+}
+
+TEST(SlaveVehicle, BusOffIsAFaultStop) {
+  // Given a vehicle driving, when the slave's controller goes bus-off.
+  Rig rig(Scenario("{}", ""));
+  rig.RunUntil(3.0);
+  ASSERT_EQ(rig.last().supervisor.mode, SupervisorMode::kDriving);
+  rig.slave_port().InjectBusState(can::CanBusState::kBusOff);
+  rig.StepOnce();
+  // Then the supervisor latches a bus-off fault stop at once.
+  EXPECT_EQ(rig.last().supervisor.mode, SupervisorMode::kFaultStop);
+  EXPECT_NE(rig.last().supervisor.latched_faults & fault::kBusOff, 0U);
+  EXPECT_TRUE(rig.last().can_health.bus_off);
 }
 
 TEST(SlaveVehicle, EcusGoToTheirSafeStateWhenTheSlaveFallsSilent) {
