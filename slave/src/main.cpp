@@ -19,12 +19,15 @@
 
 #include <CLI/CLI.hpp>
 
+#include "dds_link.hpp"
 #include "step_log.hpp"
 #include "teleop/can/in_process_can_bus.hpp"
 #include "teleop/can/socket_can_port.hpp"
 #include "teleop/core/config_reader.hpp"
 #include "teleop/core/default_paths.hpp"
+#include "teleop/core/latest_value.hpp"
 #include "teleop/core/periodic_loop.hpp"
+#include "teleop/dds/participant.hpp"
 #include "teleop/slave/run_until.hpp"
 #include "teleop/slave/sim/scripted_driver.hpp"
 #include "teleop/slave/sim/vehicle_emulator.hpp"
@@ -49,6 +52,11 @@ struct Options {
   std::vector<std::string> faults;
   std::uint64_t seed = 1;
   int priority = 80;
+  bool dds = false;
+  std::string dds_profile = "loopback";
+  std::string profiles_file;
+  std::uint32_t domain_id = teleop::dds::kDefaultDomainId;
+  std::uint32_t vehicle_id = 1;
 };
 
 int Run(const Options& options) {
@@ -91,7 +99,25 @@ int Run(const Options& options) {
     if (!fault) throw std::runtime_error(fault.error());
     emulator->AddFault(*fault);
   }
-  slave::SlaveController controller(config, *slave_port, driver);
+  // Over DDS: driver controls from the master instead of the scenario's timeline, and the
+  // vehicle state, ranges and health published for it.
+  std::optional<dds::Participant> participant;
+  std::optional<slave::DdsDriverControlsSource> dds_driver;
+  LatestValue<slave::SlaveOutputs> outputs;
+  std::optional<slave::SlavePublisher> publisher;
+  slave::DriverControlsSource* driver_source = &driver;
+  if (options.dds) {
+    dds::ParticipantOptions participant_options;
+    if (!options.profiles_file.empty()) participant_options.profiles_file = options.profiles_file;
+    participant_options.profile = options.dds_profile;
+    participant_options.domain_id = options.domain_id;
+    participant_options.name = "teleop-slave";
+    participant.emplace(participant_options);
+    dds_driver.emplace(*participant, options.vehicle_id);
+    driver_source = &*dds_driver;
+    publisher.emplace(*participant, options.vehicle_id, outputs);
+  }
+  slave::SlaveController controller(config, *slave_port, *driver_source);
 
   std::ofstream csv;
   if (!options.log.empty()) {
@@ -107,7 +133,12 @@ int Run(const Options& options) {
       period,
       [&](double now_s) {
         if (emulator) emulator->Step(now_s);
-        log.Push(controller.Step(now_s));
+        const slave::SlaveStepResult& result = controller.Step(now_s);
+        log.Push(result);
+        if (publisher) {
+          outputs.Write({result.vehicle_state, result.ranges, result.supervisor.mode,
+                         result.supervisor.latched_faults});
+        }
       },
       options.priority, options.priority > 0);
   std::cout << "teleop-slave: " << (emulator ? "simulated vehicle (in-process bus)"
@@ -196,6 +227,16 @@ int main(int argc, char** argv) {
   app.add_option("--seed", options.seed, "seed of the emulated sensors' noise");
   app.add_option("--priority", options.priority, "SCHED_FIFO priority of the loop (0: none)")
       ->check(CLI::Range(0, 99));
+  app.add_flag("--dds", options.dds,
+               "take the driver controls from the master over DDS (instead of the scenario's "
+               "timeline) and publish vehicle state, ranges and health");
+  app.add_option("--profile", options.dds_profile, "DDS participant profile (loopback, lan, "
+                 "discovery-client)")->capture_default_str();
+  app.add_option("--profiles-file", options.profiles_file,
+                 "DDS profiles file (default: deploy/dds/teleop_profiles.xml, or the installed copy)");
+  app.add_option("--domain", options.domain_id, "DDS domain id")->capture_default_str();
+  app.add_option("--vehicle-id", options.vehicle_id, "this vehicle's key on the DDS topics")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   // Before any thread starts, so that every thread leaves SIGINT / SIGTERM to the main one.
   teleop::slave::BlockTerminationSignals();

@@ -23,3 +23,11 @@ teleop_add_gtest(slave_loop_no_allocation_tests
   LIBS teleop::slave_lib teleop::vehicle_sim teleop::vehicle teleop::test_allocation_counter)
 target_compile_definitions(slave_loop_no_allocation_tests PRIVATE
   TELEOP_SLAVE_YAML="${PROJECT_SOURCE_DIR}/deploy/config/slave.yaml")
+# The real teleop-slave binary over loopback DDS, as a child process.
+teleop_add_gtest(slave_dds_tests
+  SOURCES slave_dds_test.cpp
+  LIBS teleop::dds teleop::messages)
+target_compile_definitions(slave_dds_tests PRIVATE
+  TELEOP_SLAVE_BINARY="$<TARGET_FILE:teleop-slave>"
+  TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(slave_dds_tests teleop-slave)
