@@ -3,6 +3,7 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <atomic>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <ostream>
 #include <stdexcept>
 #include <thread>
@@ -17,12 +19,17 @@
 #include "drive_loop.hpp"
 #include "teleop/core/latest_value.hpp"
 #include "teleop/core/periodic_loop.hpp"
+#include "teleop/dds/clock.hpp"
 #include "teleop/dds/health_publisher.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/dds/reader.hpp"
 #include "teleop/dds/writer.hpp"
 #include "teleop/messages/platform_state.hpp"
+#include "teleop/master/hw/driver_controls_generator.hpp"
+#include "teleop/master/hw/scripted_driver.hpp"
+#include "teleop/messages/driver_controls.hpp"
 #include "teleop/messages/vehicle_state.hpp"
+#include "teleop/vehicle/scenario.hpp"
 
 namespace teleop::master {
 namespace {
@@ -78,6 +85,55 @@ std::string FaultList(std::uint32_t faults) {
   }
   return list;
 }
+
+// The operator as a scripted driver: plays a scenario's timeline from its own 100 Hz thread
+// and writes the stamped driver controls (the generator numbers and stamps them, so Write,
+// not Publish).
+class DriverPublisher {
+ public:
+  DriverPublisher(dds::Participant& participant, const vehicle::Scenario& scenario,
+                  std::uint32_t vehicle_id)
+      : driver_(scenario.timeline, hw::ScriptInterpolation::kStep),
+        generator_(driver_, vehicle_id),
+        writer_(participant) {}
+  ~DriverPublisher() { Stop(); }
+  DriverPublisher(const DriverPublisher&) = delete;
+  DriverPublisher& operator=(const DriverPublisher&) = delete;
+
+  void Start() {
+    if (!thread_.joinable()) {
+      thread_ = std::thread([this] { Run(); });
+    }
+  }
+  void Stop() {
+    stop_.store(true);
+    if (thread_.joinable()) {
+      thread_.join();
+    }
+  }
+  [[nodiscard]] std::uint64_t published() const noexcept { return published_.load(); }
+
+ private:
+  void Run() {
+    auto next = Clock::now();
+    while (!stop_.load()) {
+      next += hw::kDriverControlsPeriod;
+      std::this_thread::sleep_until(next);  // the publisher's own pace
+      const double now_s = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+      const hw::DriverControlsSample sample = generator_.Step(now_s, dds::RealtimeNowNs());
+      if (writer_.Write(sample.controls)) {
+        published_.fetch_add(1);
+      }
+    }
+  }
+
+  hw::ScriptedDriver driver_;
+  hw::DriverControlsGenerator generator_;
+  dds::Writer<messages::DriverControls> writer_;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> published_{0};
+  std::thread thread_;
+};
 
 void CheckOptions(const DriveOptions& options) {
   if (!(options.duration_s >= 0.0) || options.duration_s > 86400.0) {
@@ -161,6 +217,12 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
   health.Update(static_cast<std::uint16_t>(PlatformMode::kOff), ModeName(PlatformMode::kOff),
                 kFaultNone, kFaultNone);
 
+  std::optional<DriverPublisher> driver;
+  if (!options.driver_scenario.empty()) {
+    driver.emplace(participant, vehicle::LoadScenario(options.driver_scenario),
+                   options.vehicle_id);
+  }
+
   auto drive_loop = std::make_unique<DriveLoop>(config, options, vehicle_in, snapshots);
   PeriodicLoop loop{std::chrono::nanoseconds{std::llround(period_s * 1e9)},
                     [&drive_loop](double now_s) { drive_loop->Cycle(now_s); },
@@ -232,6 +294,9 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
         if (snapshot.mode == PlatformMode::kEngaged) {
           summary.engaged = true;
           phase = Phase::kDriving;
+          if (driver) {
+            driver->Start();  // the operator drives once the platform follows
+          }
         }
         if (stop_requested || time_up || elapsed_s > kSettleTimeout_s ||
             (snapshot.mode == PlatformMode::kParked && snapshot.faults != kFaultNone)) {
@@ -248,6 +313,9 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
         break;
     }
     if (phase == Phase::kParking && park_request_cycle == 0) {
+      if (driver) {
+        driver->Stop();  // the operator leaves: the vehicle sees its controls end
+      }
       summary.stopped_by_request = stop_requested;
       drive_loop->controller().RequestPark();
       park_request_cycle = snapshot.cycle + 1;
@@ -279,6 +347,7 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
   summary.start_lateness_p99_s = statistics.start_lateness_p99_s;
   summary.vehicle_samples = snapshot.vehicle_samples;
   summary.cue_active_s = snapshot.cue_active_s;
+  summary.driver_controls_published = driver ? driver->published() : 0;
   return summary;
 }
 
@@ -331,7 +400,8 @@ int RunDriveCommand(const PlatformConfig& config, const DriveOptions& options, s
       << ", latched faults: " << FaultList(summary.faults) << "\n";
   out << "  vehicle states received: " << summary.vehicle_samples << ", cue active for "
       << summary.cue_active_s << " s; platform states published: "
-      << summary.platform_states_published << "\n";
+      << summary.platform_states_published << "; driver controls published: "
+      << summary.driver_controls_published << "\n";
   out << "  loop: " << summary.cycles << " cycles, " << summary.overruns
       << " overruns, cycle time median " << summary.cycle_median_s * 1e6 << " us, max "
       << summary.cycle_max_s * 1e6 << " us, start lateness p99 "

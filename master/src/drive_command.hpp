@@ -11,6 +11,8 @@
 // - Fast DDS's threads: the vehicle-state reader's callback writes each valid sample, with
 //   its arrival time, into the loop's LatestValue (serialised by a mutex among themselves,
 //   never against the loop).
+// - with a driver scenario, a 100 Hz thread plays its timeline (hw::ScriptedDriver through
+//   hw::DriverControlsGenerator) and writes the stamped driver controls.
 // - the calling thread, the supervisor: homes, engages, publishes platform state (50 Hz) and
 //   the health heartbeat (on change, and every 0.5 s by its own thread) from the loop's
 //   snapshots and PeriodicLoop::Statistics, stops after the duration or on request, parks,
@@ -54,6 +56,9 @@ struct DriveOptions {
   bool lock_memory = true;
   /// Potentiometers without noise, hysteresis, dead band or quantisation.
   bool ideal_sensors = false;
+  /// When set, the operator is the scripted driver of this scenario's timeline: its driver
+  /// controls are published at 100 Hz from the moment the platform engages until parking.
+  std::filesystem::path driver_scenario;
 };
 
 struct DriveSummary {
@@ -70,6 +75,7 @@ struct DriveSummary {
   std::uint64_t vehicle_samples = 0;   ///< valid vehicle states received
   double cue_active_s = 0.0;           ///< loop time with a fresh cue while engaged
   std::uint64_t platform_states_published = 0;
+  std::uint64_t driver_controls_published = 0;
   bool realtime_priority = false;
   bool memory_locked = false;
   std::string setup_warning;

@@ -187,6 +187,10 @@ int main(int argc, char** argv) {
                     "seconds from the start until parking (homing included); 0: until SIGINT "
                     "or SIGTERM")
       ->capture_default_str();
+  drive->add_option("--driver-scenario", drive_options.driver_scenario,
+                    "publish the driver controls of this scenario's timeline (the scripted "
+                    "operator) at 100 Hz while engaged")
+      ->check(CLI::ExistingFile);
   drive->add_option("--vehicle-id", drive_options.vehicle_id,
                     "the vehicle whose state drives the cues")
       ->capture_default_str();

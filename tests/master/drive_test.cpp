@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -20,6 +21,7 @@
 #include "teleop/dds/reader.hpp"
 #include "teleop/dds/writer.hpp"
 #include "teleop/master/platform_config.hpp"
+#include "teleop/messages/driver_controls.hpp"
 
 namespace teleop::master {
 namespace {
@@ -171,6 +173,44 @@ TEST(DriveBinary, ExitsZeroAfterTheDuration) {
   EXPECT_EQ(*code, 0) << drive.Out() << drive.Err();
   EXPECT_NE(drive.Out().find("parked at the end: yes"), std::string::npos) << drive.Out();
   EXPECT_NE(drive.Out().find("duration over"), std::string::npos) << drive.Out();
+}
+
+TEST(DriveBinary, PublishesTheScriptedDriversControlsWhileEngaged) {
+  dds::Participant participant{Loopback(181, "drive-driver-test")};
+  dds::ReaderOptions reader_options;
+  reader_options.key = 1;  // the drive's default vehicle id
+  dds::Reader<m::DriverControls> controls_reader{participant, reader_options};
+  const std::string scenario =
+      (std::filesystem::path{TELEOP_DEFAULT_PLATFORM_CONFIG}.parent_path().parent_path() /
+       "scenarios" / "demo.yaml")
+          .string();
+  test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--config",
+                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "181", "--duration", "4",
+                          "--driver-scenario", scenario}};
+  // The timeline's first event enables the dead-man with the brake on and the gear in drive.
+  std::uint64_t received = 0;
+  std::uint64_t last_sequence = 0;
+  bool increasing = true;
+  m::DriverControls latest{};
+  const auto give_up = std::chrono::steady_clock::now() + 30s;
+  dds::Received<m::DriverControls> sample;
+  while (received < 100 && std::chrono::steady_clock::now() < give_up) {
+    while (controls_reader.TryTake(sample)) {
+      increasing = increasing && sample.message.header.sequence_number > last_sequence;
+      last_sequence = sample.message.header.sequence_number;
+      latest = sample.message;
+      ++received;
+    }
+    std::this_thread::sleep_for(5ms);
+  }
+  EXPECT_GE(received, 100u) << drive.Out() << drive.Err();
+  EXPECT_TRUE(increasing);
+  EXPECT_TRUE(latest.enable);
+  EXPECT_EQ(latest.gear, m::Gear::kDrive);
+  const std::optional<int> code = drive.Wait(60s);
+  ASSERT_TRUE(code.has_value()) << drive.Out() << drive.Err();
+  EXPECT_EQ(*code, 0) << drive.Out() << drive.Err();
+  EXPECT_NE(drive.Out().find("driver controls published: "), std::string::npos) << drive.Out();
 }
 
 TEST(DriveBinary, StopsCleanlyOnSigterm) {
