@@ -4,7 +4,7 @@ teleop_add_gtest(slave_tests
 # Its own binary: it replaces the global operator new to count allocations.
 teleop_add_gtest(slave_no_allocation_tests
   SOURCES no_allocation_test.cpp
-  LIBS teleop::slave_lib)
+  LIBS teleop::slave_lib teleop::test_allocation_counter)
 # The slave's config loader, its CAN layer and 200 Hz cycle against the ECU emulator on the
 # in-process bus, in simulated time.
 teleop_add_gtest(slave_config_tests

@@ -1,39 +1,20 @@
 // SafetySupervisor::Step() must not allocate (it runs on the slave's real-time loop). This
-// binary replaces the global operator new with a counting one.
+// binary links the counting operator new of tests/support.
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "allocation_counter.hpp"
 #include "teleop/slave/safety_supervisor.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// g++ 12 sees malloc inside the replaced operator new and then flags the free in operator
-// delete as mismatched; for a replacement pair that is exactly right, so silence it here.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace teleop::slave {
 namespace {
 
 TEST(NoAllocation, CounterSeesAnAllocation) {
-  const long before = g_allocations.load();
+  const long before = teleop::testing::AllocationCount();
   std::vector<double> buffer(100, 1.0);
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(teleop::testing::AllocationCount() - before, 0);
   EXPECT_EQ(buffer[99], 1.0);
 }
 
@@ -41,7 +22,7 @@ TEST(NoAllocation, StepDoesNotAllocate) {
   SafetySupervisor supervisor{SafetySupervisorConfig{}};
   SupervisorInput input;
   int driving = 0;
-  const long before = g_allocations.load();
+  const long before = teleop::testing::AllocationCount();
   for (int k = 0; k < 2000; ++k) {
     input.now_s = 0.005 * k;
     input.command.reset();
@@ -62,7 +43,7 @@ TEST(NoAllocation, StepDoesNotAllocate) {
     const SupervisorOutput out = supervisor.Step(input);
     if (out.mode == SupervisorMode::kDriving) ++driving;
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(teleop::testing::AllocationCount() - before, 0);
   EXPECT_GT(driving, 100);  // it did go through the driving path
 }
 
