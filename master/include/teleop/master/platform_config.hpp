@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "teleop/control/motion_limiter.hpp"
 #include "teleop/kinematics/hexapod.hpp"
 
 namespace teleop::master {
@@ -68,12 +69,9 @@ struct PotentiometerSensing {
   bool dead_band_enabled = false;
 };
 
-/// Limits of one pose axis (thesis Table 2).
-struct AxisLimits {
-  double displacement = 0.0;  ///< m or rad, symmetric about home
-  double velocity = 0.0;      ///< m/s or rad/s
-  double acceleration = 0.0;  ///< m/s^2 or rad/s^2
-};
+/// Limits of one pose axis (thesis Table 2): the motion limiter's own type, so that the
+/// envelope reaches it unchanged.
+using AxisLimits = control::AxisLimits;
 
 /// The motion envelope: Table 2 per axis [x, y, z, roll, pitch, yaw], and the Table 3 minimum
 /// working space for continuous motion.
