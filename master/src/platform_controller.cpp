@@ -290,7 +290,6 @@ void PlatformController::Step(double now_s) noexcept {
     EnableDrives();
     StartLimiterAt(status_.encoder_pose);
     EnableLegPids();
-    have_request_ = false;
     status_.mode = PlatformMode::kEngaged;
     // A source that has not spoken yet gets one timeout from now before it counts as stale.
     request_ = status_.encoder_pose;

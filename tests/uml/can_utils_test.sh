@@ -8,28 +8,10 @@ probe=$1
 bus=vcan0
 work=$(mktemp -d)
 trap 'kill "${candump_pid:-}" 2> /dev/null || true; rm -rf "$work"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
-# Waits (bounded) until FILE has a line containing TEXT; each try re-sends nothing.
-wait_for_line() {
-  local file=$1 text=$2
-  for _ in $(seq 1 400); do
-    grep -qF -- "$text" "$file" && return 0
-    sleep 0.025
-  done
-  return 1
-}
-
-# candump in the background; it is ready once it logged a marker frame we keep sending.
-candump -L "$bus" > "$work/candump.log" &
-candump_pid=$!
-ready=0
-for _ in $(seq 1 400); do
-  cansend "$bus" 7FF#A5
-  if grep -qF "7FF#A5" "$work/candump.log"; then ready=1; break; fi
-  sleep 0.025
-done
-[[ $ready == 1 ]] || fail "candump never logged the marker frame"
+# candump in the background, recording.
+start_candump "$bus" "$work/candump.log"
 
 # Our port receives what cansend sends. The coprocess prints "ready" once its socket is bound.
 coproc PROBE { "$probe" receive "$bus" 3 10000; }

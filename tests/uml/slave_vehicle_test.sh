@@ -22,17 +22,10 @@ timeout_scale=20
 slave_yaml=$work/slave.yaml
 sed "s/^  timeout_scale: .*/  timeout_scale: $timeout_scale/" "$4" > "$slave_yaml"
 grep -qF "timeout_scale: $timeout_scale" "$slave_yaml" || { echo "FAIL: cannot set timeout_scale"; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+# Its own fail: with every process's output, which is what tells why in a guest.
 fail() { echo "FAIL: $*"; for f in "$work"/*.out; do echo "--- $f"; cat "$f"; done; exit 1; }
 
-# Waits (bounded, about 20 s) until FILE has a line containing TEXT.
-wait_for_line() {
-  local file=$1 text=$2
-  for _ in $(seq 1 800); do
-    grep -qF -- "$text" "$file" 2> /dev/null && return 0
-    sleep 0.025
-  done
-  return 1
-}
 
 # start_run NAME DURATION_S [SLAVE_ARGS...]: the emulator, then the slave, both on vcan0. The
 # slave ends by itself after DURATION_S; the emulator, which may have started seconds earlier
@@ -43,7 +36,7 @@ start_run() {
   timeout 120 "$vehicle_sim" --can "$bus" --scenario "$scenario" --duration "$((duration + 60))" \
     --timeout-scale "$timeout_scale" --priority 0 > "$work/$name.sim.out" 2>&1 &
   sim_pid=$!
-  wait_for_line "$work/$name.sim.out" "teleop-vehicle-sim: on" || fail "$name: the emulator did not start"
+  wait_for_line "$work/$name.sim.out" "teleop-vehicle-sim: on" 800 || fail "$name: the emulator did not start"
   timeout 120 "$slave" --config "$slave_yaml" --can "$bus" --scenario "$scenario" \
     --duration "$duration" --priority 0 "$@" > "$work/$name.slave.out" 2>&1 &
   slave_pid=$!
@@ -98,7 +91,7 @@ grep -qE "teleop-vehicle-sim: end .* speed_mps=-?0\.0[0-4]" "$work/link_loss.sim
 # 3. Corrupt frames: three steering fault reports with a wrong CRC (the steering ECU sends
 # none while healthy, so nothing good comes between them) -> an E2E fault stop.
 start_run corrupt 8
-wait_for_line "$work/corrupt.slave.out" "mode driving" || fail "corrupt: never armed"
+wait_for_line "$work/corrupt.slave.out" "mode driving" 800 || fail "corrupt: never armed"
 for _ in 1 2 3; do cansend "$bus" 082#0000000000000000; done
 finish_run corrupt
 end_line corrupt | grep -qF "mode=fault_stop stop_cause=none faults=e2e:steering" ||
@@ -107,7 +100,7 @@ end_line corrupt | grep -qF "mode=fault_stop stop_cause=none faults=e2e:steering
 # 4. Replayed frames: a valid steering fault report (no fault, counter 0), then the same frame
 # three times more: repeated counters -> an E2E fault stop.
 start_run replay 8
-wait_for_line "$work/replay.slave.out" "mode driving" || fail "replay: never armed"
+wait_for_line "$work/replay.slave.out" "mode driving" 800 || fail "replay: never armed"
 for _ in 1 2 3 4; do cansend "$bus" 082#AB00000000000000; done
 finish_run replay
 end_line replay | grep -qF "mode=fault_stop stop_cause=none faults=e2e:steering" ||
