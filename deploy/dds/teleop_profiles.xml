@@ -71,8 +71,11 @@
       </rtps>
     </participant>
 
-    <!-- A client of a Fast DDS discovery server (fastdds discovery -i 0 -l IP -p 11811).
-         The server address defaults to this host; edit it for a deployment. -->
+    <!-- A client of a Fast DDS discovery server (`fastdds discovery -i 0 -l IP -p 11811`),
+         for a LAN or wireless link where multicast is unwanted or does not pass: UDPv4 on one
+         interface (the LAN transport), no shared memory. Give the server with
+         --discovery-server IP[:PORT] and this host's interface with --interface IP, or edit
+         the addresses below for the site. -->
     <participant profile_name="discovery-client">
       <rtps>
         <name>teleop</name>
@@ -82,7 +85,7 @@
             <discoveryServersList>
               <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
                 <metatrafficUnicastLocatorList>
-                  <locator><udpv4><address>127.0.0.1</address><port>11811</port></udpv4></locator>
+                  <locator><udpv4><address>192.168.42.10</address><port>11811</port></udpv4></locator>
                 </metatrafficUnicastLocatorList>
               </RemoteServer>
             </discoveryServersList>
@@ -92,8 +95,7 @@
           </discovery_config>
         </builtin>
         <userTransports>
-          <transport_id>teleop_udp_loopback</transport_id>
-          <transport_id>teleop_shm</transport_id>
+          <transport_id>teleop_udp_lan</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>

@@ -192,6 +192,9 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
   }
   participant_options.profile = options.profile;
   participant_options.domain_id = options.domain_id;
+  participant_options.interface_address = options.interface_address;
+  participant_options.initial_peers = options.initial_peers;
+  participant_options.discovery_server = options.discovery_server;
   participant_options.name = "teleop-master";
   dds::Participant participant{participant_options};
 

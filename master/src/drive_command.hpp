@@ -29,6 +29,7 @@
 #include <filesystem>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "teleop/master/platform_config.hpp"
 #include "teleop/master/platform_controller.hpp"
@@ -41,6 +42,11 @@ struct DriveOptions {
   std::filesystem::path profiles_file;
   std::string profile = "loopback";
   std::uint32_t domain_id = 42;  // dds::kDefaultDomainId (this header stays free of DDS)
+  /// For the LAN profiles: the IPv4 address of this host's interface (replaces the profile's
+  /// whitelist) and the peers' addresses (replace its initial peers). Empty: the profile's.
+  std::string interface_address;
+  std::vector<std::string> initial_peers;
+  std::string discovery_server;  ///< IP[:PORT] for the discovery-client profile
   /// Seconds from the start until parking begins (homing included); 0: until stopped.
   double duration_s = 0.0;
   /// The vehicle whose state drives the cues (the key of its samples).

@@ -183,6 +183,13 @@ int main(int argc, char** argv) {
                     "DDS profiles file (default: deploy/dds/teleop_profiles.xml of the source "
                     "tree, or the installed copy)");
   drive->add_option("--domain", drive_options.domain_id, "DDS domain id")->capture_default_str();
+  drive->add_option("--interface", drive_options.interface_address,
+                    "IPv4 address of this host's interface for DDS (replaces the profile's "
+                    "whitelist; for lan and discovery-client)");
+  drive->add_option("--peer", drive_options.initial_peers,
+                    "IPv4 address of a peer (repeatable; replaces the profile's initial peers)");
+  drive->add_option("--discovery-server", drive_options.discovery_server,
+                    "Fast DDS discovery server IP[:PORT] (port 11811 by default; for the discovery-client profile)");
   drive->add_option("--duration", drive_options.duration_s,
                     "seconds from the start until parking (homing included); 0: until SIGINT "
                     "or SIGTERM")

@@ -57,6 +57,9 @@ struct Options {
   std::string profiles_file;
   std::uint32_t domain_id = teleop::dds::kDefaultDomainId;
   std::uint32_t vehicle_id = 1;
+  std::string interface_address;
+  std::vector<std::string> peers;
+  std::string discovery_server;
 };
 
 int Run(const Options& options) {
@@ -111,6 +114,9 @@ int Run(const Options& options) {
     if (!options.profiles_file.empty()) participant_options.profiles_file = options.profiles_file;
     participant_options.profile = options.dds_profile;
     participant_options.domain_id = options.domain_id;
+    participant_options.interface_address = options.interface_address;
+    participant_options.initial_peers = options.peers;
+    participant_options.discovery_server = options.discovery_server;
     participant_options.name = "teleop-slave";
     participant.emplace(participant_options);
     dds_driver.emplace(*participant, options.vehicle_id);
@@ -235,6 +241,13 @@ int main(int argc, char** argv) {
   app.add_option("--profiles-file", options.profiles_file,
                  "DDS profiles file (default: deploy/dds/teleop_profiles.xml, or the installed copy)");
   app.add_option("--domain", options.domain_id, "DDS domain id")->capture_default_str();
+  app.add_option("--interface", options.interface_address,
+                 "IPv4 address of this host's interface for DDS (replaces the profile's "
+                 "whitelist; for lan and discovery-client)");
+  app.add_option("--peer", options.peers,
+                 "IPv4 address of a peer (repeatable; replaces the profile's initial peers)");
+  app.add_option("--discovery-server", options.discovery_server,
+                 "Fast DDS discovery server IP[:PORT] (port 11811 by default; for the discovery-client profile)");
   app.add_option("--vehicle-id", options.vehicle_id, "this vehicle's key on the DDS topics")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);

@@ -39,6 +39,7 @@ struct CommonOptions {
   double wait_s = 2.0;
   std::string interface_address;
   std::vector<std::string> peers;
+  std::string discovery_server;
 };
 
 struct StreamOptions {
@@ -59,6 +60,7 @@ tdds::ParticipantOptions MakeParticipantOptions(const CommonOptions& common) {
   options.name = "teleop-spy";
   options.interface_address = common.interface_address;
   options.initial_peers = common.peers;
+  options.discovery_server = common.discovery_server;
   return options;
 }
 
@@ -245,6 +247,8 @@ int main(int argc, char** argv) {
                  "IPv4 address of the interface to use (replaces the profile's whitelist)");
   app.add_option("--peer", common.peers, "initial peer IPv4 address (repeatable; replaces the "
                  "profile's)");
+  app.add_option("--discovery-server", common.discovery_server,
+                 "Fast DDS discovery server IP[:PORT] (port 11811 by default; for the discovery-client profile)");
 
   bool json = false;
   auto* participants = app.add_subcommand("participants", "participants on the domain");

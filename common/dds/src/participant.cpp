@@ -12,6 +12,7 @@
 #include <netinet/in.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cstring>
 #include <fstream>
 #include <set>
@@ -22,6 +23,9 @@
 namespace teleop::dds {
 
 namespace fdds = eprosima::fastdds::dds;
+
+// Fast DDS's well-known discovery server port (`fastdds discovery -p`'s default).
+constexpr std::uint32_t kDiscoveryServerPort = 11811;
 
 void LoadProfilesFile(const std::filesystem::path& profiles_file) {
   // Fast DDS keeps loaded profiles in one process-wide table; remember which files went in.
@@ -122,6 +126,37 @@ void ApplyOverrides(const ParticipantOptions& options, fdds::DomainParticipantQo
       locator.kind = LOCATOR_KIND_UDPv4;
       eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, address);
       peers.push_back(locator);
+    }
+  }
+  if (!options.discovery_server.empty()) {
+    const std::string& text = options.discovery_server;
+    const std::size_t colon = text.find(':');
+    const std::string address = text.substr(0, colon);
+    std::uint32_t port = kDiscoveryServerPort;
+    if (colon != std::string::npos) {
+      const std::string digits = text.substr(colon + 1);
+      const auto [end, error] =
+          std::from_chars(digits.data(), digits.data() + digits.size(), port);
+      if (error != std::errc{} || end != digits.data() + digits.size() || port == 0 ||
+          port > 65535) {
+        throw SetupError{"discovery server \"" + text + "\": the port must be in 1..65535"};
+      }
+    }
+    if (!IsIPv4(address)) {
+      throw SetupError{"discovery server \"" + text + "\" is not IPv4[:PORT]"};
+    }
+    auto& servers = qos.wire_protocol().builtin.discovery_config.m_DiscoveryServers;
+    if (servers.empty()) {
+      throw SetupError{"profile \"" + options.profile +
+                       "\" has no discovery server to replace (use discovery-client)"};
+    }
+    eprosima::fastrtps::rtps::Locator_t locator;
+    locator.kind = LOCATOR_KIND_UDPv4;
+    locator.port = port;
+    eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, address);
+    for (auto& server : servers) {
+      server.metatrafficUnicastLocatorList.clear();
+      server.metatrafficUnicastLocatorList.push_back(locator);
     }
   }
 }

@@ -42,6 +42,10 @@ struct ParticipantOptions {
   std::string interface_address;
   /// When not empty, IPv4 addresses that replace the profile's initial peers.
   std::vector<std::string> initial_peers;
+  /// For the `discovery-client` profile: "IP" or "IP:PORT" (default port 11811) of the Fast DDS
+  /// discovery server, replacing the profile's server address. A profile without a server is
+  /// then a SetupError.
+  std::string discovery_server;
   /// Optional listener for discovery callbacks (the spy). Not owned; must outlive this.
   eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr;
 };
