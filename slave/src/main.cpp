@@ -1,8 +1,9 @@
 // teleop-slave: the vehicle's side of teleop. Runs the 200 Hz cycle (SlaveController) on a
 // PeriodicLoop against the vehicle's CAN bus (--can IFACE, SocketCAN) or against the ECU
-// emulator in-process on the in-process bus (--sim, the default). Until the DDS link is wired,
-// the driver controls come from the scenario's timeline (a scripted driver). Ends by itself
-// after --duration. Exit status: 0 after a run, 2 for a bad setup (configuration, scenario,
+// emulator in-process on the in-process bus (--sim, the default). The driver controls come from
+// the scenario's timeline (a scripted driver) or, with --dds, from the master. Ends after
+// --duration (default: the scenario's) or on SIGINT/SIGTERM; a real vehicle (--can with --dds)
+// needs no scenario and then runs until a signal. Exit status: 0 after a run, 2 for a bad setup (configuration, scenario,
 // interface) and CLI11's for a bad command line.
 
 #include <chrono>
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -62,18 +64,43 @@ struct Options {
   std::string discovery_server;
 };
 
+// Why the command line needs a --scenario, or "" when it needs none: only a real vehicle
+// (--can with --dds) runs without one.
+std::string MissingScenario(const Options& options) {
+  if (!options.scenario.empty()) return {};
+  if (!options.dds) {
+    return "--scenario is required without --dds: its timeline is the driver";
+  }
+  if (!options.can_interface) {
+    return "--scenario is required with --sim: it is the simulated vehicle's world (a real "
+           "vehicle runs with --can IFACE --dds and no scenario)";
+  }
+  if (options.link_loss_at_s) {
+    return "--link-loss-at needs --scenario: it stops the scenario's scripted driver";
+  }
+  return {};
+}
+
 int Run(const Options& options) {
   using namespace teleop;
   const std::filesystem::path config_path = options.config.empty()
                                                 ? DefaultConfigPath("slave.yaml")
                                                 : std::filesystem::path{options.config};
   const slave::SlaveConfig config = slave::LoadSlaveConfig(config_path);
-  const vehicle::Scenario scenario = vehicle::LoadScenario(options.scenario);
-  const double duration_s = options.duration_s.value_or(scenario.duration_s);
+  // The scenario is the scripted driver's timeline and, with --sim, the world. A real vehicle
+  // (--can with --dds) needs none: the master drives it and its world is real (main() checks).
+  std::optional<vehicle::Scenario> scenario;
+  if (!options.scenario.empty()) scenario = vehicle::LoadScenario(options.scenario);
+  // With neither a scenario nor --duration the run lasts until SIGINT / SIGTERM (a service).
+  const double duration_s = options.duration_s.value_or(
+      scenario ? scenario->duration_s : std::numeric_limits<double>::infinity());
 
-  slave::sim::ScriptedDriverOptions driver_options;
-  driver_options.link_loss_at_s = options.link_loss_at_s;
-  slave::sim::ScriptedDriverSource driver(scenario, driver_options);
+  std::optional<slave::sim::ScriptedDriverSource> driver;
+  if (scenario) {
+    slave::sim::ScriptedDriverOptions driver_options;
+    driver_options.link_loss_at_s = options.link_loss_at_s;
+    driver.emplace(*scenario, driver_options);
+  }
 
   // The bus: SocketCAN, or the in-process bus with the emulated ECUs on it.
   std::unique_ptr<can::CanPort> slave_port;
@@ -94,7 +121,7 @@ int Run(const Options& options) {
                                        : std::filesystem::path{options.vehicle_config});
     emulator_options.seed = options.seed;
     emulator_options.timeout_scale = config.can.timeout_scale;
-    emulator.emplace(emulator_options, scenario, *ecu_port);
+    emulator.emplace(emulator_options, *scenario, *ecu_port);
   }
   for (const std::string& text : options.faults) {
     if (!emulator) throw std::runtime_error("--fault needs --sim (the emulator runs elsewhere)");
@@ -108,7 +135,7 @@ int Run(const Options& options) {
   std::optional<slave::DdsDriverControlsSource> dds_driver;
   LatestValue<slave::SlaveOutputs> outputs;
   std::optional<slave::SlavePublisher> publisher;
-  slave::DriverControlsSource* driver_source = &driver;
+  slave::DriverControlsSource* driver_source = driver ? &*driver : nullptr;
   if (options.dds) {
     dds::ParticipantOptions participant_options;
     if (!options.profiles_file.empty()) participant_options.profiles_file = options.profiles_file;
@@ -149,8 +176,13 @@ int Run(const Options& options) {
       options.priority, options.priority > 0);
   std::cout << "teleop-slave: " << (emulator ? "simulated vehicle (in-process bus)"
                                              : "CAN interface " + std::string(slave_port->name()))
-            << ", scenario " << scenario.name << ", " << duration_s << " s at "
-            << config.loop_rate_hz << " Hz" << std::endl;
+            << (scenario ? ", scenario " + scenario->name : std::string{", no scenario"}) << ", ";
+  if (std::isfinite(duration_s)) {
+    std::cout << duration_s << " s";
+  } else {
+    std::cout << "until SIGINT/SIGTERM";
+  }
+  std::cout << " at " << config.loop_rate_hz << " Hz" << std::endl;
   const LoopSetup setup = loop.Start();
   if (!setup.warning.empty()) std::cerr << "teleop-slave: warning: " << setup.warning << '\n';
   // The main thread only waits for the end of the run (or a signal); the loop keeps its own
@@ -216,12 +248,14 @@ int main(int argc, char** argv) {
       app.add_flag("--sim", options.sim, "run the ECU emulator in-process (the default)");
   can->excludes(sim);
   app.add_option("--scenario", options.scenario,
-                 "scenario file: the driver's timeline and, with --sim, the world")
-      ->required()
+                 "scenario file: the driver's timeline and, with --sim, the world (required "
+                 "unless --can and --dds run a real vehicle)")
       ->check(CLI::ExistingFile);
   app.add_option("--vehicle-config", options.vehicle_config,
                  "vehicle configuration for --sim (default: vehicle.yaml beside slave.yaml)");
-  app.add_option("--duration", options.duration_s, "run time in s (default: the scenario's)")
+  app.add_option("--duration", options.duration_s,
+                 "run time in s (default: the scenario's; without a scenario until SIGINT or "
+                 "SIGTERM)")
       ->check(CLI::PositiveNumber);
   app.add_option("--log", options.log, "CSV of every cycle's decoded CAN values and commands");
   app.add_option("--link-loss-at", options.link_loss_at_s,
@@ -254,6 +288,9 @@ int main(int argc, char** argv) {
   // Before any thread starts, so that every thread leaves SIGINT / SIGTERM to the main one.
   teleop::slave::BlockTerminationSignals();
   if (can->count() > 0 && !options.can_interface) options.can_interface = std::string{};
+  if (const std::string missing = MissingScenario(options); !missing.empty()) {
+    return app.exit(CLI::RequiredError(missing, CLI::ExitCodes::RequiredError));
+  }
   try {
     return Run(options);
   } catch (const std::exception& error) {

@@ -33,6 +33,13 @@ void BlockTerminationSignals() noexcept {
 
 bool WaitForEndOfRun(double duration_s) noexcept {
   const sigset_t signals = TerminationSignals();
+  if (std::isinf(duration_s) && duration_s > 0.0) {
+    // No end but a signal: a service's run (converting infinity to a timespec would be UB).
+    for (;;) {
+      if (sigwaitinfo(&signals, nullptr) > 0) return true;
+      if (errno != EINTR) return false;
+    }
+  }
   const double end_s = MonotonicSeconds() + duration_s;
   for (;;) {
     const double left_s = end_s - MonotonicSeconds();

@@ -31,3 +31,8 @@ target_compile_definitions(slave_dds_tests PRIVATE
   TELEOP_SLAVE_BINARY="$<TARGET_FILE:teleop-slave>"
   TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(slave_dds_tests teleop-slave)
+# The command line's scenario rules: required for the scripted driver and the simulated vehicle,
+# optional for a real vehicle (--can IFACE --dds). No DDS participant is created.
+add_test(NAME slave.scenario_options
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slave_scenario_options_test.sh
+    $<TARGET_FILE:teleop-slave> ${PROJECT_SOURCE_DIR}/deploy/scenarios/slave_drive.yaml)

@@ -10,7 +10,8 @@ namespace teleop::slave {
 void BlockTerminationSignals() noexcept;
 
 /// Waits until `duration_s` has passed on CLOCK_MONOTONIC or SIGINT / SIGTERM arrives.
-/// Returns true when a signal ended the wait. Not real-time: for the main thread.
+/// `duration_s` = +infinity waits for a signal only. Returns true when a signal ended the wait.
+/// Not real-time: for the main thread.
 bool WaitForEndOfRun(double duration_s) noexcept;
 
 }  // namespace teleop::slave
