@@ -5,6 +5,7 @@ add_library(teleop_master_lib
   src/analyze_command.cpp
   src/drive_command.cpp
   src/drive_loop.cpp
+  src/drive_record.cpp
   src/dynamics_command.cpp
   src/dynamics_model.cpp
   src/gnuplot.cpp

@@ -1,5 +1,7 @@
 #include "drive_command.hpp"
 
+#include <pthread.h>
+#include <sched.h>
 #include <signal.h>
 
 #include <algorithm>
@@ -7,6 +9,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -17,6 +20,7 @@
 #include <thread>
 
 #include "drive_loop.hpp"
+#include "drive_record.hpp"
 #include "teleop/core/latest_value.hpp"
 #include "teleop/core/periodic_loop.hpp"
 #include "teleop/dds/clock.hpp"
@@ -32,6 +36,29 @@
 #include "teleop/vehicle/scenario.hpp"
 
 namespace teleop::master {
+
+const char* PlatformModeName(PlatformMode mode) noexcept {
+  switch (mode) {
+    case PlatformMode::kOff: return "off";
+    case PlatformMode::kHoming: return "homing";
+    case PlatformMode::kParked: return "parked";
+    case PlatformMode::kEngaged: return "engaged";
+    case PlatformMode::kParking: return "parking";
+  }
+  return "unknown";
+}
+
+const char* EndReasonName(DriveEndReason reason) noexcept {
+  switch (reason) {
+    case DriveEndReason::kDuration: return "duration";
+    case DriveEndReason::kSignal: return "signal";
+    case DriveEndReason::kVehicleLost: return "vehicle_lost";
+    case DriveEndReason::kFault: return "fault";
+    case DriveEndReason::kHomingFailed: return "homing_failed";
+  }
+  return "unknown";
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -62,17 +89,6 @@ messages::PlatformMode ToMessageMode(PlatformMode mode, std::uint32_t faults) no
   return messages::PlatformMode::kFault;
 }
 
-const char* ModeName(PlatformMode mode) noexcept {
-  switch (mode) {
-    case PlatformMode::kOff: return "off";
-    case PlatformMode::kHoming: return "homing";
-    case PlatformMode::kParked: return "parked";
-    case PlatformMode::kEngaged: return "engaged";
-    case PlatformMode::kParking: return "parking";
-  }
-  return "unknown";
-}
-
 std::string FaultList(std::uint32_t faults) {
   if (faults == kFaultNone) {
     return "none";
@@ -86,25 +102,50 @@ std::string FaultList(std::uint32_t faults) {
   return list;
 }
 
+// The priority of the scripted operator's thread: below the loop's, so that it never delays a
+// cycle, but above every normal thread, so that load does not stall its 100 Hz stream past
+// the slave's 100 ms link-loss bound (seen in session 1). 0 (normal scheduling) when the loop
+// itself does not ask for SCHED_FIFO.
+int DriverPriority(int loop_priority) noexcept {
+  return loop_priority <= 0 ? 0 : std::max(loop_priority - 10, 1);
+}
+
 // The operator as a scripted driver: plays a scenario's timeline from its own 100 Hz thread
 // and writes the stamped driver controls (the generator numbers and stamps them, so Write,
 // not Publish).
 class DriverPublisher {
  public:
   DriverPublisher(dds::Participant& participant, const vehicle::Scenario& scenario,
-                  std::uint32_t vehicle_id)
+                  std::uint32_t vehicle_id, int fifo_priority)
       : driver_(scenario.timeline, hw::ScriptInterpolation::kStep),
         generator_(driver_, vehicle_id),
-        writer_(participant) {}
+        writer_(participant),
+        fifo_priority_(fifo_priority) {}
   ~DriverPublisher() { Stop(); }
   DriverPublisher(const DriverPublisher&) = delete;
   DriverPublisher& operator=(const DriverPublisher&) = delete;
 
-  void Start() {
-    if (!thread_.joinable()) {
-      thread_ = std::thread([this] { Run(); });
+  // Starts the thread and asks SCHED_FIFO for it, as PeriodicLoop does for the loop: returns
+  // an empty string, or a warning that it runs at normal priority and why.
+  std::string Start() {
+    if (thread_.joinable()) {
+      return {};
     }
+    thread_ = std::thread([this] { Run(); });
+    if (fifo_priority_ <= 0) {
+      return {};
+    }
+    sched_param parameters{};
+    parameters.sched_priority = fifo_priority_;
+    const int error = ::pthread_setschedparam(thread_.native_handle(), SCHED_FIFO, &parameters);
+    if (error != 0) {
+      return std::string{"SCHED_FIFO not granted to the driver-controls publisher ("} +
+             std::strerror(error) + "): it runs at normal priority";
+    }
+    realtime_ = true;
+    return {};
   }
+  [[nodiscard]] bool realtime() const noexcept { return realtime_; }
   void Stop() {
     stop_.store(true);
     if (thread_.joinable()) {
@@ -132,6 +173,8 @@ class DriverPublisher {
   dds::Writer<messages::DriverControls> writer_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> published_{0};
+  int fifo_priority_;
+  bool realtime_ = false;
   std::thread thread_;
 };
 
@@ -147,6 +190,9 @@ void CheckOptions(const DriveOptions& options) {
   }
   if (options.fifo_priority < 0 || options.fifo_priority > 99) {
     throw std::invalid_argument("the SCHED_FIFO priority must be in [0, 99]");
+  }
+  if (!(options.park_after_vehicle_loss_s >= 0.1) || options.park_after_vehicle_loss_s > 600.0) {
+    throw std::invalid_argument("--park-after-vehicle-loss must be in [0.1, 600] s");
   }
 }
 
@@ -180,6 +226,13 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
                       const std::atomic<bool>& stop, std::ostream& log) {
   CheckOptions(options);
   const double period_s = config.controller.period_s;
+
+  // The run folder and gnuplot are checked before anything else: an unwritable folder fails
+  // now, not after a drive whose record is lost.
+  std::optional<DriveRecord> record;
+  if (!options.out_dir.empty()) {
+    record.emplace(options.out_dir, options.gnuplot, config.home);
+  }
 
   // DDS first: a missing profiles file or an unknown profile fails before anything moves.
   dds::ParticipantOptions participant_options;
@@ -217,13 +270,13 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
   dds::HealthPublisher health{participant, {.system_id = options.platform_id,
                                             .role = messages::Role::kMaster,
                                             .period = std::chrono::milliseconds{500}}};
-  health.Update(static_cast<std::uint16_t>(PlatformMode::kOff), ModeName(PlatformMode::kOff),
+  health.Update(static_cast<std::uint16_t>(PlatformMode::kOff), PlatformModeName(PlatformMode::kOff),
                 kFaultNone, kFaultNone);
 
   std::optional<DriverPublisher> driver;
   if (!options.driver_scenario.empty()) {
     driver.emplace(participant, vehicle::LoadScenario(options.driver_scenario),
-                   options.vehicle_id);
+                   options.vehicle_id, DriverPriority(options.fifo_priority));
   }
 
   auto drive_loop = std::make_unique<DriveLoop>(config, options, vehicle_in, snapshots);
@@ -255,6 +308,7 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
   LoopStatistics statistics;
   PlatformMode last_mode = PlatformMode::kOff;
   std::uint32_t last_faults = kFaultNone;
+  std::uint64_t last_vehicle_samples = 0;
   int tick_count = 0;
 
   const auto publish = [&](const LoopSnapshot& s) {
@@ -263,12 +317,12 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
       ++summary.platform_states_published;
     }
     if (s.mode != last_mode || s.faults != last_faults) {
-      log << "teleop-master drive: " << ModeName(s.mode) << ", faults: " << FaultList(s.faults)
+      log << "teleop-master drive: " << PlatformModeName(s.mode) << ", faults: " << FaultList(s.faults)
           << std::endl;  // flushed: whoever watches the log sees the mode change now
       last_mode = s.mode;
       last_faults = s.faults;
     }
-    health.Update(static_cast<std::uint16_t>(s.mode), ModeName(s.mode), s.faults, s.faults);
+    health.Update(static_cast<std::uint16_t>(s.mode), PlatformModeName(s.mode), s.faults, s.faults);
   };
 
   while (phase != Phase::kDone) {
@@ -281,6 +335,14 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
       continue;  // the loop has not run a cycle yet
     }
     publish(snapshot);
+    if (record) {
+      record->Append(snapshot);
+    }
+    if (last_vehicle_samples == 0 && snapshot.vehicle_samples > 0) {
+      log << "teleop-master drive: vehicle " << options.vehicle_id << ": first vehicle state"
+          << std::endl;
+    }
+    last_vehicle_samples = snapshot.vehicle_samples;
     const double elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
     const bool time_up = options.duration_s > 0.0 && elapsed_s >= options.duration_s;
     const bool stop_requested = stop.load();
@@ -298,16 +360,44 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
           summary.engaged = true;
           phase = Phase::kDriving;
           if (driver) {
-            driver->Start();  // the operator drives once the platform follows
+            // The operator drives once the platform follows.
+            if (const std::string warning = driver->Start(); !warning.empty()) {
+              log << "teleop-master drive: warning: " << warning << std::endl;
+            }
           }
+          break;
         }
-        if (stop_requested || time_up || elapsed_s > kSettleTimeout_s ||
-            (snapshot.mode == PlatformMode::kParked && snapshot.faults != kFaultNone)) {
+        if (stop_requested) {
+          summary.end_reason = DriveEndReason::kSignal;
+          phase = Phase::kParking;
+        } else if (time_up) {
+          summary.end_reason = DriveEndReason::kDuration;
+          phase = Phase::kParking;
+        } else if (elapsed_s > kSettleTimeout_s || snapshot.faults != kFaultNone) {
+          summary.end_reason = DriveEndReason::kHomingFailed;
           phase = Phase::kParking;
         }
         break;
       case Phase::kDriving:
-        if (stop_requested || time_up) {
+        // Before any vehicle state the platform waits engaged at home: a slave may start
+        // later. Once one was seen, a vehicle silent for longer than the bound is lost (the
+        // washout has faded the cue to home long before).
+        if (snapshot.faults != kFaultNone) {
+          summary.end_reason = DriveEndReason::kFault;
+          phase = Phase::kParking;
+        } else if (snapshot.vehicle_samples > 0 &&
+                   snapshot.vehicle_stale_s > options.park_after_vehicle_loss_s) {
+          summary.end_reason = DriveEndReason::kVehicleLost;
+          log << "teleop-master drive: vehicle lost: no fresh state from vehicle "
+              << options.vehicle_id << " for " << snapshot.vehicle_stale_s
+              << " s (--park-after-vehicle-loss " << options.park_after_vehicle_loss_s
+              << "): stopping the operator and parking" << std::endl;
+          phase = Phase::kParking;
+        } else if (stop_requested) {
+          summary.end_reason = DriveEndReason::kSignal;
+          phase = Phase::kParking;
+        } else if (time_up) {
+          summary.end_reason = DriveEndReason::kDuration;
           phase = Phase::kParking;
         }
         break;
@@ -319,7 +409,7 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
       if (driver) {
         driver->Stop();  // the operator leaves: the vehicle sees its controls end
       }
-      summary.stopped_by_request = stop_requested;
+      summary.stopped_by_request = summary.end_reason == DriveEndReason::kSignal;
       drive_loop->controller().RequestPark();
       park_request_cycle = snapshot.cycle + 1;
       park_started = Clock::now();
@@ -341,6 +431,9 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
   snapshots.Read(snapshot);
   statistics = loop.Statistics();
   publish(snapshot);
+  if (record) {
+    record->Append(snapshot);
+  }
   summary.parked_at_end = snapshot.mode == PlatformMode::kParked;
   summary.faults = snapshot.faults;
   summary.cycles = statistics.cycles;
@@ -351,6 +444,19 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
   summary.vehicle_samples = snapshot.vehicle_samples;
   summary.cue_active_s = snapshot.cue_active_s;
   summary.driver_controls_published = driver ? driver->published() : 0;
+  summary.driver_realtime_priority = driver && driver->realtime();
+  // The loop thread has been joined: its totals are this thread's to read now.
+  const DriveTotals& totals = drive_loop->totals();
+  summary.tracking_error_rms_m = TranslationErrorRms_m(totals);
+  summary.tracking_error_max_m = totals.translation_error_max_m;
+  summary.tracking_error_rms_rad = RotationErrorRms_rad(totals);
+  summary.tracking_error_max_rad = totals.rotation_error_max_rad;
+  summary.cue_age_p50_s = CueAgeQuantile_s(totals, 0.5);
+  summary.cue_age_p99_s = CueAgeQuantile_s(totals, 0.99);
+  summary.cue_age_max_s = totals.cue_age_max_s;
+  if (record) {
+    summary.plot_error = record->Finish(summary);
+  }
   return summary;
 }
 
@@ -394,9 +500,17 @@ int RunDriveCommand(const PlatformConfig& config, const DriveOptions& options, s
     const StopSignals signals;
     summary = RunDrive(config, options, g_stop_signalled, out);
   }
+  const char* ended = "duration over";
+  switch (summary.end_reason) {
+    case DriveEndReason::kDuration: ended = "duration over"; break;
+    case DriveEndReason::kSignal: ended = "stopped by signal"; break;
+    case DriveEndReason::kVehicleLost: ended = "vehicle lost"; break;
+    case DriveEndReason::kFault: ended = "platform fault"; break;
+    case DriveEndReason::kHomingFailed: ended = "homing failed"; break;
+  }
   out << "drive: vehicle " << options.vehicle_id << " on DDS domain " << options.domain_id
-      << " (profile " << options.profile << "), "
-      << (summary.stopped_by_request ? "stopped by signal" : "duration over") << "\n";
+      << " (profile " << options.profile << "), " << ended << " (end reason "
+      << EndReasonName(summary.end_reason) << ")\n";
   out << "  homed: " << (summary.homed ? "yes" : "no")
       << ", engaged: " << (summary.engaged ? "yes" : "no")
       << ", parked at the end: " << (summary.parked_at_end ? "yes" : "no")
@@ -404,16 +518,36 @@ int RunDriveCommand(const PlatformConfig& config, const DriveOptions& options, s
   out << "  vehicle states received: " << summary.vehicle_samples << ", cue active for "
       << summary.cue_active_s << " s; platform states published: "
       << summary.platform_states_published << "; driver controls published: "
-      << summary.driver_controls_published << "\n";
+      << summary.driver_controls_published << " (SCHED_FIFO "
+      << (summary.driver_realtime_priority ? "yes" : "no") << ")\n";
+  out << "  cue age (vehicle -> platform, over the cycles with a fresh cue): p50 "
+      << summary.cue_age_p50_s * 1e3 << " ms, p99 " << summary.cue_age_p99_s * 1e3
+      << " ms, max " << summary.cue_age_max_s * 1e3 << " ms\n";
+  out << "  tracking error (commanded vs encoder pose, engaged): translation RMS "
+      << summary.tracking_error_rms_m * 1e3 << " mm, max " << summary.tracking_error_max_m * 1e3
+      << " mm; rotation RMS " << summary.tracking_error_rms_rad * 1e3 << " mrad, max "
+      << summary.tracking_error_max_rad * 1e3 << " mrad\n";
   out << "  loop: " << summary.cycles << " cycles, " << summary.overruns
       << " overruns, cycle time median " << summary.cycle_median_s * 1e6 << " us, max "
       << summary.cycle_max_s * 1e6 << " us, start lateness p99 "
       << summary.start_lateness_p99_s * 1e6 << " us; SCHED_FIFO "
       << (summary.realtime_priority ? "yes" : "no") << ", memory locked "
       << (summary.memory_locked ? "yes" : "no") << "\n";
+  if (!options.out_dir.empty()) {
+    out << "  run folder: " << options.out_dir.string() << " (platform.csv, master_summary.json"
+        << (summary.plot_error.empty() ? ", cue_and_pose.png, leg_lengths.png, "
+                                         "tracking_error.png)"
+                                       : "; plots failed: " + summary.plot_error + ")")
+        << "\n";
+  }
+  out.flush();
   const bool ok = summary.homed && summary.engaged && summary.parked_at_end &&
-                  summary.faults == kFaultNone;
-  return ok ? 0 : 1;
+                  summary.faults == kFaultNone && summary.plot_error.empty();
+  if (!ok) {
+    return kDriveExitFailed;
+  }
+  return summary.end_reason == DriveEndReason::kVehicleLost ? kDriveExitVehicleLost
+                                                            : kDriveExitOk;
 }
 
 }  // namespace teleop::master

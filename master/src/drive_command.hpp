@@ -65,13 +65,38 @@ struct DriveOptions {
   /// When set, the operator is the scripted driver of this scenario's timeline: its driver
   /// controls are published at 100 Hz from the moment the platform engages until parking.
   std::filesystem::path driver_scenario;
+  /// Once a vehicle state has been seen: when none has been fresh for longer than this (s),
+  /// the vehicle is lost: the operator stops, the platform parks, the drive ends.
+  double park_after_vehicle_loss_s = 2.0;
+  /// The run folder (platform.csv, PNG plots, master_summary.json); empty: none.
+  std::filesystem::path out_dir;
+  /// gnuplot for the run folder's plots (a name on PATH, or a path); must exist with out_dir.
+  std::string gnuplot = "gnuplot";
 };
+
+/// Why a drive ended, as master_summary.json's "end_reason" names it.
+enum class DriveEndReason {
+  kDuration,      ///< "duration": --duration passed
+  kSignal,        ///< "signal": SIGINT or SIGTERM (or the caller's stop flag)
+  kVehicleLost,   ///< "vehicle_lost": no fresh vehicle state for --park-after-vehicle-loss
+  kFault,         ///< "fault": the platform latched a fault while engaged
+  kHomingFailed,  ///< "homing_failed": it never engaged (a fault or the settle timeout)
+};
+[[nodiscard]] const char* EndReasonName(DriveEndReason reason) noexcept;
+/// The platform mode as the log and platform.csv name it ("engaged", ...).
+[[nodiscard]] const char* PlatformModeName(PlatformMode mode) noexcept;
+
+/// Exit statuses of `teleop-master drive` (2 is bad setup, from main()).
+inline constexpr int kDriveExitOk = 0;
+inline constexpr int kDriveExitFailed = 1;
+inline constexpr int kDriveExitVehicleLost = 3;
 
 struct DriveSummary {
   bool homed = false;
   bool engaged = false;
   bool parked_at_end = false;
   bool stopped_by_request = false;  ///< a signal (or the caller) ended it, not the duration
+  DriveEndReason end_reason = DriveEndReason::kDuration;
   std::uint32_t faults = 0;
   std::uint64_t cycles = 0;
   std::uint64_t overruns = 0;
@@ -80,11 +105,23 @@ struct DriveSummary {
   double start_lateness_p99_s = 0.0;
   std::uint64_t vehicle_samples = 0;   ///< valid vehicle states received
   double cue_active_s = 0.0;           ///< loop time with a fresh cue while engaged
+  /// Commanded vs encoder pose over the engaged cycles (translation m, rotation rad).
+  double tracking_error_rms_m = 0.0;
+  double tracking_error_max_m = 0.0;
+  double tracking_error_rms_rad = 0.0;
+  double tracking_error_max_rad = 0.0;
+  /// The vehicle-state age (source stamp to this cycle) over the cycles that used a cue: the
+  /// vehicle -> platform latency (s).
+  double cue_age_p50_s = 0.0;
+  double cue_age_p99_s = 0.0;
+  double cue_age_max_s = 0.0;
   std::uint64_t platform_states_published = 0;
   std::uint64_t driver_controls_published = 0;
   bool realtime_priority = false;
   bool memory_locked = false;
   std::string setup_warning;
+  bool driver_realtime_priority = false;  ///< the scripted operator's thread got SCHED_FIFO
+  std::string plot_error;                 ///< why the run folder's plots failed; empty: fine
 };
 
 /// Runs the live process until `options.duration_s` has passed or `stop` becomes true, then
@@ -95,7 +132,9 @@ struct DriveSummary {
                                     const std::atomic<bool>& stop, std::ostream& log);
 
 /// The command: stops cleanly on SIGINT and SIGTERM (park, then return), prints a summary.
-/// Returns the exit status: 0 when it homed, engaged and parked without a fault, else 1.
+/// Returns the exit status: 1 (kDriveExitFailed) when it did not home, engage and park without
+/// a fault, or the plots failed; else 3 (kDriveExitVehicleLost) when the vehicle was lost;
+/// else 0 (the duration passed or a signal stopped it).
 int RunDriveCommand(const PlatformConfig& config, const DriveOptions& options, std::ostream& out);
 
 }  // namespace teleop::master

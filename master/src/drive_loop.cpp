@@ -1,8 +1,12 @@
 #include "drive_loop.hpp"
 
 #include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
 
 #include "teleop/cueing/cue_sources.hpp"
+#include "teleop/kinematics/hexapod.hpp"
 #include "teleop/master/platform_setup.hpp"
 
 namespace teleop::master {
@@ -33,7 +37,43 @@ cueing::WashoutConfig WashoutConfigOf(const PlatformConfig& config) {
   return washout;
 }
 
+Array3 ToArray3(const Eigen::Vector3d& vector) noexcept {
+  return {vector.x(), vector.y(), vector.z()};
+}
+
 }  // namespace
+
+double TranslationErrorRms_m(const DriveTotals& totals) noexcept {
+  return totals.engaged_cycles == 0
+             ? 0.0
+             : std::sqrt(totals.translation_error_sq_sum_m2 /
+                         static_cast<double>(totals.engaged_cycles));
+}
+
+double RotationErrorRms_rad(const DriveTotals& totals) noexcept {
+  return totals.engaged_cycles == 0
+             ? 0.0
+             : std::sqrt(totals.rotation_error_sq_sum_rad2 /
+                         static_cast<double>(totals.engaged_cycles));
+}
+
+double CueAgeQuantile_s(const DriveTotals& totals, double q) noexcept {
+  if (totals.cue_cycles == 0) {
+    return 0.0;
+  }
+  const double clamped = std::clamp(q, 0.0, 1.0);
+  const auto target =
+      static_cast<std::uint64_t>(clamped * static_cast<double>(totals.cue_cycles - 1));
+  std::uint64_t seen = 0;
+  for (std::size_t bin = 0; bin < kCueAgeBins; ++bin) {
+    seen += totals.cue_age_histogram[bin];
+    if (seen > target) {
+      // The bin's centre, but never above the largest age seen (the last bin is open).
+      return std::min((static_cast<double>(bin) + 0.5) * kCueAgeBin_s, totals.cue_age_max_s);
+    }
+  }
+  return totals.cue_age_max_s;
+}
 
 DriveLoop::DriveLoop(const PlatformConfig& config, const DriveOptions& options,
                      LatestValue<VehicleSample>& vehicle_in,
@@ -61,6 +101,9 @@ void DriveLoop::Cycle(double now_s) noexcept {
   controller_.ReportOverrunStreak(overrun_streak_, overrun_streak_limit_);
 
   if (vehicle_in_.ReadNew(vehicle_)) {
+    if (!have_vehicle_) {
+      fresh_last_s_ = now_s;  // staleness counts from the first vehicle state if never fresh
+    }
     have_vehicle_ = true;
     ++vehicle_samples_;
   }
@@ -76,7 +119,11 @@ void DriveLoop::Cycle(double now_s) noexcept {
     age_s = std::max(transit_s, 0.0) + std::max(since_arrival_s, 0.0);
   }
   const bool engaged = controller_.status().mode == PlatformMode::kEngaged;
-  const bool cue_fresh = engaged && age_s <= vehicle_timeout_s_;
+  const bool vehicle_fresh = age_s <= vehicle_timeout_s_;
+  if (vehicle_fresh) {
+    fresh_last_s_ = now_s;
+  }
+  const bool cue_fresh = engaged && vehicle_fresh;
   const cueing::VehicleCue cue = cueing::CueFromImu(vehicle_.state.specific_force_V_mps2,
                                                     vehicle_.state.angular_rate_V_radps);
   const cueing::WashoutOutput cue_out =
@@ -106,10 +153,40 @@ void DriveLoop::Cycle(double now_s) noexcept {
   snapshot_.fk_residual_m2 = status.potentiometer_fk_residual_m2;
   snapshot_.cue_fresh = cue_out.cue_used;
   snapshot_.cue_engagement = cue_out.engagement;
+  snapshot_.cue_specific_force_V_mps2 = ToArray3(cue.specific_force_V_mps2);
+  snapshot_.cue_angular_rate_V_radps = ToArray3(cue.angular_rate_V_radps);
   snapshot_.vehicle_age_s = age_s;
+  snapshot_.vehicle_stale_s = have_vehicle_ ? now_s - fresh_last_s_ : 0.0;
   snapshot_.vehicle_samples = vehicle_samples_;
   snapshot_.cue_active_s = cue_active_s_;
   snapshot_out_.Write(snapshot_);
+  Accumulate(status, cue_out.cue_used, age_s);
+}
+
+void DriveLoop::Accumulate(const PlatformStatus& status, bool cue_used, double age_s) noexcept {
+  if (status.mode == PlatformMode::kEngaged) {
+    const double translation_m =
+        (status.commanded_pose.head<3>() - status.encoder_pose.head<3>()).norm();
+    // The angle of the rotation from the commanded to the measured orientation (through a
+    // quaternion: accurate for the small angles this is about, unlike acos of the trace).
+    const Eigen::Matrix3d R_AC = kinematics::RotationAB(status.commanded_pose);
+    const Eigen::Matrix3d R_AE = kinematics::RotationAB(status.encoder_pose);
+    const double rotation_rad = Eigen::AngleAxisd(R_AC.transpose() * R_AE).angle();
+    ++totals_.engaged_cycles;
+    totals_.translation_error_sq_sum_m2 += translation_m * translation_m;
+    totals_.translation_error_max_m = std::max(totals_.translation_error_max_m, translation_m);
+    totals_.rotation_error_sq_sum_rad2 += rotation_rad * rotation_rad;
+    totals_.rotation_error_max_rad = std::max(totals_.rotation_error_max_rad, rotation_rad);
+  }
+  if (cue_used) {
+    ++totals_.cue_cycles;
+    totals_.cue_age_max_s = std::max(totals_.cue_age_max_s, age_s);
+    const double bin = std::floor(age_s / kCueAgeBin_s);
+    const std::size_t index =
+        bin >= static_cast<double>(kCueAgeBins - 1) ? kCueAgeBins - 1
+                                                    : static_cast<std::size_t>(std::max(bin, 0.0));
+    ++totals_.cue_age_histogram[index];
+  }
 }
 
 }  // namespace teleop::master

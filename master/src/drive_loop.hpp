@@ -8,8 +8,11 @@
 // bound (its source stamp at arrival plus the time since), or none at all, is no cue: the
 // washout fades out to home. The washout is fed no cue unless the platform is engaged, so it
 // engages at home and fades in. Cycle() is real-time safe: no allocation, lock, log or DDS.
+// It also sums up the run in fixed storage (DriveTotals: tracking error, a cue-age
+// histogram), which the supervisor reads once the loop has stopped.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 
@@ -31,6 +34,7 @@ struct VehicleSample {
 };
 
 using Array6 = std::array<double, 6>;
+using Array3 = std::array<double, 3>;
 
 /// What the loop hands out after every cycle: PlatformStatus without its Eigen members (which
 /// are not trivially copyable), plus the cue path's state.
@@ -50,10 +54,44 @@ struct LoopSnapshot {
   double fk_residual_m2 = 0.0;
   bool cue_fresh = false;       ///< the washout used a cue this cycle
   double cue_engagement = 0.0;  ///< 1 engaged, 0 faded out
+  /// The cue input the washout was given this cycle (the newest vehicle state's IMU, in V;
+  /// zeros before the first one): used when `cue_fresh`, ignored otherwise.
+  Array3 cue_specific_force_V_mps2{};
+  Array3 cue_angular_rate_V_radps{};
   double vehicle_age_s = std::numeric_limits<double>::infinity();
+  /// How long no vehicle state has passed the age check: since the last cycle one did, or,
+  /// when none ever did, since the first arrived. 0 before any vehicle state (s).
+  double vehicle_stale_s = 0.0;
   std::uint64_t vehicle_samples = 0;  ///< vehicle states taken so far
   double cue_active_s = 0.0;          ///< loop time with a cue used
 };
+
+/// Bins of the cue-age histogram: 10 us wide up to 0.5 s; the last bin collects anything
+/// older (only with `--stale-after` above 0.5 s).
+inline constexpr std::size_t kCueAgeBins = 50000;
+inline constexpr double kCueAgeBin_s = 10e-6;
+
+/// What the loop sums up over the whole run, for the end summary: per cycle, in fixed storage
+/// (no allocation). Tracking error is commanded vs encoder pose (translation: the distance of
+/// the positions; rotation: the angle of the relative rotation) over engaged cycles; cue age
+/// is the vehicle-state age over the cycles whose cue the washout used.
+struct DriveTotals {
+  std::uint64_t engaged_cycles = 0;
+  double translation_error_sq_sum_m2 = 0.0;
+  double translation_error_max_m = 0.0;
+  double rotation_error_sq_sum_rad2 = 0.0;
+  double rotation_error_max_rad = 0.0;
+  std::uint64_t cue_cycles = 0;
+  double cue_age_max_s = 0.0;
+  std::array<std::uint32_t, kCueAgeBins> cue_age_histogram{};
+};
+
+/// RMS of the sums over the engaged cycles (0 when there were none). Not for the loop thread.
+[[nodiscard]] double TranslationErrorRms_m(const DriveTotals& totals) noexcept;
+[[nodiscard]] double RotationErrorRms_rad(const DriveTotals& totals) noexcept;
+/// The `q` quantile (0..1) of the cue age (s): the centre of its histogram bin, 0 when no
+/// cycle had a cue. Not for the loop thread: it scans the histogram.
+[[nodiscard]] double CueAgeQuantile_s(const DriveTotals& totals, double q) noexcept;
 
 /// Everything the loop thread owns. Built before the loop starts (not real-time).
 class DriveLoop {
@@ -69,7 +107,13 @@ class DriveLoop {
   /// One cycle at loop time `now_s` (s, CLOCK_MONOTONIC). Loop thread only. Real-time safe.
   void Cycle(double now_s) noexcept;
 
+  /// The run's totals. Read them only while no cycle runs (before the loop starts or after
+  /// PeriodicLoop::Stop() joined its thread): they are plain data of the loop thread.
+  [[nodiscard]] const DriveTotals& totals() const noexcept { return totals_; }
+
  private:
+  void Accumulate(const PlatformStatus& status, bool cue_used, double age_s) noexcept;
+
   hw::SimulatedPlatform plant_;
   PlatformController controller_;
   cueing::Washout washout_;
@@ -86,7 +130,9 @@ class DriveLoop {
   double last_now_s_ = 0.0;
   int overrun_streak_ = 0;
   double cue_active_s_ = 0.0;
+  double fresh_last_s_ = 0.0;  // loop time of the last cycle whose vehicle state was fresh
   LoopSnapshot snapshot_{};
+  DriveTotals totals_{};
 };
 
 }  // namespace teleop::master

@@ -2,14 +2,46 @@
 
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <string_view>
 
 extern char** environ;
 
 namespace teleop::master {
+
+std::string GnuplotMissing(const std::string& gnuplot) {
+  const auto executable = [](const std::filesystem::path& path) {
+    std::error_code error;
+    return std::filesystem::is_regular_file(path, error) && ::access(path.c_str(), X_OK) == 0;
+  };
+  const std::string not_found =
+      "\"" + gnuplot + "\" was not found (install the Debian package gnuplot-nox)";
+  if (gnuplot.empty()) {
+    return "no gnuplot program given";
+  }
+  if (gnuplot.find('/') != std::string::npos) {
+    return executable(gnuplot) ? std::string{} : not_found;
+  }
+  // As posix_spawnp looks it up: each directory of PATH in turn.
+  const char* path_variable = std::getenv("PATH");
+  std::string_view path = path_variable != nullptr ? path_variable : "/usr/bin:/bin";
+  while (true) {
+    const std::size_t colon = path.find(':');
+    const std::string_view directory = path.substr(0, colon);
+    if (executable(std::filesystem::path{directory.empty() ? "." : directory} / gnuplot)) {
+      return {};
+    }
+    if (colon == std::string_view::npos) {
+      return not_found;
+    }
+    path.remove_prefix(colon + 1);
+  }
+}
 
 std::string RunGnuplot(const std::string& gnuplot, const std::filesystem::path& script) {
   const std::string script_path = script.string();

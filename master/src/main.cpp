@@ -209,8 +209,25 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   drive->add_flag("--ideal-sensors", drive_options.ideal_sensors,
                   "potentiometers without noise, hysteresis, dead band or quantisation");
+  drive->add_option("--park-after-vehicle-loss", drive_options.park_after_vehicle_loss_s,
+                    "once a vehicle state was seen: with none fresh for this long (s, 0.1..600) "
+                    "the vehicle is lost: stop the operator, park, exit 3")
+      ->capture_default_str();
+  std::string drive_out_dir;
+  drive->add_option("--out", drive_out_dir,
+                    "run folder: platform.csv, master_summary.json, cue_and_pose.png, "
+                    "leg_lengths.png, tracking_error.png (checked before anything moves)");
+  drive->add_option("--gnuplot", drive_options.gnuplot,
+                    "gnuplot program for the run folder's plots (needed with --out)")
+      ->capture_default_str();
+  drive->footer(
+      "Exit status: 0 homed, engaged and parked without a fault after --duration or SIGINT/"
+      "SIGTERM; 1 it did not (homing failed, a platform fault, not parked, plots failed); 2 bad "
+      "setup (configuration, profiles, --out not writable, gnuplot missing); 3 the vehicle was "
+      "lost (--park-after-vehicle-loss) and the platform parked.");
   drive->callback([&] {
     drive_options.profiles_file = drive_profiles_file;
+    drive_options.out_dir = drive_out_dir;
     status = teleop::master::RunDriveCommand(load_config(), drive_options, std::cout);
   });
 

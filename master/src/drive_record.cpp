@@ -1,0 +1,236 @@
+#include "drive_record.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "gnuplot.hpp"
+#include "teleop/core/units.hpp"
+#include "teleop/master/platform_controller.hpp"
+
+namespace teleop::master {
+namespace {
+
+// 1-based column numbers of platform.csv, as gnuplot counts them.
+constexpr int kCueForceColumn = 7;   // x, y, z
+constexpr int kCueRateColumn = 10;   // x, y, z
+constexpr int kPoseColumn = 13;      // commanded, encoder, potentiometer: 6 each
+constexpr int kLegColumn = 31;       // commanded, encoder: 6 each
+
+int PoseColumn(int group, int axis) { return kPoseColumn + 6 * group + axis; }
+int LegColumn(int group, int leg) { return kLegColumn + 6 * group + leg; }
+
+template <std::size_t N>
+void WriteArray(std::ostream& out, const std::array<double, N>& values) {
+  for (const double value : values) {
+    out << ',' << value;
+  }
+}
+
+std::vector<std::string> FaultNames(std::uint32_t faults) {
+  std::vector<std::string> names;
+  for (std::uint32_t bit = 1; bit != 0 && bit <= faults; bit <<= 1) {
+    if ((faults & bit) != 0) {
+      names.emplace_back(FaultName(bit));
+    }
+  }
+  return names;
+}
+
+std::string Quoted(const std::filesystem::path& path) {
+  // gnuplot's single-quoted strings take everything literally but a single quote.
+  std::string text = std::filesystem::absolute(path).string();
+  std::string quoted = "'";
+  for (const char c : text) {
+    quoted += c == '\'' ? std::string{"''"} : std::string{c};
+  }
+  return quoted + "'";
+}
+
+}  // namespace
+
+DriveRecord::DriveRecord(std::filesystem::path dir, std::string gnuplot,
+                         const kinematics::PoseVector& home)
+    : dir_(std::move(dir)), gnuplot_(std::move(gnuplot)), home_(home) {
+  if (const std::string missing = GnuplotMissing(gnuplot_); !missing.empty()) {
+    throw std::runtime_error("--out " + dir_.string() + " needs gnuplot for its plots: " +
+                             missing + " (--gnuplot)");
+  }
+  std::error_code error;
+  std::filesystem::create_directories(dir_, error);
+  if (error || !std::filesystem::is_directory(dir_)) {
+    throw std::runtime_error("cannot create the run folder " + dir_.string() + " (--out): " +
+                             (error ? error.message() : std::string{"not a directory"}));
+  }
+  const std::filesystem::path csv_path = dir_ / "platform.csv";
+  csv_.open(csv_path);
+  if (!csv_) {
+    throw std::runtime_error("cannot write " + csv_path.string() + " (--out): the run folder " +
+                             "is not writable");
+  }
+  csv_.precision(10);
+  csv_ << "t_s,mode,latched_faults,cue_fresh,cue_engagement,vehicle_age_ms";
+  for (const char* axis : {"x", "y", "z"}) {
+    csv_ << ",specific_force_" << axis << "_mps2";
+  }
+  for (const char* axis : {"x", "y", "z"}) {
+    csv_ << ",angular_rate_" << axis << "_radps";
+  }
+  for (const char* group : {"cmd", "enc", "pot"}) {
+    for (const char* axis : {"x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"}) {
+      csv_ << ',' << group << '_' << axis;
+    }
+  }
+  for (const char* group : {"leg_cmd", "leg_enc"}) {
+    for (int leg = 1; leg <= 6; ++leg) {
+      csv_ << ',' << group << leg << "_m";
+    }
+  }
+  csv_ << '\n';
+  csv_.flush();
+  if (!csv_) {
+    throw std::runtime_error("cannot write " + csv_path.string() + " (--out)");
+  }
+}
+
+void DriveRecord::Append(const LoopSnapshot& snapshot) {
+  if (!have_start_) {
+    have_start_ = true;
+    start_s_ = snapshot.now_s;
+  }
+  csv_ << snapshot.now_s - start_s_ << ',' << PlatformModeName(snapshot.mode) << ',' << snapshot.faults
+       << ',' << (snapshot.cue_fresh ? 1 : 0) << ',' << snapshot.cue_engagement << ',';
+  if (std::isfinite(snapshot.vehicle_age_s)) {
+    csv_ << snapshot.vehicle_age_s * 1e3;
+  }
+  WriteArray(csv_, snapshot.cue_specific_force_V_mps2);
+  WriteArray(csv_, snapshot.cue_angular_rate_V_radps);
+  WriteArray(csv_, snapshot.commanded_pose);
+  WriteArray(csv_, snapshot.encoder_pose);
+  WriteArray(csv_, snapshot.potentiometer_pose);
+  WriteArray(csv_, snapshot.commanded_legs_m);
+  WriteArray(csv_, snapshot.encoder_legs_m);
+  csv_ << '\n';
+}
+
+std::string MasterSummaryJson(const DriveSummary& summary) {
+  const nlohmann::json json = {
+      {"tracking_error_rms_mm", summary.tracking_error_rms_m * 1e3},
+      {"tracking_error_max_mm", summary.tracking_error_max_m * 1e3},
+      {"tracking_error_rms_mrad", summary.tracking_error_rms_rad * 1e3},
+      {"tracking_error_max_mrad", summary.tracking_error_max_rad * 1e3},
+      {"cue_age_ms",
+       {{"p50", summary.cue_age_p50_s * 1e3},
+        {"p99", summary.cue_age_p99_s * 1e3},
+        {"max", summary.cue_age_max_s * 1e3}}},
+      {"vehicle_states_received", summary.vehicle_samples},
+      {"cue_active_s", summary.cue_active_s},
+      {"end_reason", EndReasonName(summary.end_reason)},
+      {"latched_faults", FaultNames(summary.faults)},
+      {"parked_at_end", summary.parked_at_end},
+      {"loop",
+       {{"cycles", summary.cycles},
+        {"overruns", summary.overruns},
+        {"cycle_max_us", summary.cycle_max_s * 1e6}}},
+  };
+  return json.dump(2) + "\n";
+}
+
+std::string DriveRecord::Finish(const DriveSummary& summary) {
+  csv_.close();
+  {
+    std::ofstream json(dir_ / "master_summary.json");
+    json << MasterSummaryJson(summary);
+    if (!json) {
+      return "cannot write " + (dir_ / "master_summary.json").string();
+    }
+  }
+
+  const std::filesystem::path script_path = dir_ / "plots.gp";
+  std::ofstream script(script_path);
+  const std::string csv = Quoted(dir_ / "platform.csv");
+  const auto output = [&](const char* name) { return Quoted(dir_ / name); };
+  const auto home = [&](int axis) { return std::to_string(home_[axis]); };
+  const double deg = RadToDeg(1.0);
+  script << "# Generated by teleop-master drive\n"
+         << "set datafile separator ','\nset datafile missing ''\nset key outside right\n"
+         << "set grid\n";
+
+  // The cue the washout was given, then what the platform was told and did.
+  script << "set terminal pngcairo size 1200,1400\nset output " << output("cue_and_pose.png")
+         << "\nset multiplot layout 4,1 title 'motion cue and platform pose'\n"
+         << "set xlabel 'time (s)'\nset ylabel 'specific force (m/s^2)'\n"
+         << "set title 'cue input: specific force in V (z less g); used while cue_fresh'\n"
+         << "plot " << csv << " skip 1 using 1:" << kCueForceColumn
+         << " with lines title 'x', '' skip 1 using 1:" << kCueForceColumn + 1
+         << " with lines title 'y', '' skip 1 using 1:($" << kCueForceColumn + 2
+         << "-9.80665) with lines title 'z - g', '' skip 1 using 1:4 with steps title "
+            "'cue fresh'\n"
+         << "set title 'cue input: angular rate in V'\nset ylabel 'angular rate (deg/s)'\n"
+         << "plot " << csv;
+  for (int axis = 0; axis < 3; ++axis) {
+    script << (axis ? ", ''" : "") << " skip 1 using 1:($" << kCueRateColumn + axis << "*" << deg
+           << ") with lines title '" << "xyz"[axis] << "'";
+  }
+  script << "\nset title 'platform position from home: commanded (solid) and encoder (dashed)'"
+         << "\nset ylabel 'position (mm)'\nplot " << csv;
+  for (int axis = 0; axis < 3; ++axis) {
+    script << (axis ? ", ''" : "") << " skip 1 using 1:(($" << PoseColumn(0, axis) << "-"
+           << home(axis) << ")*1000) with lines lc " << axis + 1 << " title '"
+           << "xyz"[axis] << " commanded', '' skip 1 using 1:(($" << PoseColumn(1, axis) << "-"
+           << home(axis) << ")*1000) with lines dt 2 lc " << axis + 1 << " title '"
+           << "xyz"[axis] << " encoder'";
+  }
+  const char* angles[] = {"roll", "pitch", "yaw"};
+  script << "\nset title 'platform orientation from home: commanded (solid) and encoder "
+            "(dashed)'\nset ylabel 'angle (deg)'\nplot "
+         << csv;
+  for (int axis = 3; axis < 6; ++axis) {
+    script << (axis > 3 ? ", ''" : "") << " skip 1 using 1:(($" << PoseColumn(0, axis) << "-"
+           << home(axis) << ")*" << deg << ") with lines lc " << axis - 2 << " title '"
+           << angles[axis - 3] << " commanded', '' skip 1 using 1:(($" << PoseColumn(1, axis)
+           << "-" << home(axis) << ")*" << deg << ") with lines dt 2 lc " << axis - 2
+           << " title '" << angles[axis - 3] << " encoder'";
+  }
+  script << "\nunset multiplot\n";
+
+  script << "set terminal pngcairo size 1200,700\nset output " << output("leg_lengths.png")
+         << "\nset title 'leg lengths: commanded (solid) and encoder (dashed)'\n"
+         << "set xlabel 'time (s)'\nset ylabel 'leg length (mm)'\nplot " << csv;
+  for (int leg = 0; leg < 6; ++leg) {
+    script << (leg ? ", ''" : "") << " skip 1 using 1:($" << LegColumn(0, leg)
+           << "*1000) with lines lc " << leg + 1 << " title 'leg " << leg + 1
+           << " commanded', '' skip 1 using 1:($" << LegColumn(1, leg) << "*1000) with lines dt 2 lc "
+           << leg + 1 << " title 'leg " << leg + 1 << " encoder'";
+  }
+  script << "\n";
+
+  // Per tick, as platform.csv holds it; the summary's figures are over every engaged cycle
+  // and measure rotation as the angle of the relative rotation.
+  const auto distance = [](int first_column) {
+    std::string sum;
+    for (int axis = 0; axis < 3; ++axis) {
+      sum += (axis ? "+" : "") + std::string{"($"} + std::to_string(PoseColumn(0, first_column + axis)) +
+             "-$" + std::to_string(PoseColumn(1, first_column + axis)) + ")**2";
+    }
+    // Engaged rows only: homing and parking are not tracking.
+    return "(strcol(2) eq 'engaged' ? sqrt(" + sum + ") : NaN)";
+  };
+  script << "set output " << output("tracking_error.png")
+         << "\nset title 'tracking error: commanded vs encoder pose (rotation: norm of the "
+            "roll, pitch, yaw differences)'\nset ylabel 'translation (mm)'\n"
+         << "set y2label 'rotation (mrad)'\nset y2tics\nset ytics nomirror\nplot " << csv
+         << " skip 1 using 1:(" << distance(0)
+         << "*1000) with lines title 'translation (mm)', '' skip 1 using 1:(" << distance(3)
+         << "*1000) axes x1y2 with lines title 'rotation (mrad)'\n";
+  script.close();
+  if (!script) {
+    return "cannot write " + script_path.string();
+  }
+  return RunGnuplot(gnuplot_, script_path);
+}
+
+}  // namespace teleop::master
