@@ -87,6 +87,37 @@ TEST(Profiles, AnInterfaceAddressThatIsNotHereIsAStartupError) {
   EXPECT_NE(message.find("is not an IPv4 address"), std::string::npos) << message;
 }
 
+// --discovery-server replaces the discovery-client profile's server address; a malformed one,
+// or one given to a profile that has no server, is a startup error.
+TEST(Profiles, TheDiscoveryServerAddressCanBeGivenAtStartup) {
+  ParticipantOptions options;
+  options.profile = "discovery-client";
+  options.interface_address = "127.0.0.1";  // the LAN transport, here on loopback
+  options.discovery_server = "127.0.0.1:11899";
+  options.domain_id = 132;
+  {
+    Participant participant{options};
+    fdds::DomainParticipantQos qos = participant.Native().get_qos();
+    const auto& servers = qos.wire_protocol().builtin.discovery_config.m_DiscoveryServers;
+    ASSERT_EQ(servers.size(), 1U);
+    ASSERT_EQ(servers.front().metatrafficUnicastLocatorList.size(), 1U);
+    const auto& locator = *servers.front().metatrafficUnicastLocatorList.begin();
+    EXPECT_EQ(eprosima::fastrtps::rtps::IPLocator::toIPv4string(locator), "127.0.0.1");
+    EXPECT_EQ(locator.port, 11899U);
+  }
+  for (const char* bad : {"127.0.0.1:0", "127.0.0.1:70000", "127.0.0.1:x", "server.local"}) {
+    options.discovery_server = bad;
+    const std::string message = SetupMessage(options);
+    EXPECT_NE(message.find(std::string{"discovery server \""} + bad), std::string::npos)
+        << message;
+  }
+  options.profile = "loopback";
+  options.interface_address.clear();
+  options.discovery_server = "127.0.0.1";
+  const std::string message = SetupMessage(options);
+  EXPECT_NE(message.find("has no discovery server"), std::string::npos) << message;
+}
+
 TEST(Profiles, TheDefaultProfileIsLoopbackOnly) {
   const ParticipantOptions defaults;
   EXPECT_EQ(defaults.profile, "loopback");
