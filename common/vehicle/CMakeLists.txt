@@ -1,11 +1,14 @@
 # The simulated vehicle's physics and sensors (issue 6): longitudinal dynamics, drum brakes,
 # steering rack, kinematic bicycle, IMU, wheel speeds, range sensors ray-cast against a world
-# of obstacles, and the loaders of the vehicle configuration and of scenario files.
+# of obstacles, the ride model (the thesis' half car, section 4.5) over the road's bumps, and
+# the loaders of the vehicle configuration and of scenario files.
 # Pure: no IO in the per-cycle functions, no threads, no allocation per step.
 add_library(teleop_vehicle
   src/noise_source.cpp
   src/vehicle_model.cpp
   src/motion_sensors.cpp
+  src/ride_model.cpp
+  src/road.cpp
   src/range_sensors.cpp
   src/vehicle_config.cpp
   src/scenario.cpp)

@@ -12,7 +12,7 @@
 #include "allocation_counter.hpp"
 
 #include "teleop/cueing/cue_sources.hpp"
-#include "teleop/cueing/ride_model.hpp"
+#include "teleop/cueing/ride_cue.hpp"
 #include "teleop/cueing/washout.hpp"
 
 
@@ -29,18 +29,19 @@ TEST(NoAllocation, CounterSeesAnAllocation) {
 TEST(NoAllocation, CueingCyclesDoNotAllocate) {
   const Washout washout = MakeWashout(WashoutConfig{});
   const KinematicVehicle vehicle = MakeKinematicVehicle(KinematicVehicleConfig{});
-  const RideModelConfig ride;
-  const BumpProfile bump;
+  const vehicle::RideModelConfig ride;
+  const vehicle::BumpProfile bump;
   WashoutState ws = WashoutStart(washout);
   KinematicVehicleState ks;
-  RideState rs;
+  vehicle::RideState rs;
   double sum = 0.0;
   const long before = teleop::testing::AllocationCount();
   for (int k = 0; k < 2000; ++k) {
     const KinematicCue kc = KinematicVehicleStep(vehicle, ks, 0.01 * k, 0.1);
-    const CornerVector road = CornerRoadHeights(ride, bump, BumpSide::kLeft, 0.016 * k);
-    RideStep(ride, rs, road, road, 0.001);
-    const VehicleCue rc = CueFromRide(RideMotionAt(ride, rs, road));
+    const vehicle::CornerVector road =
+        vehicle::CornerRoadHeights(ride, bump, vehicle::BumpSide::kLeft, 0.016 * k);
+    vehicle::RideStep(ride, rs, road, road, 0.001);
+    const VehicleCue rc = CueFromRide(vehicle::RideMotionAt(ride, rs, road));
     sum += WashoutStep(washout, ws, k % 2 == 0 ? kc.cue : rc, k % 7 != 0).pose_AB.sum();
   }
   EXPECT_EQ(teleop::testing::AllocationCount() - before, 0);

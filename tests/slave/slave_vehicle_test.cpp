@@ -2,6 +2,7 @@
 // both Step functions are driven directly with injected time, so every run is deterministic
 // and bounded. Each test reads Given (scenario, faults) / When (the run) / Then (assertions).
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -187,6 +188,55 @@ TEST(SlaveVehicle, StopsForAnObstacleTheDriverIgnores) {
   EXPECT_GT(front_x_m, 20.0 - 0.3 - 3.0);  // not absurdly early either
   EXPECT_EQ(rig.last().throttle_applied_fraction, 0.0);
   EXPECT_TRUE(rig.last().ranges.laser_valid);
+}
+
+// The IMU frames the emulator sends, as the slave decodes them into its vehicle state, over
+// the first 8 s; the vehicle drives east from x = 0 with the throttle at 0.5.
+struct ImuSwing {
+  double f_z_max = -1e9, f_z_min = 1e9, pitch_rate_abs = 0.0, roll_rate_abs = 0.0;
+  double x_at_end_m = 0.0;
+};
+
+ImuSwing DriveOver(const std::string& bumps) {
+  Rig rig(Scenario("{}" + bumps, ""));
+  ImuSwing swing;
+  rig.RunUntil(8.0, [&](const SlaveStepResult& r) {
+    if (r.now_s < 1.0) return;  // the first IMU frames
+    const auto& f = r.vehicle_state.specific_force_V_mps2;
+    const auto& w = r.vehicle_state.angular_rate_V_radps;
+    swing.f_z_max = std::max(swing.f_z_max, f[2]);
+    swing.f_z_min = std::min(swing.f_z_min, f[2]);
+    swing.pitch_rate_abs = std::max(swing.pitch_rate_abs, std::abs(w[1]));
+    swing.roll_rate_abs = std::max(swing.roll_rate_abs, std::abs(w[0]));
+  });
+  swing.x_at_end_m = rig.vehicle().x_W_m;
+  return swing;
+}
+
+TEST(SlaveVehicle, TheImuFramesCarryTheBumpsHeaveAndPitch) {
+  // Given the thesis' bump (1 m long, 5 cm high) across the lane 8 m ahead, and the same road
+  // without it.
+  const ImuSwing bump = DriveOver(
+      "\nbumps:\n  bump_1: {from_m: [8, -2.5], to_m: [8, 2.5], length_m: 1.0, height_m: 0.05}");
+  const ImuSwing left = DriveOver(
+      "\nbumps:\n  bump_1: {from_m: [8, -2.5], to_m: [8, 2.5], length_m: 1.0, height_m: 0.05, "
+      "side: left}");
+  const ImuSwing flat = DriveOver("");
+  // When the vehicle drives over it (it passes 8 m well within the 8 s).
+  ASSERT_GT(bump.x_at_end_m, 12.0);
+  // Then the IMU frames show the heave (the vertical specific force swinging around g) and
+  // the pitch rate; the one-sided bump rolls as well; the flat road shows neither beyond the
+  // sensor's noise and bias (0.02 m/s^2 and 0.002 rad/s sigma, 0.03 m/s^2 and 0.0005 rad/s).
+  constexpr double kG = 9.80665;
+  EXPECT_GT(bump.f_z_max, kG + 1.0);
+  EXPECT_LT(bump.f_z_min, kG - 0.5);
+  EXPECT_GT(bump.pitch_rate_abs, 0.1);
+  EXPECT_LT(bump.roll_rate_abs, 0.02);
+  EXPECT_GT(left.roll_rate_abs, 0.1);
+  EXPECT_LT(flat.f_z_max, kG + 0.2);
+  EXPECT_GT(flat.f_z_min, kG - 0.2);
+  EXPECT_LT(flat.pitch_rate_abs, 0.02);
+  EXPECT_LT(flat.roll_rate_abs, 0.02);
 }
 
 TEST(SlaveVehicle, LinkLossStopsUnderControlAndHolds) {

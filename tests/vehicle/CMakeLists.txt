@@ -2,6 +2,8 @@ teleop_add_gtest(vehicle_tests
   SOURCES
     vehicle_model_test.cpp
     motion_sensors_test.cpp
+    ride_model_test.cpp
+    road_test.cpp
     range_sensors_test.cpp
     vehicle_config_test.cpp
     scenario_test.cpp

@@ -23,6 +23,11 @@ double FrontWheelSpeed(double speed_mps, double yaw_rate_radps, double y_m,
 
 ImuReading MeasureImu(const ImuModel& imu, const VehicleState& state, SensorFault fault,
                       NoiseSource& noise) noexcept {
+  return MeasureImu(imu, state, RideMotion{}, fault, noise);
+}
+
+ImuReading MeasureImu(const ImuModel& imu, const VehicleState& state, const RideMotion& ride,
+                      SensorFault fault, NoiseSource& noise) noexcept {
   ImuReading reading;
   reading.valid = true;
   if (fault == SensorFault::kGarbage) {
@@ -40,10 +45,13 @@ ImuReading MeasureImu(const ImuModel& imu, const VehicleState& state, SensorFaul
   const double px = imu.p_VoI_V_m.x();
   const double py = imu.p_VoI_V_m.y();
   // Acceleration of the mount point in V: the reference point's (dv/dt along x, v r across)
-  // plus the rigid-body terms dr/dt x p and r x (r x p) of the yaw motion.
-  const Eigen::Vector3d true_force_V{state.longitudinal_accel_mps2 - r * r * px - r_dot * py,
-                                     v * r + r_dot * px - r * r * py, kStandardGravity_mps2};
-  const Eigen::Vector3d true_rate_V{0.0, 0.0, r};
+  // plus the rigid-body terms dr/dt x p and r x (r x p) of the yaw motion; then gravity and
+  // the heave acceleration in the pitched and rolled body (+g on z at rest).
+  const Eigen::Vector3d true_force_V =
+      Eigen::Vector3d{state.longitudinal_accel_mps2 - r * r * px - r_dot * py,
+                      v * r + r_dot * px - r * r * py, 0.0} +
+      RideSpecificForce_V(ride);
+  const Eigen::Vector3d true_rate_V = RideAngularRate_V(ride) + Eigen::Vector3d{0.0, 0.0, r};
   for (int i = 0; i < 3; ++i) {
     reading.specific_force_V_mps2[i] =
         Saturate(true_force_V[i] + imu.accel_bias_mps2[i] +

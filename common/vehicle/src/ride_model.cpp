@@ -1,4 +1,4 @@
-#include "teleop/cueing/ride_model.hpp"
+#include "teleop/vehicle/ride_model.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "teleop/core/units.hpp"
 
-namespace teleop::cueing {
+namespace teleop::vehicle {
 namespace {
 
 constexpr Eigen::Index kBodyCount = 3;  // heave, pitch, roll
@@ -141,15 +141,15 @@ RideMotion RideMotionAt(const RideModelConfig& config, const RideState& state,
   return motion;
 }
 
-VehicleCue CueFromRide(const RideMotion& motion) noexcept {
+Eigen::Vector3d RideSpecificForce_V(const RideMotion& motion) noexcept {
   const double f = kStandardGravity_mps2 + motion.heave_acceleration_mps2;
   const double st = std::sin(motion.pitch_rad);
   const double ct = std::cos(motion.pitch_rad);
-  VehicleCue cue;
-  cue.specific_force_V_mps2 = f * Eigen::Vector3d(-st, ct * std::sin(motion.roll_rad),
-                                                  ct * std::cos(motion.roll_rad));
-  cue.angular_rate_V_radps = Eigen::Vector3d(motion.roll_rate_radps, motion.pitch_rate_radps, 0.0);
-  return cue;
+  return f * Eigen::Vector3d(-st, ct * std::sin(motion.roll_rad), ct * std::cos(motion.roll_rad));
+}
+
+Eigen::Vector3d RideAngularRate_V(const RideMotion& motion) noexcept {
+  return {motion.roll_rate_radps, motion.pitch_rate_radps, 0.0};
 }
 
 double BumpHeight(const BumpProfile& bump, double distance_m) noexcept {
@@ -170,4 +170,4 @@ CornerVector CornerRoadHeights(const RideModelConfig& config, const BumpProfile&
   return heights;
 }
 
-}  // namespace teleop::cueing
+}  // namespace teleop::vehicle

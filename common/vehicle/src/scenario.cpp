@@ -67,6 +67,26 @@ void ReadObstacle(ConfigMap map, World& world) {
   map.Finish();
 }
 
+void ReadBump(ConfigMap map, World& world) {
+  RoadBump bump;
+  bump.p_WoA_W_m = ReadPoint(map, "from_m");
+  bump.p_WoB_W_m = ReadPoint(map, "to_m");
+  if (bump.p_WoA_W_m == bump.p_WoB_W_m) {
+    map.Fail("to_m", "must differ from from_m");
+  }
+  bump.length_m = map.Number("length_m", NumberRange::Positive());
+  // Up to a kerb's height: more than that is an obstacle, not a bump to drive over.
+  bump.height_m = map.Number("height_m", NumberRange::Closed(0.0, 0.2));
+  if (map.Has("side")) {
+    const std::string side = map.Choice("side", {"both", "left", "right"});
+    bump.side = side == "left"    ? BumpSide::kLeft
+                : side == "right" ? BumpSide::kRight
+                                  : BumpSide::kBoth;
+  }
+  map.Finish();
+  world.bumps.push_back(bump);
+}
+
 std::optional<double> OptionalNumber(ConfigMap& map, std::string_view key, NumberRange range) {
   return map.Has(key) ? std::optional<double>{map.Number(key, range)} : std::nullopt;
 }
@@ -146,6 +166,14 @@ Scenario ReadScenario(ConfigMap root) {
       ReadObstacle(obstacles.Map(EntryKey("obstacle", i)), scenario.world);
     }
     obstacles.Finish();
+  }
+  if (root.Has("bumps")) {
+    ConfigMap bumps = root.Map("bumps");
+    const int count = CountEntries(bumps, "bump");
+    for (int i = 1; i <= count; ++i) {
+      ReadBump(bumps.Map(EntryKey("bump", i)), scenario.world);
+    }
+    bumps.Finish();
   }
   if (root.Has("timeline")) {
     ConfigMap timeline = root.Map("timeline");

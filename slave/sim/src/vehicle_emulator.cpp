@@ -375,7 +375,9 @@ void VehicleEmulator::SendDue(double now_s, const vehicle::SensorFaults& sensor_
       case id::kImuSpecificForce: {
         // One IMU sample feeds both IMU frames, which are due in the same step.
         const vehicle::ImuReading r =
-            vehicle::MeasureImu(options_.vehicle.imu, state_, sensor_faults.imu, imu_noise_);
+            vehicle::MeasureImu(options_.vehicle.imu, state_,
+                                vehicle::RideMotionNow(options_.vehicle.ride, ride_),
+                                sensor_faults.imu, imu_noise_);
         can::ImuSpecificForce f;
         f.valid = r.valid;
         f.f_x_mps2 = Fit(r.specific_force_V_mps2.x(), -30.0, 30.0);
@@ -480,6 +482,7 @@ void VehicleEmulator::Step(double now_s) noexcept {
   for (int n = 0; n < 1000 && remaining_s > 1e-9; ++n) {
     const double dt_s = std::min(remaining_s, options_.physics_step_s);
     vehicle::StepVehicle(options_.vehicle.model, inputs, dt_s, state_);
+    vehicle::StepRide(options_.vehicle.ride, scenario_.world.bumps, state_, dt_s, ride_);
     remaining_s -= dt_s;
   }
 

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "teleop/vehicle/noise_source.hpp"
+#include "teleop/vehicle/ride_model.hpp"
 #include "teleop/vehicle/vehicle_model.hpp"
 
 namespace teleop::vehicle {
@@ -43,11 +44,21 @@ struct ImuReading {
   Eigen::Vector3d w_WV_V_radps = Eigen::Vector3d::Zero();
 };
 
-/// The IMU's reading of `state`: specific force x = dv/dt - r^2 p_x - dr/dt p_y,
-/// y = v r + dr/dt p_x - r^2 p_y, z = +g (flat ground, no pitch or roll); angular rate
-/// (0, 0, r); then bias, noise and saturation. With `fault` kGarbage: uniform garbage.
+/// The IMU's reading of `state` on flat ground: specific force x = dv/dt - r^2 p_x - dr/dt p_y,
+/// y = v r + dr/dt p_x - r^2 p_y, z = +g (no pitch or roll); angular rate (0, 0, r); then
+/// bias, noise and saturation. With `fault` kGarbage: uniform garbage.
 [[nodiscard]] ImuReading MeasureImu(const ImuModel& imu, const VehicleState& state,
                                     SensorFault fault, NoiseSource& noise) noexcept;
+
+/// The same with the body's ride motion over the road (road.hpp: heave, pitch and roll about
+/// static equilibrium): the flat-ground x and y terms plus the ride's specific force
+/// RideSpecificForce_V (gravity and heave acceleration turned into the pitched and rolled
+/// body), angular rate (roll rate, pitch rate, r). The ride is taken at the centre of mass
+/// (0.8 m ahead of the rear axle, where the default IMU sits). A ride at rest reads exactly
+/// as the flat-ground overload.
+[[nodiscard]] ImuReading MeasureImu(const ImuModel& imu, const VehicleState& state,
+                                    const RideMotion& ride, SensorFault fault,
+                                    NoiseSource& noise) noexcept;
 
 /// The wheel-speed sensors (one per wheel, at the rolling radius).
 struct WheelSpeedModel {

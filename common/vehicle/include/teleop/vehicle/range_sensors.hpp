@@ -16,6 +16,7 @@
 
 #include "teleop/vehicle/motion_sensors.hpp"
 #include "teleop/vehicle/noise_source.hpp"
+#include "teleop/vehicle/road.hpp"
 #include "teleop/vehicle/vehicle_model.hpp"
 
 namespace teleop::vehicle {
@@ -39,11 +40,14 @@ struct SegmentObstacle {
   Eigen::Vector2d p_WoB_W_m = Eigen::Vector2d::Zero();
 };
 
-/// Every obstacle of a scenario. Built once at load; the sensing functions only read it.
+/// Every obstacle of a scenario, and the bumps on its road. Built once at load; the sensing
+/// functions only read it. The range sensors do not see the bumps (a few centimetres high,
+/// below their beams); the IMU feels them through the ride model (road.hpp).
 struct World {
   std::vector<CircleObstacle> circles;
   std::vector<BoxObstacle> boxes;
   std::vector<SegmentObstacle> segments;
+  std::vector<RoadBump> bumps;
 };
 
 /// Distance along the ray from `p_WoR_W_m` in the unit direction `direction_W` to the first

@@ -1,8 +1,10 @@
 #pragma once
 /// @file
-/// The thesis' half-car bump (section 4.5) as a cue source: a vehicle ride model driven by a
-/// road profile, giving body heave, pitch and roll and the specific force and angular rate an
-/// IMU on the body would read.
+/// The thesis' half-car bump (section 4.5): a vehicle ride model driven by a road profile,
+/// giving body heave, pitch and roll and the specific force and angular rate an IMU on the
+/// body would read. Two users: the simulated vehicle's IMU (motion_sensors.hpp, over the
+/// scenario's road bumps, road.hpp) and the ride-model cue source of common/cueing
+/// (cueing/ride_cue.hpp).
 ///
 /// The model is a four-corner ride model (7 degrees of freedom: body heave z, pitch theta,
 /// roll phi; one unsprung mass per corner), linear springs and dampers between body and
@@ -35,9 +37,8 @@
 
 #include <Eigen/Core>
 
-#include "teleop/cueing/vehicle_cue.hpp"
 
-namespace teleop::cueing {
+namespace teleop::vehicle {
 
 inline constexpr std::size_t kCornerCount = 4;  ///< front-left, front-right, rear-left, rear-right
 
@@ -101,11 +102,14 @@ struct RideMotion {
 [[nodiscard]] RideMotion RideMotionAt(const RideModelConfig& config, const RideState& state,
                                       const CornerVector& road_m) noexcept;
 
-/// The IMU reading of that motion in V at constant forward speed: specific force
-/// (0, 0, g + z'') turned into the pitched and rolled body, f_V = (g + z'')
-/// (-sin theta, cos theta sin phi, cos theta cos phi), and angular rate (phi', theta', 0).
-/// Real-time safe.
-[[nodiscard]] VehicleCue CueFromRide(const RideMotion& motion) noexcept;
+/// The specific force an IMU at the centre of mass reads from that motion at constant forward
+/// speed, in V: (0, 0, g + z'') turned into the pitched and rolled body,
+/// f_V = (g + z'') (-sin theta, cos theta sin phi, cos theta cos phi). Real-time safe.
+[[nodiscard]] Eigen::Vector3d RideSpecificForce_V(const RideMotion& motion) noexcept;
+
+/// The angular rate of the body in V from that motion: (phi', theta', 0) (V's pitch axis y
+/// points left, so a positive rate about it is the nose going down). Real-time safe.
+[[nodiscard]] Eigen::Vector3d RideAngularRate_V(const RideMotion& motion) noexcept;
 
 /// A (1 - cos) bump across the road: height h(s) = H/2 (1 - cos(2 pi (s - s0) / l)) for
 /// s0 <= s <= s0 + l, zero elsewhere; s is distance along the road (m). Default: the thesis'
@@ -127,4 +131,4 @@ enum class BumpSide { kBoth, kLeft, kRight };
                                              const BumpProfile& bump, BumpSide side,
                                              double distance_m) noexcept;
 
-}  // namespace teleop::cueing
+}  // namespace teleop::vehicle

@@ -15,6 +15,8 @@
 ///   obstacle_1: {shape: circle, center_m: [10, 2], radius_m: 0.3}
 ///   obstacle_2: {shape: box, center_m: [20, 0], half_extents_m: [0.5, 2], yaw_deg: 0}
 ///   obstacle_3: {shape: segment, from_m: [0, -3], to_m: [30, -3]}
+/// bumps:                        # optional; numbered from 1 without gaps
+///   bump_1: {from_m: [15, -2.5], to_m: [15, 2.5], length_m: 1.0, height_m: 0.05, side: both}
 /// timeline:                     # optional; numbered from 1, times non-decreasing
 ///   event_1: {time_s: 0, enable: true, gear: drive, brake_fraction: 0.3}
 ///   event_2: {time_s: 1, throttle_fraction: 0.2, brake_fraction: 0}
@@ -24,6 +26,10 @@
 /// emergency_stop (true or false), steering_motor_stalled (true or false), and sensor faults
 /// (none | garbage): laser_fault, ultrasonic_front_left_fault, ultrasonic_front_right_fault,
 /// ultrasonic_rear_left_fault, ultrasonic_rear_right_fault, imu_fault, wheel_speeds_fault.
+/// A bump (road.hpp: RoadBump) is a (1 - cos) ridge across the road along from_m -> to_m,
+/// written from the right edge of the lane to its left edge as a driver crossing it sees them;
+/// length_m (> 0) across the crest, height_m in [0, 0.2]; side (optional, both | left | right,
+/// default both) puts it under that half of the segment only.
 /// What an event does not set keeps its earlier value; before the first event the driver is
 /// idle (park, not enabled, no pedals, straight) and no fault is injected.
 

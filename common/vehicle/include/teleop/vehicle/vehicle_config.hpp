@@ -22,6 +22,9 @@ struct VehicleConfig {
   ImuModel imu;
   WheelSpeedModel wheel_speeds;
   RangeSensorsModel ranges;
+  /// The body's ride over bumps (road.hpp). Not in vehicle.yaml: the ride model's defaults,
+  /// the thesis vehicle's (ride_model.hpp).
+  RideModelConfig ride;
 };
 
 /// Loads and validates a vehicle configuration file. Throws teleop::ConfigError.

@@ -104,6 +104,8 @@ class VehicleEmulator {
   void Step(double now_s) noexcept;
 
   [[nodiscard]] const vehicle::VehicleState& state() const noexcept { return state_; }
+  /// The body's ride over the scenario's bumps (at rest on flat road), which the IMU feels.
+  [[nodiscard]] const vehicle::RideOnRoad& ride() const noexcept { return ride_; }
   [[nodiscard]] const EmulatorCounters& counters() const noexcept { return counters_; }
   /// Steering, brake, drive, in that order.
   [[nodiscard]] const EcuCommandState& command_state(std::size_t actuator) const noexcept {
@@ -145,6 +147,7 @@ class VehicleEmulator {
   const vehicle::Scenario& scenario_;
   can::CanPort& port_;
   vehicle::VehicleState state_;
+  vehicle::RideOnRoad ride_;
   std::array<InjectedFault, kMaxFaults> faults_{};
   std::size_t fault_count_ = 0;
 
