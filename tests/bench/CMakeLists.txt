@@ -13,3 +13,23 @@ target_link_libraries(platform_loop_bench PRIVATE teleop::master_lib)
 target_compile_definitions(platform_loop_bench PRIVATE
   TELEOP_DEFAULT_PLATFORM_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml")
 teleop_set_warnings(platform_loop_bench)
+# Not a Google Benchmark: issue 7's end-to-end latencies (operator input -> CAN frame, IMU
+# frame -> platform pose setpoint) next to a bare Fast DDS ping-pong, in two processes (it
+# starts itself again as the vehicle side). The slave's real DDS link and the master's drive
+# loop are compiled in from their folders.
+add_executable(e2e_latency_bench e2e_latency_bench.cpp ${PROJECT_SOURCE_DIR}/slave/src/dds_link.cpp)
+target_include_directories(e2e_latency_bench PRIVATE
+  ${PROJECT_SOURCE_DIR}/slave/src ${PROJECT_SOURCE_DIR}/master/src ${PROJECT_SOURCE_DIR}/tests/dds)
+target_link_libraries(e2e_latency_bench PRIVATE teleop::master_lib teleop::cueing
+  teleop::slave_lib teleop::vehicle_sim teleop::vehicle teleop::can teleop::core teleop::dds
+  teleop::idl fastrtps Threads::Threads)
+target_compile_definitions(e2e_latency_bench PRIVATE
+  TELEOP_E2E_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/e2e_latency_scenario.yaml")
+teleop_set_warnings(e2e_latency_bench)
+if(TELEOP_BUILD_TESTS)
+  # A smoke run, not a speed test: every matched sample's stages are non-negative, every cycle
+  # that used a vehicle state traces back to one IMU frame, and enough samples match.
+  add_test(NAME e2e_latency_bench_smoke
+    COMMAND e2e_latency_bench --samples 200 --bare-round-trips 200 --domain 204 --check)
+  set_tests_properties(e2e_latency_bench_smoke PROPERTIES TIMEOUT 120)
+endif()
