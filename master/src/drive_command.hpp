@@ -12,11 +12,14 @@
 //   its arrival time, into the loop's LatestValue (serialised by a mutex among themselves,
 //   never against the loop).
 // - with a driver scenario, a 100 Hz thread plays its timeline (hw::ScriptedDriver through
-//   hw::DriverControlsGenerator) and writes the stamped driver controls.
+//   hw::DriverControlsGenerator) and writes the stamped driver controls; it asks for
+//   SCHED_FIFO ten below the loop's priority (a warning where not granted).
 // - the calling thread, the supervisor: homes, engages, publishes platform state (50 Hz) and
 //   the health heartbeat (on change, and every 0.5 s by its own thread) from the loop's
-//   snapshots and PeriodicLoop::Statistics, stops after the duration or on request, parks,
-//   and sums up.
+//   snapshots and PeriodicLoop::Statistics, writes the run folder (drive_record.hpp) at the
+//   same ticks, stops after the duration, on request, on a platform fault or when the vehicle
+//   is lost (no fresh vehicle state for park_after_vehicle_loss_s once one was seen), parks,
+//   and sums up (DriveTotals of the loop, read once its thread is joined).
 //
 // The cue: the vehicle's IMU (specific force and angular rate in V) through the classical
 // washout (common/cueing) within Table 2. A vehicle state older than the bound (by its

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <Eigen/Geometry>
 
@@ -39,6 +40,14 @@ cueing::WashoutConfig WashoutConfigOf(const PlatformConfig& config) {
 
 Array3 ToArray3(const Eigen::Vector3d& vector) noexcept {
   return {vector.x(), vector.y(), vector.z()};
+}
+
+// A vehicle state is fresh for at most timeout / period cycles (plus the one it arrives in).
+std::size_t PendingAgesCapacity(double vehicle_timeout_s, double period_s) {
+  if (!(vehicle_timeout_s > 0.0) || vehicle_timeout_s > 10.0 || !(period_s > 0.0)) {
+    throw std::invalid_argument("the vehicle-state timeout must be in (0, 10] s");
+  }
+  return static_cast<std::size_t>(std::ceil(vehicle_timeout_s / period_s)) + 2;
 }
 
 }  // namespace
@@ -86,7 +95,8 @@ DriveLoop::DriveLoop(const PlatformConfig& config, const DriveOptions& options,
       vehicle_timeout_s_(options.vehicle_state_timeout_s),
       overrun_streak_limit_(config.controller.overrun_streak_limit),
       vehicle_in_(vehicle_in),
-      snapshot_out_(snapshot_out) {}
+      snapshot_out_(snapshot_out),
+      pending_ages_s_(PendingAgesCapacity(options.vehicle_state_timeout_s, period_s_)) {}
 
 void DriveLoop::Cycle(double now_s) noexcept {
   // The loop skips the deadlines an overrun missed, so a gap of more than one period
@@ -106,6 +116,7 @@ void DriveLoop::Cycle(double now_s) noexcept {
     }
     have_vehicle_ = true;
     ++vehicle_samples_;
+    CommitCueAges();
   }
   double age_s = std::numeric_limits<double>::infinity();
   if (have_vehicle_) {
@@ -178,7 +189,14 @@ void DriveLoop::Accumulate(const PlatformStatus& status, bool cue_used, double a
     totals_.rotation_error_sq_sum_rad2 += rotation_rad * rotation_rad;
     totals_.rotation_error_max_rad = std::max(totals_.rotation_error_max_rad, rotation_rad);
   }
-  if (cue_used) {
+  if (cue_used && pending_count_ < pending_ages_s_.size()) {
+    pending_ages_s_[pending_count_++] = age_s;
+  }
+}
+
+void DriveLoop::CommitCueAges() noexcept {
+  for (std::size_t i = 0; i < pending_count_; ++i) {
+    const double age_s = pending_ages_s_[i];
     ++totals_.cue_cycles;
     totals_.cue_age_max_s = std::max(totals_.cue_age_max_s, age_s);
     const double bin = std::floor(age_s / kCueAgeBin_s);
@@ -187,6 +205,7 @@ void DriveLoop::Accumulate(const PlatformStatus& status, bool cue_used, double a
                                                     : static_cast<std::size_t>(std::max(bin, 0.0));
     ++totals_.cue_age_histogram[index];
   }
+  pending_count_ = 0;
 }
 
 }  // namespace teleop::master

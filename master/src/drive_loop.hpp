@@ -15,6 +15,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "drive_command.hpp"
 #include "teleop/core/latest_value.hpp"
@@ -74,7 +75,9 @@ inline constexpr double kCueAgeBin_s = 10e-6;
 /// What the loop sums up over the whole run, for the end summary: per cycle, in fixed storage
 /// (no allocation). Tracking error is commanded vs encoder pose (translation: the distance of
 /// the positions; rotation: the angle of the relative rotation) over engaged cycles; cue age
-/// is the vehicle-state age over the cycles whose cue the washout used.
+/// is the vehicle-state age over the cycles whose cue the washout used, counted once a newer
+/// state has arrived: the last state's cycles before it goes stale, when the vehicle stops or
+/// is lost, are its silence, not latency, and are left out.
 struct DriveTotals {
   std::uint64_t engaged_cycles = 0;
   double translation_error_sq_sum_m2 = 0.0;
@@ -113,6 +116,7 @@ class DriveLoop {
 
  private:
   void Accumulate(const PlatformStatus& status, bool cue_used, double age_s) noexcept;
+  void CommitCueAges() noexcept;
 
   hw::SimulatedPlatform plant_;
   PlatformController controller_;
@@ -133,6 +137,10 @@ class DriveLoop {
   double fresh_last_s_ = 0.0;  // loop time of the last cycle whose vehicle state was fresh
   LoopSnapshot snapshot_{};
   DriveTotals totals_{};
+  // The ages of the cycles that used the current vehicle state, until a newer one arrives:
+  // at most the stale bound's worth of cycles (sized before the loop starts).
+  std::vector<double> pending_ages_s_;
+  std::size_t pending_count_ = 0;
 };
 
 }  // namespace teleop::master

@@ -33,16 +33,17 @@ target_compile_definitions(master_operator_input_tests PRIVATE
   TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The live master (`drive`): its core with a test publisher of vehicle state, and the binary.
-# DDS on the loopback profile, domains 176-180.
+# DDS on the loopback profile, domains 176-181 and 211-213.
 teleop_add_gtest(master_drive_tests SOURCES drive_test.cpp
-  LIBS teleop::master_lib teleop::dds teleop_test_process)
+  LIBS teleop::master_lib teleop::dds teleop_test_process nlohmann_json::nlohmann_json)
 target_include_directories(master_drive_tests PRIVATE ${PROJECT_SOURCE_DIR}/master/src)
 target_compile_definitions(master_drive_tests PRIVATE
   TELEOP_DEFAULT_PLATFORM_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml"
   TELEOP_MASTER_BINARY="$<TARGET_FILE:teleop-master>")
-add_dependencies(master_drive_tests teleop-master)
-teleop_add_gtest(master_drive_loop_tests SOURCES drive_loop_test.cpp
-  LIBS teleop::master_lib teleop::cueing teleop::test_allocation_counter)
+add_dependencies(master_drive_tests teleop-master teleop_dds_test_publisher)
+teleop_add_gtest(master_drive_loop_tests SOURCES drive_loop_test.cpp drive_record_test.cpp
+  LIBS teleop::master_lib teleop::cueing teleop::test_allocation_counter
+       nlohmann_json::nlohmann_json)
 target_include_directories(master_drive_loop_tests PRIVATE ${PROJECT_SOURCE_DIR}/master/src)
 target_compile_definitions(master_drive_loop_tests PRIVATE
   TELEOP_DEFAULT_PLATFORM_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml")

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
 
 #include <gtest/gtest.h>
 
@@ -82,6 +83,49 @@ TEST_F(DriveLoopTest, NoCueBeforeEngagingEvenWithAFreshVehicleState) {
   }
   EXPECT_NE(snapshot_.mode, PlatformMode::kEngaged);
   EXPECT_GE(snapshot_.vehicle_samples, 500U);
+  // Nothing engaged, no cue: the run's totals stay empty.
+  EXPECT_EQ(loop_.totals().engaged_cycles, 0U);
+  EXPECT_EQ(loop_.totals().cue_cycles, 0U);
+  EXPECT_EQ(CueAgeQuantile_s(loop_.totals(), 0.5), 0.0);
+}
+
+TEST_F(DriveLoopTest, TheSnapshotCarriesTheCueInputAndHowLongTheVehicleHasBeenStale) {
+  Step();
+  EXPECT_EQ(snapshot_.vehicle_stale_s, 0.0);  // no vehicle state yet: nothing is stale
+  Engage();
+  Arrive(0.001);
+  Step();
+  EXPECT_TRUE(snapshot_.cue_fresh);
+  EXPECT_EQ(snapshot_.cue_specific_force_V_mps2[0], 1.0);
+  EXPECT_EQ(snapshot_.cue_specific_force_V_mps2[1], 0.5);
+  EXPECT_EQ(snapshot_.cue_specific_force_V_mps2[2], kGravity_mps2);
+  EXPECT_EQ(snapshot_.vehicle_stale_s, 0.0);
+  // Quiet for 1.5 s: stale since the last cycle the state was fresh (age 0.1 s).
+  for (int i = 0; i < 1500; ++i) {
+    Step();
+  }
+  EXPECT_FALSE(snapshot_.cue_fresh);
+  EXPECT_NEAR(snapshot_.vehicle_stale_s, 1.5 - 0.1, 0.003);
+}
+
+TEST_F(DriveLoopTest, TrackingErrorIsSummedOverTheEngagedCyclesOnly) {
+  Engage();
+  const std::uint64_t engaged_before = loop_.totals().engaged_cycles;
+  EXPECT_LE(engaged_before, 1U);  // the cycle that engaged
+  for (int i = 0; i < 2000; ++i) {
+    if (i % 10 == 0) Arrive(0.002);
+    Step();
+  }
+  const DriveTotals& totals = loop_.totals();
+  EXPECT_EQ(totals.engaged_cycles, engaged_before + 2000);
+  // The platform moves (the cue tilts it) and the encoders follow within the acceptance
+  // bounds of the circle (0.5 mm RMS): an error, but a small one.
+  EXPECT_GT(TranslationErrorRms_m(totals), 0.0);
+  EXPECT_LT(TranslationErrorRms_m(totals), 0.5e-3);
+  EXPECT_GE(totals.translation_error_max_m, TranslationErrorRms_m(totals));
+  EXPECT_GT(RotationErrorRms_rad(totals), 0.0);
+  EXPECT_LT(RotationErrorRms_rad(totals), 1e-3);
+  EXPECT_GE(totals.rotation_error_max_rad, RotationErrorRms_rad(totals));
 }
 
 TEST_F(DriveLoopTest, FreshStatesTiltThePlatformThenItWashesOutToHomeWithoutAllocating) {
@@ -96,6 +140,15 @@ TEST_F(DriveLoopTest, FreshStatesTiltThePlatformThenItWashesOutToHomeWithoutAllo
   }
   EXPECT_LT(snapshot_.commanded_pose[4], -0.05);
   EXPECT_GT(snapshot_.commanded_pose[3], 0.02);
+  // Every state was used for the 10 cycles until the next: ages 2, 3, ... 11 ms, each a tenth
+  // of the cycles; the last state's cycles wait for a newer one (none yet).
+  {
+    const DriveTotals& totals = loop_.totals();
+    EXPECT_EQ(totals.cue_cycles, 2990U);
+    EXPECT_NEAR(CueAgeQuantile_s(totals, 0.5), 0.0065, 0.0006);
+    EXPECT_NEAR(CueAgeQuantile_s(totals, 0.99), 0.011, 0.0002);
+    EXPECT_NEAR(totals.cue_age_max_s, 0.011, 1e-6);
+  }
   // The vehicle goes quiet: stale after the 0.1 s bound, then back home, still engaged.
   ASSERT_TRUE(StepUntil([&] { return !snapshot_.cue_fresh; }, 200));
   EXPECT_GT(snapshot_.vehicle_age_s, 0.1);
@@ -105,6 +158,24 @@ TEST_F(DriveLoopTest, FreshStatesTiltThePlatformThenItWashesOutToHomeWithoutAllo
   EXPECT_EQ(snapshot_.mode, PlatformMode::kEngaged);
   EXPECT_EQ(snapshot_.faults, kFaultNone);
   EXPECT_EQ(teleop::testing::AllocationCount(), allocations_before);
+  // The last state's fading tail (ages up to the 0.1 s bound) is its silence, not latency.
+  EXPECT_NEAR(loop_.totals().cue_age_max_s, 0.011, 1e-6);
+}
+
+TEST(CueAgeQuantile, IsTheBinCentreOfTheQuantileAndNeverAboveTheMaximum) {
+  auto totals = std::make_unique<DriveTotals>();
+  totals->cue_cycles = 100;
+  totals->cue_age_histogram[100] = 50;  // 1.00 .. 1.01 ms
+  totals->cue_age_histogram[300] = 49;  // 3.00 .. 3.01 ms
+  totals->cue_age_histogram[kCueAgeBins - 1] = 1;  // the open last bin: 0.7 s
+  totals->cue_age_max_s = 0.7;
+  EXPECT_NEAR(CueAgeQuantile_s(*totals, 0.0), 1.005e-3, 1e-12);
+  EXPECT_NEAR(CueAgeQuantile_s(*totals, 0.5), 1.005e-3, 1e-12);  // index 49 of 0..99
+  EXPECT_NEAR(CueAgeQuantile_s(*totals, 0.51), 3.005e-3, 1e-12);  // index 50
+  EXPECT_NEAR(CueAgeQuantile_s(*totals, 0.98), 3.005e-3, 1e-12);
+  EXPECT_NEAR(CueAgeQuantile_s(*totals, 1.0), 0.499995, 1e-9);  // the open last bin's centre
+  totals->cue_age_max_s = 0.4995;
+  EXPECT_NEAR(CueAgeQuantile_s(*totals, 1.0), 0.4995, 1e-12);  // capped at the maximum
 }
 
 TEST_F(DriveLoopTest, AStateTooLongInTransitIsNoCue) {

@@ -2,17 +2,26 @@
 // core's setup errors. Every participant uses the loopback profile, each
 // test its own domain id; every wait has a deadline.
 
+#include <pthread.h>
+#include <sched.h>
 #include <signal.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <future>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "drive_command.hpp"
 #include "sample_messages.hpp"
@@ -236,6 +245,187 @@ TEST(DriveBinary, AMissingProfilesFileExitsNonZeroWithAClearMessage) {
   EXPECT_NE(drive.Err().find("/nonexistent/teleop_profiles.xml"), std::string::npos)
       << drive.Err();
   EXPECT_NE(drive.Err().find("does not exist"), std::string::npos) << drive.Err();
+}
+
+// A run folder of its own under the temporary directory, removed afterwards.
+class RunFolder {
+ public:
+  explicit RunFolder(const std::string& name)
+      : path_(std::filesystem::temp_directory_path() /
+              ("drive_test_" + name + "_" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(path_);
+  }
+  ~RunFolder() { std::filesystem::remove_all(path_); }
+  RunFolder(const RunFolder&) = delete;
+  RunFolder& operator=(const RunFolder&) = delete;
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+  [[nodiscard]] std::string str() const { return path_.string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+nlohmann::json ReadSummary(const std::filesystem::path& dir) {
+  std::ifstream in(dir / "master_summary.json");
+  return nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+}
+
+std::string DemoScenario() {
+  return (std::filesystem::path{TELEOP_DEFAULT_PLATFORM_CONFIG}.parent_path().parent_path() /
+          "scenarios" / "demo.yaml")
+      .string();
+}
+
+// Whether this process may give a thread SCHED_FIFO at `priority` (root, CAP_SYS_NICE or an
+// rtprio limit): the drive's operator thread then must get it too.
+bool FifoPermitted(int priority) {
+  std::promise<void> done;
+  std::thread probe([future = done.get_future()]() mutable { future.wait(); });
+  sched_param parameters{};
+  parameters.sched_priority = priority;
+  const bool granted = ::pthread_setschedparam(probe.native_handle(), SCHED_FIFO, &parameters) == 0;
+  done.set_value();
+  probe.join();
+  return granted;
+}
+
+// Given the drive engaged with the scripted operator and a vehicle publishing its state from
+// another process, when that process is killed (SIGKILL), the master logs the vehicle lost,
+// stops its operator, parks and exits 3; master_summary.json says "vehicle_lost".
+TEST(DriveProcess, ParksAndExitsThreeWhenTheVehicleIsLost) {
+  constexpr std::uint32_t kDomain = 211;
+  const RunFolder out{"vehicle_lost"};
+  test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--config",
+                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", std::to_string(kDomain),
+                          "--vehicle-id", std::to_string(kVehicleId), "--driver-scenario",
+                          DemoScenario(), "--park-after-vehicle-loss", "1", "--out", out.str()}};
+  test::Subprocess vehicle{{TELEOP_TEST_PUBLISHER, "--topic", "vehicle_state", "--domain",
+                            std::to_string(kDomain), "--key", std::to_string(kVehicleId),
+                            "--rate", "100"}};
+  ASSERT_TRUE(drive.WaitForOutput("teleop-master drive: engaged", 40s))
+      << drive.Out() << drive.Err();
+  ASSERT_TRUE(drive.WaitForOutput("first vehicle state", 30s)) << drive.Out() << drive.Err();
+  // Driving on the vehicle's cues for a moment; then the vehicle dies without a word.
+  drive.Drain(500ms);
+  EXPECT_EQ(drive.Out().find("vehicle lost"), std::string::npos) << drive.Out();
+  vehicle.Kill();
+
+  const std::optional<int> code = drive.Wait(20s);
+  ASSERT_TRUE(code.has_value()) << "still running 20 s after the vehicle died\n"
+                                << drive.Out() << drive.Err();
+  EXPECT_EQ(*code, 3) << drive.Out() << drive.Err();
+  EXPECT_NE(drive.Out().find("teleop-master drive: vehicle lost: no fresh state from vehicle " +
+                             std::to_string(kVehicleId)),
+            std::string::npos)
+      << drive.Out();
+  EXPECT_NE(drive.Out().find("(end reason vehicle_lost)"), std::string::npos) << drive.Out();
+  EXPECT_NE(drive.Out().find("parked at the end: yes, latched faults: none"), std::string::npos)
+      << drive.Out();
+  // The parking comes after the loss, not before it.
+  EXPECT_LT(drive.Out().find("vehicle lost:"), drive.Out().rfind("drive: parked")) << drive.Out();
+
+  const nlohmann::json summary = ReadSummary(out.path());
+  ASSERT_TRUE(summary.is_object()) << drive.Out() << drive.Err();
+  EXPECT_EQ(summary["end_reason"], "vehicle_lost");
+  EXPECT_EQ(summary["parked_at_end"], true);
+  EXPECT_EQ(summary["latched_faults"], nlohmann::json::array());
+  EXPECT_GT(summary["vehicle_states_received"].get<int>(), 0);
+  EXPECT_GT(summary["cue_active_s"].get<double>(), 0.0);
+  // The age of a used cue is within the stale bound (0.1 s), and not zero: it includes the
+  // time since arrival.
+  EXPECT_GT(summary["cue_age_ms"]["p50"].get<double>(), 0.0);
+  EXPECT_LE(summary["cue_age_ms"]["p50"].get<double>(), summary["cue_age_ms"]["p99"].get<double>());
+  EXPECT_LE(summary["cue_age_ms"]["p99"].get<double>(), summary["cue_age_ms"]["max"].get<double>());
+  EXPECT_LE(summary["cue_age_ms"]["max"].get<double>(), 100.0);
+
+  // The scripted operator drove while engaged, on the thread priority it was allowed.
+  EXPECT_EQ(drive.Out().find("driver controls published: 0 "), std::string::npos) << drive.Out();
+  if (FifoPermitted(70)) {
+    EXPECT_NE(drive.Out().find("(SCHED_FIFO yes)"), std::string::npos) << drive.Out();
+  } else {
+    EXPECT_NE(drive.Out().find("SCHED_FIFO not granted to the driver-controls publisher"),
+              std::string::npos)
+        << drive.Out();
+    EXPECT_NE(drive.Out().find("(SCHED_FIFO no)"), std::string::npos) << drive.Out();
+  }
+}
+
+// Given no vehicle at all, the drive waits engaged at home (a slave may start later), however
+// short the vehicle-loss bound; after the duration it parks, exits 0 and leaves its run
+// folder: the CSV, the summary and the three plots.
+TEST(DriveBinary, WritesTheRunFolderAndWaitsEngagedWithoutAVehicle) {
+  const RunFolder out{"run_folder"};
+  test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--config",
+                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "212", "--duration", "4",
+                          "--park-after-vehicle-loss", "0.5", "--out", out.str()}};
+  const std::optional<int> code = drive.Wait(60s);
+  ASSERT_TRUE(code.has_value()) << drive.Out() << drive.Err();
+  EXPECT_EQ(*code, 0) << drive.Out() << drive.Err();
+  EXPECT_EQ(drive.Out().find("vehicle lost"), std::string::npos) << drive.Out();
+  EXPECT_NE(drive.Out().find("tracking error (commanded vs encoder pose, engaged)"),
+            std::string::npos)
+      << drive.Out();
+  EXPECT_NE(drive.Out().find("run folder: " + out.str()), std::string::npos) << drive.Out();
+
+  const nlohmann::json summary = ReadSummary(out.path());
+  ASSERT_TRUE(summary.is_object()) << drive.Out() << drive.Err();
+  EXPECT_EQ(summary["end_reason"], "duration");
+  EXPECT_EQ(summary["parked_at_end"], true);
+  EXPECT_EQ(summary["vehicle_states_received"].get<int>(), 0);
+  EXPECT_GT(summary["loop"]["cycles"].get<int>(), 1000);
+  // Engaged at home, the encoders follow to well within a millimetre.
+  EXPECT_LT(summary["tracking_error_max_mm"].get<double>(), 1.0);
+
+  std::ifstream csv(out.path() / "platform.csv");
+  const std::string text{std::istreambuf_iterator<char>(csv), std::istreambuf_iterator<char>()};
+  EXPECT_EQ(text.rfind("t_s,mode,latched_faults,cue_fresh,", 0), 0U);
+  EXPECT_NE(text.find(",engaged,"), std::string::npos);
+  EXPECT_GT(std::count(text.begin(), text.end(), '\n'), 50);
+  for (const char* png : {"cue_and_pose.png", "leg_lengths.png", "tracking_error.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(out.path() / png)) << png;
+  }
+}
+
+// An unwritable run folder, a missing gnuplot and an out-of-range vehicle-loss bound are bad
+// setup: exit 2 with a message naming it, before the platform moves (no mode is logged).
+TEST(DriveBinary, AnUnwritableRunFolderOrAMissingGnuplotFailsBeforeAnythingMoves) {
+  const RunFolder out{"setup_errors"};
+  std::filesystem::create_directories(out.path());
+  std::ofstream{out.path() / "a_file"} << "x";
+  const std::string unwritable = (out.path() / "a_file" / "run").string();
+  struct Case {
+    std::vector<std::string> arguments;
+    std::string message;
+  };
+  const Case cases[] = {
+      {{"--out", unwritable}, "cannot create the run folder " + unwritable},
+      {{"--out", (out.path() / "run").string(), "--gnuplot", "/nonexistent/gnuplot"},
+       "\"/nonexistent/gnuplot\" was not found"},
+      {{"--park-after-vehicle-loss", "0"}, "--park-after-vehicle-loss must be in [0.1, 600] s"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> argv{TELEOP_MASTER_BINARY, "drive", "--config",
+                                  TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "213",
+                                  "--duration", "1"};
+    argv.insert(argv.end(), c.arguments.begin(), c.arguments.end());
+    test::Subprocess drive{argv};
+    const std::optional<int> code = drive.Wait(30s);
+    ASSERT_TRUE(code.has_value()) << c.message;
+    EXPECT_EQ(*code, 2) << drive.Out() << drive.Err();
+    EXPECT_NE(drive.Err().find(c.message), std::string::npos) << drive.Err();
+    EXPECT_EQ(drive.Out().find("homing"), std::string::npos) << drive.Out();
+  }
+  EXPECT_FALSE(std::filesystem::exists(out.path() / "run"));
+}
+
+TEST(DriveBinary, HelpDocumentsTheExitStatuses) {
+  test::Subprocess help{{TELEOP_MASTER_BINARY, "drive", "--help"}};
+  const std::optional<int> code = help.Wait(30s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0);
+  EXPECT_NE(help.Out().find("--park-after-vehicle-loss"), std::string::npos) << help.Out();
+  EXPECT_NE(help.Out().find("--out"), std::string::npos) << help.Out();
+  EXPECT_NE(help.Out().find("3 the vehicle was lost"), std::string::npos) << help.Out();
 }
 
 }  // namespace

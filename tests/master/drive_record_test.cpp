@@ -1,0 +1,176 @@
+// The run folder of `teleop-master drive --out`: its setup errors, platform.csv's columns,
+// master_summary.json's keys (a demo script reads them by name) and the plots.
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "drive_record.hpp"
+#include "teleop/master/platform_config.hpp"
+
+namespace teleop::master {
+namespace {
+
+// A fresh folder under the test's temporary directory, removed afterwards.
+class DriveRecordTest : public ::testing::Test {
+ protected:
+  DriveRecordTest()
+      : root_(std::filesystem::temp_directory_path() /
+              ("drive_record_test_" + std::to_string(::getpid()) + "_" +
+               ::testing::UnitTest::GetInstance()->current_test_info()->name())),
+        config_(LoadPlatformConfig(TELEOP_DEFAULT_PLATFORM_CONFIG)) {
+    std::filesystem::remove_all(root_);
+    std::filesystem::create_directories(root_);
+  }
+  ~DriveRecordTest() override { std::filesystem::remove_all(root_); }
+
+  std::filesystem::path root_;
+  PlatformConfig config_;
+};
+
+std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+template <class F>
+std::string ErrorOf(F make) {
+  try {
+    make();
+  } catch (const std::runtime_error& error) {
+    return error.what();
+  }
+  return "(no error)";
+}
+
+TEST_F(DriveRecordTest, AFolderThatCannotBeCreatedIsAClearError) {
+  // A regular file where a parent folder should be: fails for every user, root included.
+  std::ofstream{root_ / "a_file"} << "x";
+  const std::filesystem::path dir = root_ / "a_file" / "run";
+  const std::string error = ErrorOf([&] { DriveRecord record(dir, "gnuplot", config_.home); });
+  EXPECT_NE(error.find("cannot create the run folder " + dir.string()), std::string::npos)
+      << error;
+  EXPECT_NE(error.find("--out"), std::string::npos) << error;
+}
+
+TEST_F(DriveRecordTest, AMissingGnuplotIsAClearErrorAndNothingIsCreated) {
+  const std::filesystem::path dir = root_ / "run";
+  const std::string error = ErrorOf(
+      [&] { DriveRecord record(dir, (root_ / "no-such-gnuplot").string(), config_.home); });
+  EXPECT_NE(error.find("no-such-gnuplot\" was not found"), std::string::npos) << error;
+  EXPECT_NE(error.find("gnuplot-nox"), std::string::npos) << error;
+  EXPECT_FALSE(std::filesystem::exists(dir));
+  const std::string on_path =
+      ErrorOf([&] { DriveRecord record(dir, "teleop-no-such-gnuplot", config_.home); });
+  EXPECT_NE(on_path.find("was not found"), std::string::npos) << on_path;
+}
+
+TEST_F(DriveRecordTest, WritesOneCsvRowPerSnapshotTheSummaryAndThePlots) {
+  const std::filesystem::path dir = root_ / "run";
+  DriveRecord record(dir, "gnuplot", config_.home);
+  LoopSnapshot snapshot;
+  snapshot.now_s = 500.0;
+  for (std::size_t i = 0; i < 6; ++i) {
+    snapshot.commanded_pose[i] = config_.home[static_cast<Eigen::Index>(i)];
+    snapshot.encoder_pose[i] = config_.home[static_cast<Eigen::Index>(i)];
+    snapshot.commanded_legs_m[i] = 0.823;
+    snapshot.encoder_legs_m[i] = 0.823;
+  }
+  for (int row = 0; row < 50; ++row) {
+    snapshot.mode = row < 10 ? PlatformMode::kHoming : PlatformMode::kEngaged;
+    snapshot.cue_fresh = row >= 20;
+    snapshot.vehicle_age_s = row < 20 ? std::numeric_limits<double>::infinity() : 0.004;
+    snapshot.cue_specific_force_V_mps2 = {0.01 * row, 0.0, 9.80665};
+    snapshot.commanded_pose[1] = config_.home[1] + 1e-4 * row;
+    record.Append(snapshot);
+    snapshot.now_s += 0.02;
+  }
+  DriveSummary summary;
+  summary.end_reason = DriveEndReason::kVehicleLost;
+  summary.parked_at_end = true;
+  summary.faults = kFaultFollowing | kFaultOverrun;
+  summary.tracking_error_rms_m = 0.5e-3;
+  summary.cue_age_p99_s = 0.012;
+  summary.vehicle_samples = 321;
+  summary.cycles = 1000;
+  const std::string plot_error = record.Finish(summary);
+  EXPECT_EQ(plot_error, "");
+
+  std::istringstream csv(ReadFile(dir / "platform.csv"));
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("t_s,mode,latched_faults,cue_fresh,cue_engagement,vehicle_age_ms,"
+                         "specific_force_x_mps2,specific_force_y_mps2,specific_force_z_mps2,"
+                         "angular_rate_x_radps,angular_rate_y_radps,angular_rate_z_radps,"
+                         "cmd_x_m,",
+                         0),
+            0U)
+      << header;
+  EXPECT_NE(header.find(",enc_yaw_rad,pot_x_m,"), std::string::npos) << header;
+  EXPECT_EQ(header.substr(header.size() - 10), "leg_enc6_m") << header;
+  const auto columns = [](const std::string& line) {
+    return 1 + std::count(line.begin(), line.end(), ',');
+  };
+  EXPECT_EQ(columns(header), 6 + 6 + 18 + 12);
+  std::string line;
+  int rows = 0;
+  std::string first;
+  std::string last;
+  while (std::getline(csv, line)) {
+    EXPECT_EQ(columns(line), columns(header)) << line;
+    (rows == 0 ? first : last) = line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 50);
+  // Time from the first row; no age before a vehicle state; the age in ms after.
+  EXPECT_EQ(first.rfind("0,homing,0,0,0,,0,", 0), 0U) << first;
+  EXPECT_EQ(last.rfind("0.98,engaged,0,1,0,4,0.49,0,9.80665,", 0), 0U) << last;
+
+  const nlohmann::json json = nlohmann::json::parse(ReadFile(dir / "master_summary.json"));
+  std::set<std::string> keys;
+  for (const auto& [key, value] : json.items()) {
+    keys.insert(key);
+  }
+  EXPECT_EQ(keys, (std::set<std::string>{
+                      "tracking_error_rms_mm", "tracking_error_max_mm", "tracking_error_rms_mrad",
+                      "tracking_error_max_mrad", "cue_age_ms", "vehicle_states_received",
+                      "cue_active_s", "end_reason", "latched_faults", "parked_at_end", "loop"}));
+  EXPECT_DOUBLE_EQ(json["tracking_error_rms_mm"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(json["cue_age_ms"]["p99"].get<double>(), 12.0);
+  EXPECT_TRUE(json["cue_age_ms"].contains("p50"));
+  EXPECT_TRUE(json["cue_age_ms"].contains("max"));
+  EXPECT_EQ(json["vehicle_states_received"].get<int>(), 321);
+  EXPECT_EQ(json["end_reason"], "vehicle_lost");
+  EXPECT_EQ(json["latched_faults"], (nlohmann::json{"following error", "overrun streak"}));
+  EXPECT_EQ(json["parked_at_end"], true);
+  EXPECT_EQ(json["loop"]["cycles"].get<int>(), 1000);
+  EXPECT_TRUE(json["loop"].contains("overruns"));
+  EXPECT_TRUE(json["loop"].contains("cycle_max_us"));
+
+  for (const char* png : {"cue_and_pose.png", "leg_lengths.png", "tracking_error.png"}) {
+    ASSERT_TRUE(std::filesystem::exists(dir / png)) << png;
+    EXPECT_GT(std::filesystem::file_size(dir / png), 1000U) << png;
+  }
+}
+
+TEST(EndReason, NamesAreTheOnesTheSummaryPromises) {
+  EXPECT_STREQ(EndReasonName(DriveEndReason::kDuration), "duration");
+  EXPECT_STREQ(EndReasonName(DriveEndReason::kSignal), "signal");
+  EXPECT_STREQ(EndReasonName(DriveEndReason::kVehicleLost), "vehicle_lost");
+  EXPECT_STREQ(EndReasonName(DriveEndReason::kFault), "fault");
+  EXPECT_STREQ(EndReasonName(DriveEndReason::kHomingFailed), "homing_failed");
+}
+
+}  // namespace
+}  // namespace teleop::master
