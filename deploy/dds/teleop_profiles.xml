@@ -101,6 +101,33 @@
       </rtps>
     </participant>
 
+    <!-- The discovery server itself, on the LAN transport:
+           fast-discovery-server -x discovery-server@/usr/share/teleop/dds/teleop_profiles.xml
+         (or `fastdds discovery -x ...`). Its transport must be whitelisted like the clients':
+         a server with Fast DDS's default transports answers a client on its own host at
+         127.0.0.1, where a whitelisted client does not listen, and that client then never
+         finds anyone. Edit the address for the site (the master's host). -->
+    <participant profile_name="discovery-server">
+      <rtps>
+        <name>teleop-discovery-server</name>
+        <prefix>44.53.00.5f.45.50.52.4f.53.49.4d.41</prefix>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>SERVER</discoveryProtocol>
+            <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>192.168.42.10</address><port>11811</port></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+        </builtin>
+        <userTransports>
+          <transport_id>teleop_udp_lan</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
     <!-- driver_controls: 100 Hz control stream: newest sample only, never repaired. -->
     <data_writer profile_name="driver_controls.writer">
       <topic>

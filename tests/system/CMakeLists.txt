@@ -1,0 +1,22 @@
+# The whole system as separate processes: teleop-master drive (the scripted operator, its
+# simulated platform following the cues) and teleop-slave (its simulated vehicle), over DDS:
+# on loopback, and across two network namespaces ("hosts") with loss, a cut link and a
+# discovery server; in user-mode Linux with tc netem. Bash scripts on the real binaries.
+# Label "system".
+set(TELEOP_SYSTEM_SCENARIO ${CMAKE_CURRENT_SOURCE_DIR}/drive_rearm.yaml)
+set(TELEOP_SYSTEM_BINARIES $<TARGET_FILE:teleop-master> $<TARGET_FILE:teleop-slave>)
+
+# teleop_add_system_test(NAME SCRIPT DOMAIN TIMEOUT [MODE]): one script with its own domain.
+function(teleop_add_system_test name script domain timeout)
+  add_test(NAME ${name}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${ARGN} ${TELEOP_SYSTEM_BINARIES}
+      ${TELEOP_SYSTEM_SCENARIO} ${domain})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout} SKIP_RETURN_CODE 77
+    LABELS system)
+endfunction()
+
+teleop_add_system_test(system.kill_master kill_master_test.sh 220 90)
+teleop_add_system_test(system.kill_slave kill_slave_test.sh 221 90)
+teleop_add_system_test(system.two_hosts_loss two_hosts_test.sh 222 120 loss)
+teleop_add_system_test(system.two_hosts_cut two_hosts_test.sh 223 150 cut)
+teleop_add_system_test(system.two_hosts_discovery two_hosts_test.sh 224 120 discovery)

@@ -1,0 +1,168 @@
+#!/bin/bash
+# The master and the slave on two "hosts": network namespaces joined by a veth pair (both ends
+# inside namespaces, nothing on this machine's own network), DDS over UDP on that link only
+# (the lan and discovery-client profiles have no shared memory, which ignores namespaces).
+#   two_hosts_test.sh MODE TELEOP_MASTER TELEOP_SLAVE SCENARIO DOMAIN
+# MODE:
+#   loss       nftables drops 10 % of the UDP datagrams leaving each host: the vehicle keeps
+#              driving (no link-loss stop) and the platform keeps getting its cues.
+#   netem      the same with `tc netem delay 30ms loss 10%` on both ends (needs sch_netem:
+#              user-mode Linux has it, this machine's kernel does not).
+#   cut        the link goes down (ip link set down) for 3 s while driving: the vehicle stops
+#              within its bound, nothing hangs, and when the link is back the slave stays
+#              stopped, through the operator's open throttle, until the operator re-arms.
+#   discovery  discovery through a Fast DDS discovery server on the master's host (multicast
+#              dropped on both hosts) instead of initial peers.
+# Exit status: 0 pass, 1 fail, 77 skip (not root, no namespaces, no netem).
+set -u
+mode=$1 master=$2 slave=$3 scenario=$4 domain=$5
+source "$(dirname "$0")/lib.sh"
+
+[[ $(id -u) -eq 0 ]] || { echo "SKIP: needs root for ip netns"; exit 77; }
+m=teleop_m_$$ v=teleop_v_$$
+master_ip=192.168.42.10 vehicle_ip=192.168.42.20  # the addresses the lan profile names
+ip netns add "$m" 2> /dev/null || { echo "SKIP: ip netns add failed: no network namespaces"; exit 77; }
+ip netns add "$v" || fail "ip netns add $v"
+remove_namespaces() { ip netns del "$m" 2> /dev/null; ip netns del "$v" 2> /dev/null; }
+trap 'status=$?; remove_namespaces; (exit $status); cleanup' EXIT
+for ns in "$m" "$v"; do
+  ip netns exec "$ns" sysctl -q -w net.ipv6.conf.all.disable_ipv6=1 net.ipv6.conf.default.disable_ipv6=1 ||
+    fail "sysctl in $ns"
+  ip -n "$ns" link set lo up || fail "lo up in $ns"
+done
+ip -n "$m" link add vm type veth peer name vv netns "$v" || fail "veth pair"
+ip -n "$m" addr add "$master_ip/24" dev vm && ip -n "$m" link set vm up || fail "vm up"
+ip -n "$v" addr add "$vehicle_ip/24" dev vv && ip -n "$v" link set vv up || fail "vv up"
+# A participant made before its interface is operationally up finds no usable interface.
+for _ in $(seq 1 200); do
+  [[ $(ip netns exec "$m" cat /sys/class/net/vm/operstate) == up &&
+     $(ip netns exec "$v" cat /sys/class/net/vv/operstate) == up ]] && break
+  sleep 0.05
+done
+
+# nft_drop NS DEV RULE...: a counting drop rule on NS's output through DEV.
+nft_drop() {
+  local ns=$1 dev=$2
+  shift 2
+  ip netns exec "$ns" nft add table inet teleop_test 2> /dev/null
+  ip netns exec "$ns" nft add chain inet teleop_test out '{ type filter hook output priority 0; }' 2> /dev/null
+  ip netns exec "$ns" nft add rule inet teleop_test out oifname "$dev" "$@" counter drop ||
+    fail "nft rule in $ns: $*"
+}
+nft_dropped() {  # packets dropped by NS's rules
+  ip netns exec "$1" nft list table inet teleop_test 2> /dev/null |
+    awk '/counter packets/ { for (i = 1; i < NF; i++) if ($i == "packets") n += $(i + 1) } END { print n + 0 }'
+}
+
+master_dds=(--profile lan --interface "$master_ip" --peer "$vehicle_ip")
+slave_dds=(--profile lan --interface "$vehicle_ip" --peer "$master_ip")
+park_after=2
+case $mode in
+  loss)
+    nft_drop "$m" vm meta l4proto udp numgen random mod 100 '<' 10
+    nft_drop "$v" vv meta l4proto udp numgen random mod 100 '<' 10
+    ;;
+  netem)
+    for pair in "$m vm" "$v vv"; do
+      read -r ns dev <<< "$pair"
+      if ! ip netns exec "$ns" tc qdisc add dev "$dev" root netem delay 30ms loss 10% 2> "$work/tc.err"; then
+        echo "SKIP: tc netem is not available here ($(cat "$work/tc.err")); it runs inside user-mode Linux"
+        exit 77
+      fi
+    done
+    ;;
+  cut) park_after=20 ;;  # the master waits out the cut instead of parking
+  discovery)
+    command -v fastdds > /dev/null || fail "fastdds (package fastdds-tools) not found"
+    for pair in "$m vm" "$v vv"; do
+      read -r ns dev <<< "$pair"
+      nft_drop "$ns" "$dev" ip daddr 224.0.0.0/4
+    done
+    # The server on the master's host, from the shipped profile (on the LAN transport).
+    profiles=$(cd "$(dirname "$0")/../../deploy/dds" && pwd)/teleop_profiles.xml
+    start server ip netns exec "$m" stdbuf -oL fast-discovery-server -x "discovery-server@$profiles"
+    wait_for_line "$work/server.log" "Server is running" 400 || fail "the discovery server did not start"
+    master_dds=(--profile discovery-client --interface "$master_ip" --discovery-server "$master_ip:11811")
+    slave_dds=(--profile discovery-client --interface "$vehicle_ip" --discovery-server "$master_ip:11811")
+    ;;
+  *) fail "unknown mode $mode" ;;
+esac
+
+start slave ip netns exec "$v" "$slave" --sim --dds --domain "$domain" "${slave_dds[@]}" \
+  --scenario "$scenario" --duration 60 --priority 0 --log "$work/slave.csv"
+start master ip netns exec "$m" "$master" drive --domain "$domain" "${master_dds[@]}" \
+  --driver-scenario "$scenario" --duration 60 --out "$work/master" \
+  --park-after-vehicle-loss "$park_after"
+wait_for_line "$work/slave.log" "mode driving" 2400 || fail "the slave never started driving"
+armed_t=$(grep -m1 "mode driving" "$work/slave.log" | sed -E 's/^t=([0-9.]+) s.*/\1/')
+echo "armed at slave time $armed_t s"
+
+if [[ $mode == cut ]]; then
+  sleep 3
+  cut_at=$(now_s)
+  ip -n "$v" link set vv down || fail "cut"
+  wait_for_line "$work/slave.log" "stop cause link_loss" 400 || fail "the slave did not notice the cut"
+  awk -v a="$cut_at" -v b="$(now_s)" 'BEGIN { d = b - a
+    printf "link down -> link-loss stop seen: %.3f s\n", d; exit !(d <= 1.1) }' ||
+    fail "the link loss took longer than 0.1 s + 1 s of margin to notice"
+  sleep 3
+  ip -n "$v" link set vv up || fail "restore"
+  echo "link up again; the operator re-arms at scenario time 14 s"
+  # Past the re-arm at 14 s and a few seconds of driving after it.
+  rearm_t=$(awk -v a="$armed_t" 'BEGIN { print a + 13.5 }')
+  wait_for_line "$work/slave.log" "stop cause none" 1 > /dev/null
+  for _ in $(seq 1 600); do
+    last_t=$(tail -n 1 "$work/slave.csv" | cut -d, -f1)
+    awk -v l="$last_t" -v r="$rearm_t" 'BEGIN { exit !(l > r + 4) }' && break
+    sleep 0.05
+  done
+else
+  sleep 10
+fi
+
+# The window the checks look at ends here: stopping the master ends the operator's commands,
+# which the slave then rightly takes for a link loss.
+window_end_t=$(tail -n 1 "$work/slave.csv" | cut -d, -f1)
+kill -TERM "$master_pid"
+wait_exit "$master_pid" 40
+[[ $exit_status -eq 0 ]] || fail "teleop-master drive exited with $exit_status"
+kill -TERM "$slave_pid"
+wait_exit "$slave_pid" 10
+[[ $exit_status -eq 0 ]] || fail "teleop-slave exited with $exit_status"
+case $mode in
+  loss) echo "nftables dropped $(nft_dropped "$m") datagrams leaving the master's host, $(nft_dropped "$v") leaving the vehicle's" ;;
+  netem) ip netns exec "$m" tc -s qdisc show dev vm | head -n 3 ;;
+esac
+
+t_col=$(csv_column "$work/slave.csv" t_s)
+cause_col=$(csv_column "$work/slave.csv" stop_cause)
+speed_col=$(csv_column "$work/slave.csv" speed_mps)
+if [[ $mode == cut ]]; then
+  check_link_loss_stop "$work/slave.csv" "$rearm_t" > "$work/stop.txt"
+  stop_status=$?
+  cat "$work/stop.txt"
+  [[ $stop_status -eq 0 ]] || fail "the vehicle did not stop, or drove before the re-arm"
+  grep -q "driving again" "$work/stop.txt" || fail "the slave did not drive again after the re-arm"
+else
+  # No link-loss stop while the master ran, and driving at the end of that window.
+  awk -F, -v t="$t_col" -v c="$cause_col" -v s="$speed_col" -v end="$window_end_t" '
+    NR == 1 || $t + 0 > end + 0 { next }
+    $c == "link_loss" && lost == "" { lost = $t }
+    { v = $s }
+    END {
+      if (lost != "") { printf "FAIL: a link-loss stop at t=%s s\n", lost; exit 1 }
+      printf "no link-loss stop in %.1f s; vehicle speed at the end: %.2f m/s\n", end, v
+      exit !(v > 0.5) }' "$work/slave.csv" || fail "the vehicle did not keep driving"
+fi
+# The cues kept coming: the share of the engaged ticks after the first cue that had a fresh one.
+mode_col=$(csv_column "$work/master/platform.csv" mode)
+fresh_col=$(csv_column "$work/master/platform.csv" cue_fresh)
+[[ -n $fresh_col && -n $mode_col ]] || fail "platform.csv has no mode or cue_fresh column"
+awk -F, -v f="$fresh_col" -v m="$mode_col" -v need="$([[ $mode == cut ]] && echo 0.5 || echo 0.9)" '
+  NR == 1 { next }
+  $f == 1 { started = 1 }
+  started && $m == "engaged" { n++; fresh += ($f == 1) }
+  END { share = n ? fresh / n : 0
+        printf "cue fresh on %.1f %% of %d engaged ticks since the first cue\n", 100 * share, n
+        exit !(share >= need) }' "$work/master/platform.csv" || fail "the cues did not keep coming"
+echo "PASS"
