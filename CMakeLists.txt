@@ -27,13 +27,26 @@ find_package(Threads REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 
-# Where the binaries look for their default configuration: the source tree when run from a
-# build, the installed copy otherwise (see common/core/src/default_paths.cpp).
+# Where the binaries look for their default configuration and DDS profiles: the source tree
+# when run from this build tree, the installed copy otherwise (common/core/src/default_paths.cpp).
+# The configuration installs to <prefix>/<sysconfdir>/teleop (dds/ below it; deploy/CMakeLists.txt);
+# an installed binary finds it relative to itself (TELEOP_BIN_TO_CONFIG_DIR), so that a tree
+# installed with another --prefix or a DESTDIR reads its own copy, and else at the prefix
+# configured here. A package for /usr sets CMAKE_INSTALL_SYSCONFDIR=/etc (absolute).
 set(TELEOP_SOURCE_CONFIG_DIR "${PROJECT_SOURCE_DIR}/deploy/config")
-set(TELEOP_INSTALLED_CONFIG_DIR "${CMAKE_INSTALL_FULL_SYSCONFDIR}/teleop")
-# Likewise for the DDS profiles (see common/dds/src/default_profiles_path.cpp).
 set(TELEOP_SOURCE_DDS_DIR "${PROJECT_SOURCE_DIR}/deploy/dds")
-set(TELEOP_INSTALLED_DDS_DIR "${CMAKE_INSTALL_FULL_SYSCONFDIR}/teleop/dds")
+set(TELEOP_CONFIG_INSTALL_DIR "${CMAKE_INSTALL_SYSCONFDIR}/teleop")
+if(IS_ABSOLUTE "${CMAKE_INSTALL_SYSCONFDIR}")
+  set(TELEOP_INSTALLED_CONFIG_DIR "${TELEOP_CONFIG_INSTALL_DIR}")
+else()
+  set(TELEOP_INSTALLED_CONFIG_DIR "${CMAKE_INSTALL_PREFIX}/${TELEOP_CONFIG_INSTALL_DIR}")
+endif()
+if(IS_ABSOLUTE "${CMAKE_INSTALL_SYSCONFDIR}" OR IS_ABSOLUTE "${CMAKE_INSTALL_BINDIR}")
+  set(TELEOP_BIN_TO_CONFIG_DIR "")
+else()
+  file(RELATIVE_PATH TELEOP_BIN_TO_CONFIG_DIR "/prefix/${CMAKE_INSTALL_BINDIR}"
+    "/prefix/${TELEOP_CONFIG_INSTALL_DIR}")
+endif()
 
 if(TELEOP_BUILD_TESTS)
   enable_testing()
@@ -45,12 +58,9 @@ add_subdirectory(common)
 add_subdirectory(master)
 add_subdirectory(slave)
 add_subdirectory(spy)
+# The deployment: configuration, DDS profiles, systemd units, the CAN bring-up script.
+add_subdirectory(deploy)
 
 if(TELEOP_BUILD_TESTS OR TELEOP_BUILD_BENCHMARKS)
   add_subdirectory(tests)
 endif()
-
-install(FILES deploy/config/platform.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/teleop)
-install(FILES deploy/config/slave.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/teleop)
-install(FILES deploy/config/operator.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/teleop)
-install(FILES deploy/dds/teleop_profiles.xml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/teleop/dds)

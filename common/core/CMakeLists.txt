@@ -9,5 +9,7 @@ target_include_directories(teleop_core PUBLIC
 target_link_libraries(teleop_core PUBLIC Threads::Threads PRIVATE yaml-cpp)
 target_compile_definitions(teleop_core PRIVATE
   TELEOP_SOURCE_CONFIG_DIR="${TELEOP_SOURCE_CONFIG_DIR}"
-  TELEOP_INSTALLED_CONFIG_DIR="${TELEOP_INSTALLED_CONFIG_DIR}")
+  TELEOP_INSTALLED_CONFIG_DIR="${TELEOP_INSTALLED_CONFIG_DIR}"
+  TELEOP_BIN_TO_CONFIG_DIR="${TELEOP_BIN_TO_CONFIG_DIR}"
+  TELEOP_BUILD_DIR="${PROJECT_BINARY_DIR}")
 teleop_set_warnings(teleop_core)

@@ -18,8 +18,7 @@ target_include_directories(teleop_dds PUBLIC
 # Participant::Native() (the spy) link fastrtps themselves.
 target_link_libraries(teleop_dds
   PUBLIC teleop::messages
-  PRIVATE teleop::idl fastrtps fastcdr Threads::Threads)
-target_compile_definitions(teleop_dds PRIVATE
-  TELEOP_SOURCE_DDS_DIR="${TELEOP_SOURCE_DDS_DIR}"
-  TELEOP_INSTALLED_DDS_DIR="${TELEOP_INSTALLED_DDS_DIR}")
+  PRIVATE teleop::core teleop::idl fastrtps fastcdr Threads::Threads)
+# The installed copy is found by teleop::DefaultDeployDir (common/core).
+target_compile_definitions(teleop_dds PRIVATE TELEOP_SOURCE_DDS_DIR="${TELEOP_SOURCE_DDS_DIR}")
 teleop_set_warnings(teleop_dds)

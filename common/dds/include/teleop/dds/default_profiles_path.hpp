@@ -6,10 +6,10 @@
 
 namespace teleop::dds {
 
-/// The default DDS profiles file, `teleop_profiles.xml`: the source tree's `deploy/dds/` when
-/// it exists (running from a build), else the installed copy under `<sysconfdir>/teleop/dds/`.
-/// The environment variable TELEOP_DDS_DIR overrides both. Does not check that the file
-/// exists; Participant does.
+/// The default DDS profiles file, `teleop_profiles.xml`: the source tree's `deploy/dds/` for a
+/// binary of the build tree, else the installed copy under `<sysconfdir>/teleop/dds/` (found
+/// beside the executable's tree first; see teleop::DefaultDeployDir). The environment variable
+/// TELEOP_DDS_DIR overrides both. Does not check that the file exists; Participant does.
 [[nodiscard]] std::filesystem::path DefaultProfilesPath();
 
 }  // namespace teleop::dds

@@ -1,0 +1,12 @@
+# The deployment (deploy/): the CAN bring-up script against a fake ip, and `cmake --install`
+# of this build tree into a DESTDIR. The script's real kernel path runs in tests/uml.
+add_test(NAME deploy.can_up
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can_up_test.sh ${PROJECT_SOURCE_DIR}/deploy/can/can-up.sh
+    ${CMAKE_CURRENT_SOURCE_DIR}/fake_ip.sh)
+# Needs the whole tree built (it installs it), as `ctest` after a full build has it.
+add_test(NAME deploy.install
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
+    ${CMAKE_INSTALL_PREFIX} ${CMAKE_INSTALL_BINDIR} ${CMAKE_INSTALL_SBINDIR}
+    ${TELEOP_CONFIG_INSTALL_DIR} ${TELEOP_SYSTEMD_UNIT_DIR} ${TELEOP_SYSUSERS_DIR}
+    ${CMAKE_INSTALL_DATADIR})
+set_tests_properties(deploy.install PROPERTIES TIMEOUT 300)
