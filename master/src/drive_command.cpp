@@ -82,7 +82,8 @@ messages::PlatformMode ToMessageMode(PlatformMode mode, std::uint32_t faults) no
     case PlatformMode::kOff: return messages::PlatformMode::kInit;
     case PlatformMode::kHoming: return messages::PlatformMode::kHoming;
     case PlatformMode::kParked:
-      return faults == kFaultNone ? messages::PlatformMode::kParked : messages::PlatformMode::kFault;
+      return faults == kFaultNone ? messages::PlatformMode::kParked
+                                  : messages::PlatformMode::kFault;
     case PlatformMode::kEngaged: return messages::PlatformMode::kRunning;
     case PlatformMode::kParking: return messages::PlatformMode::kParking;
   }
@@ -270,7 +271,8 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
   dds::HealthPublisher health{participant, {.system_id = options.platform_id,
                                             .role = messages::Role::kMaster,
                                             .period = std::chrono::milliseconds{500}}};
-  health.Update(static_cast<std::uint16_t>(PlatformMode::kOff), PlatformModeName(PlatformMode::kOff),
+  health.Update(static_cast<std::uint16_t>(PlatformMode::kOff),
+                PlatformModeName(PlatformMode::kOff),
                 kFaultNone, kFaultNone);
 
   std::optional<DriverPublisher> driver;
@@ -317,7 +319,8 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
       ++summary.platform_states_published;
     }
     if (s.mode != last_mode || s.faults != last_faults) {
-      log << "teleop-master drive: " << PlatformModeName(s.mode) << ", faults: " << FaultList(s.faults)
+      log << "teleop-master drive: " << PlatformModeName(s.mode)
+          << ", faults: " << FaultList(s.faults)
           << std::endl;  // flushed: whoever watches the log sees the mode change now
       last_mode = s.mode;
       last_faults = s.faults;

@@ -5,8 +5,9 @@
 // leg_lengths.png, tracking_error.png).
 //
 // platform.csv columns: t_s (loop time since the first snapshot), mode (a name), latched_faults
-// (the bit mask), cue_fresh (0/1), cue_engagement, vehicle_age_ms (empty before any vehicle
-// state), the cue input (specific_force_{x,y,z}_mps2, angular_rate_{x,y,z}_radps, in V),
+// (the bit mask), cue_fresh (0/1), cue_engagement, vehicle_age_ms, the cue input the washout
+// was given (specific_force_{x,y,z}_mps2, angular_rate_{x,y,z}_radps, in V; these seven are
+// empty before the first vehicle state),
 // cmd_/enc_/pot_ pose (x_m, y_m, z_m, roll_rad, pitch_rad, yaw_rad, in A),
 // leg_cmd1..6_m, leg_enc1..6_m.
 

@@ -91,6 +91,7 @@ TEST_F(DriveRecordTest, WritesOneCsvRowPerSnapshotTheSummaryAndThePlots) {
     snapshot.mode = row < 10 ? PlatformMode::kHoming : PlatformMode::kEngaged;
     snapshot.cue_fresh = row >= 20;
     snapshot.vehicle_age_s = row < 20 ? std::numeric_limits<double>::infinity() : 0.004;
+    snapshot.vehicle_samples = row < 20 ? 0 : static_cast<std::uint64_t>(row - 19);
     snapshot.cue_specific_force_V_mps2 = {0.01 * row, 0.0, 9.80665};
     snapshot.commanded_pose[1] = config_.home[1] + 1e-4 * row;
     record.Append(snapshot);
@@ -133,8 +134,8 @@ TEST_F(DriveRecordTest, WritesOneCsvRowPerSnapshotTheSummaryAndThePlots) {
     ++rows;
   }
   EXPECT_EQ(rows, 50);
-  // Time from the first row; no age before a vehicle state; the age in ms after.
-  EXPECT_EQ(first.rfind("0,homing,0,0,0,,0,", 0), 0U) << first;
+  // Time from the first row; no age or cue input before a vehicle state; the age in ms after.
+  EXPECT_EQ(first.rfind("0,homing,0,0,0,,,,,,,,", 0), 0U) << first;
   EXPECT_EQ(last.rfind("0.98,engaged,0,1,0,4,0.49,0,9.80665,", 0), 0U) << last;
 
   const nlohmann::json json = nlohmann::json::parse(ReadFile(dir / "master_summary.json"));
