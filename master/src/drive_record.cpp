@@ -100,7 +100,10 @@ void DriveRecord::Append(const LoopSnapshot& snapshot) {
   if (!have_start_) {
     have_start_ = true;
     start_s_ = snapshot.now_s;
+  } else if (snapshot.now_s == last_now_s_) {
+    return;  // a late supervisor catching up on its ticks: no newer cycle, no new row
   }
+  last_now_s_ = snapshot.now_s;
   csv_ << snapshot.now_s - start_s_ << ',' << PlatformModeName(snapshot.mode) << ','
        << snapshot.faults << ',' << (snapshot.cue_fresh ? 1 : 0) << ',' << snapshot.cue_engagement
        << ',';

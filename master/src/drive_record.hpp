@@ -29,7 +29,8 @@ class DriveRecord {
   /// the platform's home pose, the zero of the pose plots.
   DriveRecord(std::filesystem::path dir, std::string gnuplot, const kinematics::PoseVector& home);
 
-  /// One row from `snapshot`. Supervisor thread; not real-time.
+  /// One row from `snapshot`, unless it is the same cycle as the previous row's (a supervisor
+  /// catching up on late ticks). Supervisor thread; not real-time.
   void Append(const LoopSnapshot& snapshot);
 
   /// Closes platform.csv, writes master_summary.json and the plots. Returns an empty string,
@@ -45,6 +46,7 @@ class DriveRecord {
   std::ofstream csv_;
   bool have_start_ = false;
   double start_s_ = 0.0;
+  double last_now_s_ = 0.0;
 };
 
 /// master_summary.json's text for `summary` (an object with exactly the keys the README

@@ -95,6 +95,7 @@ TEST_F(DriveRecordTest, WritesOneCsvRowPerSnapshotTheSummaryAndThePlots) {
     snapshot.cue_specific_force_V_mps2 = {0.01 * row, 0.0, 9.80665};
     snapshot.commanded_pose[1] = config_.home[1] + 1e-4 * row;
     record.Append(snapshot);
+    record.Append(snapshot);  // a late tick finds the same cycle again: no second row
     snapshot.now_s += 0.02;
   }
   DriveSummary summary;
