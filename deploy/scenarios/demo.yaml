@@ -1,11 +1,13 @@
-# The demo drive (issue 6): drive off, a left turn, a parked van ahead that the safety
-# supervisor must stop for (the scripted driver keeps the throttle on), then the operator's
-# emergency stop. World frame W: x east, y north, metres; the vehicle starts at the origin
-# facing east. Format: common/vehicle/include/teleop/vehicle/scenario.hpp.
+# The demo drive (issue 7): drive off, a left turn of about 90 deg onto the road north, a bump
+# across that road, a parked van ahead that the safety supervisor must stop for (the scripted
+# driver keeps the throttle on), then the operator's emergency stop. World frame W: x east,
+# y north, metres; the vehicle starts at the origin facing east. Format:
+# common/vehicle/include/teleop/vehicle/scenario.hpp. Tuned against the slave's real cycle
+# (tests/slave/slave_vehicle_test.cpp plays it and checks each step).
 
 name: demo
-description: "Drive off, turn left, stop for the parked van ahead, emergency stop."
-duration_s: 28
+description: "Drive off, turn left, cross a bump, stop for the parked van ahead, emergency stop."
+duration_s: 25
 
 start: {x_m: 0, y_m: 0, yaw_deg: 0}
 
@@ -15,13 +17,20 @@ obstacles:
   obstacle_2: {shape: segment, from_m: [-5, 2.5], to_m: [4, 2.5]}
   # A lamp post on the outside of the left turn.
   obstacle_3: {shape: circle, center_m: [11, 1], radius_m: 0.15}
-  # Kerbs of the road north after the turn.
-  obstacle_4: {shape: segment, from_m: [5.5, 6], to_m: [5.5, 45]}
-  obstacle_5: {shape: segment, from_m: [10.7, 6], to_m: [10.7, 45]}
+  # Kerbs of the road north after the turn, 7 m apart: the front ultrasonic sensors' cones
+  # reach a kerb 2.6 m to the side of the lane's centre line at about 4.7 m ahead, beyond the
+  # stopping distance at the demo's speed (narrower, the supervisor would stop for a kerb).
+  obstacle_4: {shape: segment, from_m: [4.6, 6], to_m: [4.6, 45]}
+  obstacle_5: {shape: segment, from_m: [11.6, 6], to_m: [11.6, 45]}
   # The van parked in the lane (2 m wide, 5 m long), its rear 27.5 m north.
   obstacle_6: {shape: box, center_m: [8.1, 30], half_extents_m: [1.0, 2.5], yaw_deg: 0}
   # A wall closing the road.
   obstacle_7: {shape: box, center_m: [8, 45], half_extents_m: [6, 0.3], yaw_deg: 0}
+
+bumps:
+  # The thesis' bump (1 m long, 5 cm high) across the road north, from its west kerb (a
+  # north-bound driver's right) to its east kerb.
+  bump_1: {from_m: [4.6, 14], to_m: [11.6, 14], length_m: 1.0, height_m: 0.05, side: both}
 
 timeline:
   # Armed: dead-man held, drive selected, foot on the brake (the supervisor's safe first
@@ -31,14 +40,17 @@ timeline:
   # Drive off.
   event_2: {time_s: 1, brake_fraction: 0, throttle_fraction: 0.4}
   # Ease off and turn left onto the road north (about 90 deg).
-  event_3: {time_s: 4, throttle_fraction: 0.12, steering_angle_deg: 20}
+  event_3: {time_s: 4.3, throttle_fraction: 0.12, steering_angle_deg: 20}
   # Straighten out.
-  event_4: {time_s: 7, steering_angle_deg: 0}
-  # Accelerate towards the parked van: the driver does not brake, the supervisor must
-  # (the vehicle reaches it at about 14 s and 4.5 m/s).
-  event_5: {time_s: 8, throttle_fraction: 0.3}
-  # The operator lifts off and hits the emergency stop.
-  event_6: {time_s: 18, throttle_fraction: 0}
-  event_7: {time_s: 20, emergency_stop: true}
+  event_4: {time_s: 7.35, steering_angle_deg: 0}
+  # Accelerate over the bump (crossed at about 3.7 m/s, 11 s) towards the parked van: the
+  # driver does not brake, the supervisor must (it stops at about 12.7 s from 4.2 m/s, 0.8 m
+  # short of the van).
+  event_5: {time_s: 7.75, throttle_fraction: 0.3}
+  # The operator lifts off (the obstacle stop, not latched, ends at standstill once the throttle
+  # is released and the stopping distance is clear) and hits the emergency stop (latched: it
+  # stays to the end).
+  event_6: {time_s: 16, throttle_fraction: 0}
+  event_7: {time_s: 18, emergency_stop: true}
   # Parked.
-  event_8: {time_s: 25, enable: false, gear: park, brake_fraction: 1}
+  event_8: {time_s: 22, enable: false, gear: park, brake_fraction: 1}

@@ -50,6 +50,7 @@ struct Options {
   std::string vehicle_config;
   std::optional<double> duration_s;
   std::string log;
+  std::string summary;
   std::optional<double> link_loss_at_s;
   std::vector<std::string> faults;
   std::uint64_t seed = 1;
@@ -79,6 +80,12 @@ std::string MissingScenario(const Options& options) {
     return "--link-loss-at needs --scenario: it stops the scenario's scripted driver";
   }
   return {};
+}
+
+// The monotonic clock (s); real-time safe.
+double SteadySeconds() noexcept {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 int Run(const Options& options) {
@@ -166,8 +173,10 @@ int Run(const Options& options) {
       period,
       [&](double now_s) {
         if (emulator) emulator->Step(now_s);
+        // The clock around the step, for the summary's time from a command to its CAN frame.
+        const double step_start_s = SteadySeconds();
         const slave::SlaveStepResult& result = controller.Step(now_s);
-        log.Push(result);
+        log.Push(result, step_start_s, SteadySeconds());
         if (publisher) {
           outputs.Write({result.vehicle_state, result.ranges, result.supervisor.mode,
                          result.supervisor.latched_faults});
@@ -228,6 +237,12 @@ int Run(const Options& options) {
                   v.x_W_m, v.y_W_m, v.yaw_WV_rad, v.speed_mps);
     std::cout << line;
   }
+  if (!options.summary.empty()) {
+    std::ofstream summary(options.summary);
+    summary << log.summary().ToJson(log.dropped());
+    if (!summary.flush()) throw std::runtime_error("cannot write the summary " + options.summary);
+    std::cout << "teleop-slave: summary in " << options.summary << '\n';
+  }
   std::cout.flush();
   return 0;
 }
@@ -258,6 +273,9 @@ int main(int argc, char** argv) {
                  "SIGTERM)")
       ->check(CLI::PositiveNumber);
   app.add_option("--log", options.log, "CSV of every cycle's decoded CAN values and commands");
+  app.add_option("--summary", options.summary,
+                 "JSON summary of the run at its end: distance, top speed, every stop and why, "
+                 "operator -> vehicle latency, rejected commands, faults, final mode");
   app.add_option("--link-loss-at", options.link_loss_at_s,
                  "the scripted driver stops sending at this scenario time (s)")
       ->check(CLI::NonNegativeNumber);

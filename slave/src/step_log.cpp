@@ -84,7 +84,7 @@ void StepLog::Stop() {
 }
 
 void StepLog::Run() {
-  SlaveStepResult r;
+  StepRecord r;
   for (;;) {
     bool any = false;
     while (ring_.TryPop(r)) {
@@ -99,7 +99,9 @@ void StepLog::Run() {
   }
 }
 
-void StepLog::Write(const SlaveStepResult& r) {
+void StepLog::Write(const StepRecord& record) {
+  summary_.Add(record);
+  const SlaveStepResult& r = record.result;
   const SupervisorOutput& s = r.supervisor;
   if (!has_previous_) origin_s_ = r.now_s;
   const double t_s = r.now_s - origin_s_;

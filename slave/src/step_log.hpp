@@ -1,7 +1,8 @@
 #pragma once
 // The hand-off from the slave's loop thread to its log thread: the loop pushes each cycle's
 // result into a fixed ring without blocking or allocating (a full ring drops the record and
-// counts it); the log thread writes the CSV and reports mode changes.
+// counts it); the log thread writes the CSV, reports mode changes and accumulates the run's
+// summary (run_summary.hpp).
 
 #include <atomic>
 #include <cstddef>
@@ -11,6 +12,7 @@
 #include <string>
 #include <thread>
 
+#include "run_summary.hpp"
 #include "teleop/slave/slave_controller.hpp"
 
 namespace teleop::slave {
@@ -58,23 +60,28 @@ class StepLog {
   StepLog(const StepLog&) = delete;
   StepLog& operator=(const StepLog&) = delete;
 
-  /// From the loop thread. Real-time safe.
-  void Push(const SlaveStepResult& result) noexcept {
-    if (!ring_.TryPush(result)) dropped_.fetch_add(1, std::memory_order_relaxed);
+  /// From the loop thread, with the loop's clock read before and after the step (s).
+  /// Real-time safe.
+  void Push(const SlaveStepResult& result, double step_start_s, double step_end_s) noexcept {
+    if (!ring_.TryPush(StepRecord{result, step_start_s, step_end_s})) {
+      dropped_.fetch_add(1, std::memory_order_relaxed);
+    }
   }
   /// Writes what is left and joins the thread.
   void Stop();
   [[nodiscard]] std::uint64_t dropped() const noexcept { return dropped_.load(); }
   /// The loop time of the first record (times in the log count from it); read after Stop().
   [[nodiscard]] double origin_s() const noexcept { return origin_s_; }
+  /// The run's summary over every record written; read after Stop().
+  [[nodiscard]] const RunSummary& summary() const noexcept { return summary_; }
 
  private:
   void Run();
-  void Write(const SlaveStepResult& r);
+  void Write(const StepRecord& record);
 
   std::ostream* csv_;
   std::ostream& events_;
-  SpscRing<SlaveStepResult> ring_;
+  SpscRing<StepRecord> ring_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> dropped_{0};
   bool has_previous_ = false;
@@ -82,6 +89,7 @@ class StepLog {
   SupervisorMode previous_mode_ = SupervisorMode::kStandby;
   StopCause previous_cause_ = StopCause::kNone;
   std::uint32_t previous_faults_ = 0;
+  RunSummary summary_;
   std::thread thread_;
 };
 

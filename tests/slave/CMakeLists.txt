@@ -36,3 +36,10 @@ add_dependencies(slave_dds_tests teleop-slave)
 add_test(NAME slave.scenario_options
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slave_scenario_options_test.sh
     $<TARGET_FILE:teleop-slave> ${PROJECT_SOURCE_DIR}/deploy/scenarios/slave_drive.yaml)
+# teleop-slave --summary through the real binary (its simulated vehicle, no DDS).
+teleop_add_gtest(slave_summary_tests
+  SOURCES slave_summary_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(slave_summary_tests PRIVATE
+  TELEOP_SLAVE_BINARY="$<TARGET_FILE:teleop-slave>")
+add_dependencies(slave_summary_tests teleop-slave)

@@ -5,6 +5,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <vector>
 #include <memory>
 #include <optional>
 #include <string>
@@ -237,6 +244,88 @@ TEST(SlaveVehicle, TheImuFramesCarryTheBumpsHeaveAndPitch) {
   EXPECT_GT(flat.f_z_min, kG - 0.2);
   EXPECT_LT(flat.pitch_rate_abs, 0.02);
   EXPECT_LT(flat.roll_rate_abs, 0.02);
+}
+
+// The demo's scenario (deploy/scenarios/demo.yaml) through the slave's real cycle in
+// simulated time, as `teleop-slave --sim --scenario deploy/scenarios/demo.yaml` drives it:
+// drive off, a left turn of about 90 deg onto the road north, the bump, the parked van the
+// supervisor stops for while the driver keeps the throttle open (and no stop before it), then
+// the operator's emergency stop. TELEOP_TRACE=1 prints the run every 0.5 s.
+TEST(SlaveVehicle, TheDemoTurnsCrossesTheBumpAndStopsForTheVanThenTheEmergencyStop) {
+  const std::filesystem::path demo =
+      std::filesystem::path{TELEOP_SLAVE_YAML}.parent_path().parent_path() / "scenarios" /
+      "demo.yaml";
+  std::ifstream in(demo);
+  ASSERT_TRUE(in.good()) << demo;
+  std::stringstream text;
+  text << in.rdbuf();
+  Rig rig(text.str());
+  const vehicle::Scenario scenario = vehicle::ParseScenario(text.str(), demo.string());
+  ASSERT_EQ(scenario.world.bumps.size(), 1U);
+  const vehicle::RoadBump& bump = scenario.world.bumps[0];
+  const bool trace = std::getenv("TELEOP_TRACE") != nullptr;
+
+  struct Stop {
+    double t_s;
+    SupervisorMode mode;
+    double x_m, y_m, speed_mps;
+  };
+  std::vector<Stop> stops;
+  SupervisorMode previous = SupervisorMode::kStandby;
+  double max_yaw_rad = 0.0, bump_speed_mps = 0.0, f_z_max = 0.0, pitch_rate_abs = 0.0;
+  double top_speed_mps = 0.0;
+  rig.RunUntil(scenario.duration_s, [&](const SlaveStepResult& r) {
+    const vehicle::VehicleState& v = rig.vehicle();
+    max_yaw_rad = std::max(max_yaw_rad, v.yaw_WV_rad);
+    top_speed_mps = std::max(top_speed_mps, v.speed_mps);
+    const SupervisorMode mode = r.supervisor.mode;
+    if (mode != previous && mode != SupervisorMode::kDriving) {
+      stops.push_back({r.now_s, mode, v.x_W_m, v.y_W_m, v.speed_mps});
+    }
+    previous = mode;
+    // The bump lies across the road north: the rear axle crosses its crest line.
+    if (std::abs(v.y_W_m - bump.p_WoA_W_m.y()) < 0.05) bump_speed_mps = v.speed_mps;
+    if (std::abs(v.y_W_m - bump.p_WoA_W_m.y()) < 4.0) {
+      f_z_max = std::max(f_z_max, r.vehicle_state.specific_force_V_mps2[2]);
+      pitch_rate_abs = std::max(pitch_rate_abs, std::abs(r.vehicle_state.angular_rate_V_radps[1]));
+    }
+    if (trace && (std::fmod(r.now_s + 1e-9, 0.5) < kPeriod_s || false)) {
+      const auto range = [&r](std::size_t i) {
+        return r.ranges.ultrasonic_valid[i] ? r.ranges.ultrasonic_range_m[i] : -1.0;
+      };
+      std::printf("t=%5.2f %-15s x=%6.2f y=%6.2f yaw=%6.1f deg v=%4.2f laser=%5.2f "
+                  "ultrasonic front %5.2f %5.2f\n",
+                  r.now_s, ToString(mode), v.x_W_m, v.y_W_m,
+                  v.yaw_WV_rad * 180.0 / std::numbers::pi, v.speed_mps,
+                  r.ranges.laser_valid ? r.ranges.laser_range_m : -1.0, range(0), range(1));
+    }
+  });
+  for (const Stop& stop : stops) {
+    std::printf("stop at %.2f s: %s at (%.2f, %.2f), %.2f m/s\n", stop.t_s, ToString(stop.mode),
+                stop.x_m, stop.y_m, stop.speed_mps);
+  }
+  std::printf("demo: turn %.1f deg, bump crossed at %.2f m/s (f_z up to %.2f m/s^2, pitch rate "
+              "%.2f rad/s), top speed %.2f m/s\n",
+              max_yaw_rad * 180.0 / std::numbers::pi, bump_speed_mps, f_z_max, pitch_rate_abs,
+              top_speed_mps);
+  // The turn is about 90 deg.
+  EXPECT_NEAR(max_yaw_rad, std::numbers::pi / 2.0, 0.1);
+  // The bump is crossed at speed and felt.
+  EXPECT_GT(bump_speed_mps, 1.5);
+  EXPECT_GT(f_z_max, 9.80665 + 1.0);
+  EXPECT_GT(pitch_rate_abs, 0.1);
+  // Exactly two stops: the van (the obstacle stop, moving, in the lane short of the van's rear
+  // at y = 27.5 m; the laser sits 1.95 m ahead of V), then the emergency stop.
+  ASSERT_EQ(stops.size(), 2U);
+  EXPECT_EQ(stops[0].mode, SupervisorMode::kObstacleStop);
+  EXPECT_GT(stops[0].speed_mps, 1.5);
+  EXPECT_GT(stops[0].y_m, 15.0);
+  EXPECT_EQ(stops[1].mode, SupervisorMode::kEmergencyStop);
+  EXPECT_EQ(rig.last().supervisor.mode, SupervisorMode::kEmergencyStop);
+  EXPECT_LT(rig.vehicle().y_W_m + 1.95, 27.5);
+  EXPECT_GT(rig.vehicle().x_W_m, 4.6 + 0.6);
+  EXPECT_LT(rig.vehicle().x_W_m, 11.6 - 0.6);
+  EXPECT_LT(std::abs(rig.vehicle().speed_mps), 0.01);
 }
 
 TEST(SlaveVehicle, LinkLossStopsUnderControlAndHolds) {

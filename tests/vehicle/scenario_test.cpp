@@ -150,22 +150,19 @@ struct DemoRun {
   double speed_at_estop_mps = 0;  // when the emergency stop is pressed
   double max_speed_mps = 0;
   double max_yaw_rad = -10;
-  bool obstacle_stopped = false;
   bool collided = false;
   VehicleState final_state;
 };
 
-// Plays the demo at 200 Hz. With `supervise`, a stand-in for the slave's obstacle rule: full
-// brake and no throttle while the laser reads less than the stopping distance at 3 m/s^2
-// plus 0.2 s of reaction plus 0.5 m.
-DemoRun PlayDemo(bool supervise) {
+// Plays the demo at 200 Hz open loop: the driver's inputs straight to the actuators, no
+// supervisor.
+DemoRun PlayDemo() {
   const VehicleModel m;
   const RangeSensorsModel sensors;
   const Scenario s = LoadScenario(kDemoPath);
   VehicleState state = RestState(m, s.start_x_W_m, s.start_y_W_m, s.start_yaw_WV_rad);
   NoiseSource noise(2026);
   DemoRun run;
-  bool latched = false;
   constexpr double kDt = 0.005;
   const int steps = static_cast<int>(std::lround(s.duration_s / kDt));
   for (int i = 0; i < steps; ++i) {
@@ -176,17 +173,7 @@ DemoRun PlayDemo(bool supervise) {
     if (laser.valid) {
       run.min_laser_m = std::min(run.min_laser_m, laser.range_m);
     }
-    ActuatorInputs in = ToActuators(m, script.driver);
-    const double v = state.speed_mps;
-    const double stopping_m = v * v / (2.0 * 3.0) + 0.2 * v + 0.5;
-    if (supervise && laser.valid && laser.range_m < stopping_m) {
-      latched = true;
-    }
-    if (latched) {
-      run.obstacle_stopped = true;
-      in.throttle = 0.0;
-      in.brake_cable_setpoint_m = m.brake.cable_full_travel_m;
-    }
+    const ActuatorInputs in = ToActuators(m, script.driver);
     if (script.driver.emergency_stop && run.speed_at_estop_mps == 0.0) {
       run.speed_at_estop_mps = std::max(state.speed_mps, 1e-12);
     }
@@ -205,29 +192,23 @@ TEST(ScenarioTest, DemoLoadsWithItsObstaclesAndTimeline) {
   EXPECT_EQ(s.world.boxes.size(), 2U);
   EXPECT_EQ(s.world.circles.size(), 1U);
   EXPECT_EQ(s.world.segments.size(), 4U);
+  EXPECT_EQ(s.world.bumps.size(), 1U);
   EXPECT_EQ(s.timeline.size(), 8U);
   EXPECT_TRUE(ScriptAt(s, 0.0).driver.enable);
   EXPECT_TRUE(ScriptAt(s, s.duration_s).driver.emergency_stop);
 }
 
 TEST(ScenarioTest, DemoDrivenOpenLoopRunsIntoTheVan) {
-  const DemoRun run = PlayDemo(false);
+  const DemoRun run = PlayDemo();
   EXPECT_GT(run.max_yaw_rad, 80.0 * std::numbers::pi / 180.0) << "the turn happened";
   EXPECT_GT(run.max_speed_mps, 2.0) << "drove off";
   EXPECT_LT(run.min_laser_m, 0.1) << "without a supervisor the script drives into the van";
   EXPECT_TRUE(run.collided);
 }
 
-TEST(ScenarioTest, DemoWithAnObstacleStopHaltsShortOfTheVan) {
-  const DemoRun run = PlayDemo(true);
-  EXPECT_TRUE(run.obstacle_stopped);
-  EXPECT_GT(run.min_laser_m, 0.3) << "stopped short";
-  EXPECT_FALSE(run.collided) << "clear of the kerbs, the lamp post and the van";
-  EXPECT_EQ(run.final_state.speed_mps, 0.0);
-  // Stopped in the lane short of the van's rear (y = 27.5 m), the laser 1.95 m ahead of V.
-  EXPECT_LT(run.final_state.y_W_m + 1.95, 27.5);
-  EXPECT_GT(run.final_state.y_W_m, 20.0);
-}
+// The demo with the slave's real supervisor and actuator loops (its obstacle stop short of the
+// van, no stop before it, the turn of about 90 deg, the bump) is checked where that loop lives:
+// tests/slave/slave_vehicle_test.cpp.
 
 }  // namespace
 }  // namespace teleop::vehicle

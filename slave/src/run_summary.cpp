@@ -1,0 +1,165 @@
+#include "run_summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "step_log.hpp"
+
+namespace teleop::slave {
+namespace {
+
+// A run of hours keeps at most this many latency samples each (8 MB); later ones are counted.
+constexpr std::size_t kMaxLatencySamples = std::size_t{1} << 20;
+
+constexpr std::array<const char*, kRejectionCount> kRejectionNames{
+    "not_finite", "out_of_range", "replayed", "out_of_order", "too_old", "from_the_future"};
+
+bool IsStop(SupervisorMode mode) noexcept {
+  return mode == SupervisorMode::kStopping || mode == SupervisorMode::kObstacleStop ||
+         mode == SupervisorMode::kEmergencyStop || mode == SupervisorMode::kFaultStop;
+}
+
+const char* StopCauseName(SupervisorMode mode, StopCause cause) noexcept {
+  switch (mode) {
+    case SupervisorMode::kObstacleStop: return "obstacle";
+    case SupervisorMode::kEmergencyStop: return "emergency_stop";
+    case SupervisorMode::kFaultStop: return "fault";
+    case SupervisorMode::kStopping:
+      return cause == StopCause::kLinkLoss ? "link_loss" : "dead_man_released";
+    default: return "none";
+  }
+}
+
+nlohmann::ordered_json ToJson(const LatencyStats& stats) {
+  return {{"samples", stats.count},
+          {"p50_ms", stats.p50_ms},
+          {"p99_ms", stats.p99_ms},
+          {"max_ms", stats.max_ms}};
+}
+
+}  // namespace
+
+LatencyStats ComputeLatencyStats(std::vector<double> samples_s) {
+  LatencyStats stats;
+  if (samples_s.empty()) return stats;
+  std::sort(samples_s.begin(), samples_s.end());
+  const auto rank = [&samples_s](double p) {
+    const auto n = static_cast<double>(samples_s.size());
+    const auto index = static_cast<std::size_t>(std::max(0.0, std::ceil(p * n) - 1.0));
+    return samples_s[std::min(index, samples_s.size() - 1)] * 1e3;
+  };
+  stats.count = samples_s.size();
+  stats.p50_ms = rank(0.50);
+  stats.p99_ms = rank(0.99);
+  stats.max_ms = samples_s.back() * 1e3;
+  return stats;
+}
+
+RunSummary::RunSummary() {
+  applied_latency_s_.reserve(4096);
+  frame_latency_s_.reserve(4096);
+}
+
+void RunSummary::Add(const StepRecord& record) {
+  const SlaveStepResult& r = record.result;
+  const SupervisorOutput& s = r.supervisor;
+  if (!has_previous_) origin_s_ = r.now_s;
+  const double t_s = r.now_s - origin_s_;
+  const double speed_mps = std::isfinite(r.speed_mps) ? r.speed_mps : 0.0;
+  // The distance is the integral of the slave's speed estimate over the cycles (each cycle's
+  // speed held since the previous one), the same sum a reader of the CSV log makes.
+  if (has_previous_) distance_m_ += std::abs(speed_mps) * (t_s - previous_t_s_);
+  top_speed_mps_ = std::max(top_speed_mps_, std::abs(speed_mps));
+
+  const bool entered_stop =
+      IsStop(s.mode) && (!has_previous_ || s.mode != previous_mode_ ||
+                         (s.mode == SupervisorMode::kStopping && s.stop_cause != previous_cause_));
+  if (entered_stop) {
+    StopEvent stop;
+    stop.t_s = t_s;
+    stop.cause = StopCauseName(s.mode, s.stop_cause);
+    if (s.mode == SupervisorMode::kEmergencyStop || s.mode == SupervisorMode::kFaultStop) {
+      const std::uint32_t fresh = s.latched_faults & ~previous_faults_;
+      stop.detail = FaultNames(fresh != 0 ? fresh : s.latched_faults);
+    }
+    stop.speed_mps = speed_mps;
+    stops_.push_back(std::move(stop));
+  }
+  ever_latched_ |= s.latched_faults;
+
+  // The operator -> vehicle latency of each accepted command: from its source stamp (on the
+  // loop's clock; on loopback the master's and the slave's clocks are one) to the cycle that
+  // took it, and to the end of that cycle's step, when its CAN command frames have been sent
+  // (every 5 ms command frame goes out in the cycle that computed it).
+  if (s.command_accepted) {
+    ++commands_accepted_;
+    const double applied_s = r.vehicle_state.last_command_age_s;
+    const double in_slave_s = std::max(0.0, record.step_end_s - record.step_start_s);
+    if (applied_latency_s_.size() < kMaxLatencySamples) {
+      applied_latency_s_.push_back(applied_s);
+      frame_latency_s_.push_back(applied_s + in_slave_s);
+    } else {
+      ++latency_samples_dropped_;
+    }
+  }
+
+  has_previous_ = true;
+  previous_t_s_ = t_s;
+  duration_s_ = t_s;
+  previous_mode_ = s.mode;
+  previous_cause_ = s.stop_cause;
+  previous_faults_ = s.latched_faults;
+  ++cycles_;
+  last_ = r;
+}
+
+std::string RunSummary::ToJson(std::uint64_t dropped_records) const {
+  nlohmann::ordered_json stops = nlohmann::ordered_json::array();
+  for (const StopEvent& stop : stops_) {
+    nlohmann::ordered_json entry{{"t_s", stop.t_s}, {"cause", stop.cause}, {"speed_mps", stop.speed_mps}};
+    if (!stop.detail.empty()) entry["faults"] = stop.detail;
+    stops.push_back(std::move(entry));
+  }
+  nlohmann::ordered_json rejected = nlohmann::ordered_json::object();
+  std::uint64_t rejected_total = 0;
+  for (std::size_t i = 0; i < kRejectionCount; ++i) {
+    rejected[kRejectionNames[i]] = last_.supervisor.rejected_counts[i];
+    rejected_total += last_.supervisor.rejected_counts[i];
+  }
+  const auto fault_list = [](std::uint32_t faults) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    if (faults == 0) return list;
+    const std::string names = FaultNames(faults);
+    std::size_t begin = 0;
+    while (begin <= names.size()) {
+      const std::size_t end = std::min(names.find(',', begin), names.size());
+      list.push_back(names.substr(begin, end - begin));
+      begin = end + 1;
+    }
+    return list;
+  };
+  nlohmann::ordered_json j{
+      {"duration_s", duration_s_},
+      {"cycles", cycles_},
+      {"log_records_dropped", dropped_records},
+      {"distance_m", distance_m_},
+      {"top_speed_mps", top_speed_mps_},
+      {"stops", std::move(stops)},
+      {"operator_to_vehicle_latency",
+       {{"commands_accepted", commands_accepted_},
+        {"samples_not_kept", latency_samples_dropped_},
+        {"to_applying_cycle", slave::ToJson(ComputeLatencyStats(applied_latency_s_))},
+        {"to_can_command_frame", slave::ToJson(ComputeLatencyStats(frame_latency_s_))}}},
+      {"rejected_commands", {{"total", rejected_total}, {"by_reason", std::move(rejected)}}},
+      {"refused_arm_requests", last_.supervisor.refused_arm_count},
+      {"latched_faults", fault_list(last_.supervisor.latched_faults)},
+      {"faults_latched_during_run", fault_list(ever_latched_)},
+      {"final_mode", slave::ToString(last_.supervisor.mode)},
+      {"final_stop_cause", ToString(last_.supervisor.stop_cause)},
+      {"final_speed_mps", last_.speed_mps}};
+  return j.dump(2) + "\n";
+}
+
+}  // namespace teleop::slave

@@ -1,0 +1,79 @@
+#pragma once
+// The run's closing summary (teleop-slave --summary FILE): what the vehicle did and how the
+// operator's commands reached it, accumulated by the log thread from every cycle's record (the
+// 200 Hz loop thread only pushes the records; it never computes or allocates for this).
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "teleop/slave/slave_controller.hpp"
+
+namespace teleop::slave {
+
+/// One cycle as the loop thread hands it to the log thread: the cycle's result, and the loop's
+/// monotonic clock (s) read just before and just after the controller's step. The step takes
+/// the driver-controls sample first and sends the CAN command frames last, so `step_end_s -
+/// step_start_s` is how long a command stays in the slave before its frame is on the bus.
+struct StepRecord {
+  SlaveStepResult result;
+  double step_start_s = 0.0;
+  double step_end_s = 0.0;
+};
+
+/// p50 / p99 / max of a set of samples, in ms; all zero (and count 0) without samples.
+struct LatencyStats {
+  std::uint64_t count = 0;
+  double p50_ms = 0.0;
+  double p99_ms = 0.0;
+  double max_ms = 0.0;
+};
+
+/// One entry into a stop: the time since the first cycle, why, and the speed then.
+struct StopEvent {
+  double t_s = 0.0;
+  /// obstacle | emergency_stop | link_loss | dead_man_released | fault
+  std::string cause;
+  /// For emergency_stop and fault: the faults newly latched (FaultNames), else empty.
+  std::string detail;
+  double speed_mps = 0.0;
+};
+
+/// Accumulates the summary; Add from the log thread only.
+class RunSummary {
+ public:
+  RunSummary();
+
+  void Add(const StepRecord& record);
+
+  /// The summary as JSON text (nlohmann-json), with the records the log ring dropped.
+  [[nodiscard]] std::string ToJson(std::uint64_t dropped_records) const;
+
+  [[nodiscard]] double distance_m() const noexcept { return distance_m_; }
+  [[nodiscard]] const std::vector<StopEvent>& stops() const noexcept { return stops_; }
+
+ private:
+  bool has_previous_ = false;
+  double origin_s_ = 0.0;
+  double previous_t_s_ = 0.0;
+  double duration_s_ = 0.0;
+  std::uint64_t cycles_ = 0;
+  double distance_m_ = 0.0;
+  double top_speed_mps_ = 0.0;
+  SupervisorMode previous_mode_ = SupervisorMode::kStandby;
+  StopCause previous_cause_ = StopCause::kNone;
+  std::uint32_t previous_faults_ = 0;
+  std::uint32_t ever_latched_ = 0;
+  std::vector<StopEvent> stops_;
+  std::vector<double> applied_latency_s_;
+  std::vector<double> frame_latency_s_;
+  std::uint64_t latency_samples_dropped_ = 0;
+  std::uint64_t commands_accepted_ = 0;
+  SlaveStepResult last_;
+};
+
+/// Percentiles of `samples_s` (s) in ms (nearest rank). Sorts a copy.
+[[nodiscard]] LatencyStats ComputeLatencyStats(std::vector<double> samples_s);
+
+}  // namespace teleop::slave
