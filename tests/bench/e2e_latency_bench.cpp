@@ -168,15 +168,30 @@ fdds::DataReader* MakeBareReader(fdds::Subscriber& subscriber, fdds::Topic* topi
   return reader;
 }
 
+// The pings' arrivals at the echo, stamped as the wrappers stamp a reception (CLOCK_REALTIME
+// in the listener, after the take): with the ping's source stamp, a one-way time measured
+// like the paths' DDS transit.
+struct BareArrival {
+  std::uint64_t sequence = 0;
+  std::int64_t source_ns = 0;
+  std::int64_t arrival_ns = 0;
+};
+struct BareArrivals {
+  std::mutex mutex;  // the listeners of both types, on Fast DDS's threads
+  std::vector<BareArrival> list;
+};
+
 // One direction pair of a type: on the master the ping writer and the pong reader, on the
-// vehicle the ping reader and the pong writer that echoes.
+// vehicle the ping reader and the pong writer that echoes (recording into `arrivals`).
 template <class Bare>
 class BareEnd {
  public:
   using Wire = typename Bare::WireType;
 
-  BareEnd(fdds::DomainParticipant& participant, teleop::dds::TopicId id, bool pinger)
+  BareEnd(fdds::DomainParticipant& participant, teleop::dds::TopicId id, bool pinger,
+          BareArrivals* arrivals)
       : participant_(participant) {
+    listener_.arrivals = arrivals;
     const teleop::dds::TopicInfo& info = teleop::dds::Info(id);
     const std::string base = "bench/e2e/" + std::string{info.short_name};
     fdds::Topic* ping = Bare::Topic(participant, base + "/ping");
@@ -208,6 +223,7 @@ class BareEnd {
     wire_.vehicle_id(kVehicleId);
     wire_.sequence_number(sequence);
     const auto start = Clock::now();
+    wire_.source_stamp_ns(teleop::dds::RealtimeNowNs());
     writer_->write(&wire_);
     const auto deadline = start + 100ms;
     while (listener_.last_returned.load(std::memory_order_acquire) != sequence) {
@@ -220,6 +236,7 @@ class BareEnd {
  private:
   struct Listener : fdds::DataReaderListener {
     fdds::DataWriter* echo_to = nullptr;
+    BareArrivals* arrivals = nullptr;
     std::atomic<std::uint64_t> last_returned{0};
     Wire wire;
     void on_data_available(fdds::DataReader* reader) override {
@@ -227,7 +244,16 @@ class BareEnd {
       while (reader->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
         if (echo_to != nullptr) {
+          const std::int64_t arrival_ns = RealtimeNs();
           echo_to->write(&wire);
+          if (arrivals != nullptr) {
+            const std::lock_guard lock{arrivals->mutex};
+            if (arrivals->list.size() < arrivals->list.capacity()) {
+              arrivals->list.push_back({wire.sequence_number(),
+                                        static_cast<std::int64_t>(wire.source_stamp_ns()),
+                                        arrival_ns});
+            }
+          }
         } else {
           last_returned.store(wire.sequence_number(), std::memory_order_release);
         }
@@ -245,9 +271,9 @@ class BareEnd {
 };
 
 struct BarePair {
-  BarePair(fdds::DomainParticipant& participant, bool pinger)
-      : controls(participant, teleop::dds::TopicId::kDriverControls, pinger),
-        state(participant, teleop::dds::TopicId::kVehicleState, pinger) {}
+  BarePair(fdds::DomainParticipant& participant, bool pinger, BareArrivals* arrivals = nullptr)
+      : controls(participant, teleop::dds::TopicId::kDriverControls, pinger, arrivals),
+        state(participant, teleop::dds::TopicId::kVehicleState, pinger, arrivals) {}
   [[nodiscard]] bool Matched() const { return controls.Matched() && state.Matched(); }
   BareEnd<BareDriverControls> controls;
   BareEnd<BareVehicleState> state;
@@ -339,7 +365,9 @@ int RunVehicle(const VehicleOptions& options) {
   slave::sim::VehicleEmulator emulator(emulator_options, scenario, ecu_port);
 
   teleop::dds::Participant participant{ParticipantOptionsFor(options.domain, "bench-vehicle")};
-  BarePair bare{participant.Native(), /*pinger=*/false};
+  BareArrivals arrivals;
+  arrivals.list.reserve(200'000);
+  BarePair bare{participant.Native(), /*pinger=*/false, &arrivals};
   slave::DdsDriverControlsSource dds_source(participant, kVehicleId);
   RecordingSource source(dds_source);
   LatestValue<slave::SlaveOutputs> outputs;
@@ -401,6 +429,13 @@ int RunVehicle(const VehicleOptions& options) {
                  r.taken_reception_ns, r.accepted ? 1 : 0, r.brake_frame_ns, r.imu_frame_ns,
                  r.imu[0], r.imu[1], r.imu[2], r.imu[3], r.imu[4], r.imu[5]);
   }
+  {
+    const std::lock_guard lock{arrivals.mutex};
+    for (const BareArrival& a : arrivals.list) {
+      std::fprintf(file, "B %" PRIu64 " %" PRId64 " %" PRId64 "\n", a.sequence, a.source_ns,
+                   a.arrival_ns);
+    }
+  }
   const bool written = std::fclose(file) == 0;
   const LoopStatistics stats = loop.Statistics();
   const slave::VehicleIoCounters& io = controller.io().counters();
@@ -411,17 +446,31 @@ int RunVehicle(const VehicleOptions& options) {
   return written ? 0 : 1;
 }
 
-std::vector<StepRecord> ReadStepRecords(const std::filesystem::path& path) {
+struct VehicleRecords {
+  std::vector<StepRecord> steps;
+  std::vector<BareArrival> arrivals;
+};
+
+VehicleRecords ReadVehicleRecords(const std::filesystem::path& path) {
   std::FILE* file = std::fopen(path.c_str(), "r");
   if (file == nullptr) throw std::runtime_error{"cannot read " + path.string()};
-  std::vector<StepRecord> steps;
+  VehicleRecords records;
   char line[512];
   while (std::fgets(line, sizeof line, file) != nullptr) {
-    StepRecord r;
-    int accepted = 0;
     char* end = line;
     const auto next_int = [&end] { return std::strtoll(end, &end, 10); };
     const auto next_double = [&end] { return std::strtod(end, &end); };
+    if (line[0] == 'B') {
+      end = line + 1;
+      BareArrival a;
+      a.sequence = static_cast<std::uint64_t>(next_int());
+      a.source_ns = next_int();
+      a.arrival_ns = next_int();
+      records.arrivals.push_back(a);
+      continue;
+    }
+    StepRecord r;
+    int accepted = 0;
     r.start_ns = next_int();
     r.take_ns = next_int();
     r.end_ns = next_int();
@@ -433,10 +482,10 @@ std::vector<StepRecord> ReadStepRecords(const std::filesystem::path& path) {
     r.brake_frame_ns = next_int();
     r.imu_frame_ns = next_int();
     for (double& value : r.imu) value = next_double();
-    steps.push_back(r);
+    records.steps.push_back(r);
   }
   std::fclose(file);
-  return steps;
+  return records;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -554,15 +603,39 @@ void CheckNotNegative(Check& check, const char* path, const char* stage, const F
   }
 }
 
+// The bare one-way p50 of one type and pacing: half the round trip, and measured by stamps.
+struct BareOneWay {
+  double half_round_trip_us = 0.0;
+  double measured_us = 0.0;
+};
+
+// Issue 7's target: the path without waits at p50 <= 1.5 x the bare one-way p50. The first
+// line is the verdict (half the classic back-to-back round trip); the others put it beside the
+// bare ping-pong paced as the paths are, and beside one-way times measured by stamps.
+void PrintTarget(double path_us, const BareOneWay& hot, const BareOneWay& paced) {
+  const auto line = [path_us](const char* against, double bare_us, bool verdict) {
+    const double ratio = path_us / bare_us;
+    std::printf("  %-44s %7.1f / %7.1f = %5.2f%s\n", against, path_us, bare_us, ratio,
+                verdict ? (ratio <= 1.5 ? "  -> target met" : "  -> target NOT met") : "");
+  };
+  std::printf("target: without-waits p50 <= 1.5 x bare one-way p50\n");
+  line("vs half the back-to-back round trip:", hot.half_round_trip_us, true);
+  line("vs half the paced round trip:", paced.half_round_trip_us, false);
+  line("vs the measured one-way, back to back:", hot.measured_us, false);
+  line("vs the measured one-way, paced:", paced.measured_us, false);
+}
+
 struct BareResult {
   Figures round_trip;
   std::uint64_t lost = 0;
+  std::vector<std::uint64_t> sequences;  // of the pings sent
 };
 
 template <class End>
 void BareBlocks(End& end, int round_trips, std::uint64_t& sequence, BareResult& result) {
   for (int i = 0; i < round_trips; ++i) {
-    if (auto us = end.RoundTripUs(++sequence)) {
+    result.sequences.push_back(++sequence);
+    if (auto us = end.RoundTripUs(sequence)) {
       result.round_trip.us.push_back(*us);
     } else {
       ++result.lost;
@@ -619,6 +692,9 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
   LatestValue<master::VehicleSample> vehicle_in;
   LatestValue<master::LoopSnapshot> snapshots;
   std::mutex rx_mutex;  // Fast DDS may call back from its UDP and SHM threads
+  // Vehicle states whose IMU values differ from the previous one's: new IMU frames arriving
+  // (the 100 Hz publisher may sample one frame twice and skip the next).
+  std::atomic<std::uint64_t> new_imu_states{0};
   std::vector<VehicleRx> received;
   received.reserve(static_cast<std::size_t>(kMaxRunS * 200.0));
   teleop::dds::ReaderOptions reader_options;
@@ -639,6 +715,7 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
             rx.imu[i] = r.message.specific_force_V_mps2[i];
             rx.imu[3 + i] = r.message.angular_rate_V_radps[i];
           }
+          if (received.empty() || received.back().imu != rx.imu) new_imu_states.fetch_add(1);
           received.push_back(rx);
         }
       }};
@@ -648,7 +725,6 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
   std::vector<CycleRecord> cycles;
   cycles.reserve(static_cast<std::size_t>(kMaxRunS * 200.0));
   std::atomic<master::PlatformMode> mode{master::PlatformMode::kOff};
-  std::atomic<std::uint64_t> cue_cycles{0};
   std::uint64_t vehicle_samples_seen = 0;
   master::LoopSnapshot snapshot;
   PeriodicLoop loop{
@@ -665,7 +741,6 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
         record.now_s = now_s;
         record.vehicle_age_s = snapshot.vehicle_age_s;
         record.cue_used = snapshot.cue_fresh;
-        if (record.cue_used) cue_cycles.fetch_add(1);
         if (cycles.size() < cycles.capacity()) cycles.push_back(record);
       },
       80, true};  // as teleop-master drive runs it
@@ -720,12 +795,12 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
   const std::int64_t window_start_ns = RealtimeNs() + kWarmupNs;
   (void)WaitUntil([&] { return RealtimeNs() >= window_start_ns; }, 10s, child);
   const std::uint64_t published_at_start = operator_thread.published();
-  const std::uint64_t cues_at_start = cue_cycles.load();
-  const auto needed = static_cast<std::uint64_t>(1.03 * options.samples) + 40;
+  const std::uint64_t imu_at_start = new_imu_states.load();
+  const auto needed = static_cast<std::uint64_t>(1.04 * options.samples) + 40;
   (void)WaitUntil(
       [&] {
         return operator_thread.published() - published_at_start >= needed &&
-               cue_cycles.load() - cues_at_start >= needed;
+               new_imu_states.load() - imu_at_start >= needed;
       },
       std::chrono::seconds{kMaxMeasureS}, child);
   const std::int64_t window_end_ns = RealtimeNs() - kTailNs;
@@ -744,7 +819,8 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
   if (!child_code || *child_code != 0) {
     throw std::runtime_error{"the vehicle process failed:\n" + child.Out() + child.Err()};
   }
-  const std::vector<StepRecord> steps = ReadStepRecords(records);
+  const VehicleRecords vehicle_records = ReadVehicleRecords(records);
+  const std::vector<StepRecord>& steps = vehicle_records.steps;
   std::filesystem::remove(records);
   std::vector<VehicleRx> rx;
   {
@@ -770,20 +846,29 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
               "samples come.\n");
   std::printf("| %-30s | %8s | %8s | %9s | %s |\n", "bare (us)", "p50", "p99", "max", "what it is");
   std::printf("|--------------------------------|----------|----------|-----------|------------------|\n");
-  const auto bare_row = [](const char* name, const BareResult& r) {
-    Figures one_way;
+  std::map<std::uint64_t, const BareArrival*> arrival_of;
+  for (const BareArrival& a : vehicle_records.arrivals) arrival_of.emplace(a.sequence, &a);
+  const auto bare_row = [&arrival_of](const char* name, const BareResult& r) {
+    Figures one_way, measured;
     for (double us : r.round_trip.us) one_way.us.push_back(0.5 * us);
+    for (std::uint64_t sequence : r.sequences) {
+      const auto it = arrival_of.find(sequence);
+      if (it != arrival_of.end()) measured.Add(it->second->arrival_ns - it->second->source_ns);
+    }
     std::printf("| %-30s | %8.1f | %8.1f | %9.1f | round trip, %zu samples, %" PRIu64 " lost |\n",
                 name, r.round_trip.Quantile(0.5), r.round_trip.Quantile(0.99), r.round_trip.Max(),
                 r.round_trip.us.size(), r.lost);
     std::printf("| %-30s | %8.1f | %8.1f | %9.1f | half the round trip |\n", "  one way", one_way.Quantile(0.5),
                 one_way.Quantile(0.99), one_way.Max());
-    return one_way.Quantile(0.5);
+    std::printf("| %-30s | %8.1f | %8.1f | %9.1f | ping's source stamp -> echo listener's stamp, %zu pings |\n",
+                "  one way, measured", measured.Quantile(0.5), measured.Quantile(0.99),
+                measured.Max(), measured.us.size());
+    return BareOneWay{one_way.Quantile(0.5), measured.Quantile(0.5)};
   };
-  const double hot_controls_p50 = bare_row("driver_controls, back to back", bare_controls);
-  const double hot_state_p50 = bare_row("vehicle_state, back to back", bare_state);
-  const double bare_controls_p50 = bare_row("driver_controls, paced", paced_controls);
-  const double bare_state_p50 = bare_row("vehicle_state, paced", paced_state);
+  const BareOneWay hot_controls = bare_row("driver_controls, back to back", bare_controls);
+  const BareOneWay hot_state = bare_row("vehicle_state, back to back", bare_state);
+  const BareOneWay paced_controls_one_way = bare_row("driver_controls, paced", paced_controls);
+  const BareOneWay paced_state_one_way = bare_row("vehicle_state, paced", paced_state);
 
   // ---- path 1 ---------------------------------------------------------------------------------
   {
@@ -835,17 +920,12 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
     PrintRow("  wait: 10 ms CAN cycle", "that cycle -> the cycle that sends the command (0 or 5 ms)", wait_can);
     PrintRow("  slave processing", "the sending cycle's take -> its frame on the bus", processing);
     PrintRow("without waits", "DDS transit + slave processing", no_waits);
-    const double ratio = no_waits.Quantile(0.5) / bare_controls_p50;
-    const double hot_ratio = no_waits.Quantile(0.5) / hot_controls_p50;
     std::printf("samples: published %" PRIu64 ", in the window %" PRIu64 ", taken by a cycle %" PRIu64
                 ", not taken (lost in DDS or superseded in the reader's queue) %" PRIu64
                 ", rejected by the supervisor %" PRIu64 ", no frame after %" PRIu64
                 ", matched %zu\n",
                 published, in_window, taken, in_window - taken, rejected, no_frame, full.us.size());
-    std::printf("target: without-waits p50 / paced bare one-way p50 = %.1f / %.1f = %.2f "
-                "(<= 1.5: %s); against the back-to-back bare one-way p50 %.1f: %.2f\n",
-                no_waits.Quantile(0.5), bare_controls_p50, ratio, ratio <= 1.5 ? "met" : "NOT met",
-                hot_controls_p50, hot_ratio);
+    PrintTarget(no_waits.Quantile(0.5), hot_controls, paced_controls_one_way);
     const std::array<std::pair<const char*, const Figures*>, 5> stages{
         {{"full", &full}, {"DDS transit", &transit}, {"wait: 200 Hz cycle", &wait_cycle},
          {"wait: CAN cycle", &wait_can}, {"slave processing", &processing}}};
@@ -953,8 +1033,6 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
     PrintRow("  wait: 1 kHz loop", "reception -> the master's cycle starts (sampling wait)", wait_loop);
     PrintRow("  master processing", "the cycle: age check, washout, PlatformController::Step, plant", master_processing);
     PrintRow("without waits", "slave processing + DDS transit + master processing", no_waits);
-    const double ratio = no_waits.Quantile(0.5) / bare_state_p50;
-    const double hot_ratio = no_waits.Quantile(0.5) / hot_state_p50;
     std::printf("IMU frames: in the window %" PRIu64 ", matched %zu, not reaching a setpoint "
                 "(skipped by the 100 Hz publisher, lost in DDS or superseded) %" PRIu64
                 "; vehicle states received %zu, writer-sequence gaps (lost) %" PRIu64
@@ -962,10 +1040,7 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
                 ", repeated IMU values %" PRIu64 "\n",
                 frames_in_window, full.us.size(), frames_not_reaching, rx.size(), writer_gaps, samples_without_frame,
                 cycles_unmatched, duplicate_values);
-    std::printf("target: without-waits p50 / paced bare one-way p50 = %.1f / %.1f = %.2f "
-                "(<= 1.5: %s); against the back-to-back bare one-way p50 %.1f: %.2f\n",
-                no_waits.Quantile(0.5), bare_state_p50, ratio, ratio <= 1.5 ? "met" : "NOT met",
-                hot_state_p50, hot_ratio);
+    PrintTarget(no_waits.Quantile(0.5), hot_state, paced_state_one_way);
     const std::array<std::pair<const char*, const Figures*>, 6> stages{
         {{"full", &full}, {"slave processing", &slave_processing},
          {"wait: publisher", &wait_publisher}, {"DDS transit", &transit},
