@@ -5,7 +5,7 @@ add_test(NAME deploy.can_up
     ${CMAKE_CURRENT_SOURCE_DIR}/fake_ip.sh)
 # Needs the whole tree built (it installs it), as `ctest` after a full build has it.
 add_test(NAME deploy.install
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
     ${CMAKE_INSTALL_PREFIX} ${CMAKE_INSTALL_BINDIR} ${CMAKE_INSTALL_SBINDIR}
     ${TELEOP_CONFIG_INSTALL_DIR} ${TELEOP_SYSTEMD_UNIT_DIR} ${TELEOP_SYSUSERS_DIR}
     ${CMAKE_INSTALL_DATADIR})

@@ -5,13 +5,14 @@
 # the systemd units (their required keys; systemd-analyze verify where it is installed) and the
 # CAN bring-up script. Creates no DDS participant: every DDS check fails at the profile.
 #
-#   install_test.sh BUILD_DIR PREFIX BINDIR SBINDIR CONFIG_DIR UNIT_DIR SYSUSERS_DIR DATADIR
+#   install_test.sh SOURCE_DIR BUILD_DIR PREFIX BINDIR SBINDIR CONFIG_DIR UNIT_DIR SYSUSERS_DIR DATADIR
 # (the last six as this build installs them; relative ones are under PREFIX).
 set -u
-build=$1 prefix=$2
+source_dir=$1 build=$2 prefix=$3
+shift 3
 under() { [[ $1 == /* ]] && echo "$1" || echo "$prefix/$1"; }
-bin=$(under "$3") sbin=$(under "$4") config=$(under "$5") units=$(under "$6")
-sysusers=$(under "$7") data=$(under "$8")/teleop
+bin=$(under "$1") sbin=$(under "$2") config=$(under "$3") units=$(under "$4")
+sysusers=$(under "$5") data=$(under "$6")/teleop
 dest=$(mktemp -d "${TMPDIR:-/tmp}/teleop-install.XXXXXX")
 trap 'rm -rf "$dest"' EXIT
 failures=0
@@ -51,6 +52,16 @@ status=$?
   fail "teleop-master did not read the installed platform.yaml (exit $status): $out"
 cp "$dest/platform.yaml" "$root$config/platform.yaml"
 ok "teleop-master reads $config/platform.yaml"
+# With the source tree (and the build tree in it) hidden under an empty tmpfs in a mount
+# namespace of its own, where that is permitted (root).
+if unshare --mount true 2> /dev/null; then
+  out=$(unshare --mount bash -c 'mount -t tmpfs none "$1" && cd / && "$2" kinematics workspace' \
+    _ "$source_dir" "$root$bin/teleop-master" 2>&1)
+  grep -q '"axes"' <<< "$out" || fail "installed teleop-master without the source tree: $out"
+  ok "teleop-master runs with $source_dir hidden"
+else
+  echo "note: unshare --mount is not permitted here; the source tree stayed visible"
+fi
 
 # The installed slave reads the installed slave.yaml, vehicle.yaml and DDS profiles (an unknown
 # profile fails before any participant exists, naming the installed profiles file).
