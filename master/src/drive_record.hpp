@@ -47,6 +47,7 @@ class DriveRecord {
   bool have_start_ = false;
   double start_s_ = 0.0;
   double last_now_s_ = 0.0;
+  bool have_vehicle_ = false;  // some row had a vehicle state (and so a cue input)
 };
 
 /// master_summary.json's text for `summary` (an object with exactly the keys the README

@@ -298,7 +298,7 @@ TEST(DriveProcess, ParksAndExitsThreeWhenTheVehicleIsLost) {
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--config",
                           TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", std::to_string(kDomain),
                           "--vehicle-id", std::to_string(kVehicleId), "--driver-scenario",
-                          DemoScenario(), "--park-after-vehicle-loss", "1", "--out", out.str()}};
+                          DemoScenario(), "--out", out.str()}};  // the default 2 s bound
   test::Subprocess vehicle{{TELEOP_TEST_PUBLISHER, "--topic", "vehicle_state", "--domain",
                             std::to_string(kDomain), "--key", std::to_string(kVehicleId),
                             "--rate", "100"}};
