@@ -45,8 +45,9 @@ die() {
 }
 # need_uint NAME VALUE MIN MAX: VALUE is a decimal integer in [MIN, MAX].
 need_uint() {
-  [[ $2 =~ ^[0-9]+$ ]] && ((10#$2 >= $3 && 10#$2 <= $4)) ||
+  if ! [[ $2 =~ ^[0-9]{1,9}$ ]] || ((10#$2 < $3 || 10#$2 > $4)); then
     die 2 "$1 must be an integer in [$3, $4], not '$2'"
+  fi
 }
 
 while [[ $# -gt 0 ]]; do

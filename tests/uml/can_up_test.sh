@@ -54,7 +54,7 @@ kill -TERM "$slave_pid"
 wait "$slave_pid"
 status=$?
 slave_pid=
-cat "$work/slave.log" | grep -v '^t=' | head -n 20
+grep -v '^t=' "$work/slave.log" | head -n 20
 [[ $status == 0 ]] || fail "the slave exited $status after SIGTERM"
 grep -qF "stopped by a signal" "$work/slave.log" || fail "the slave did not report the signal"
 echo "ok: teleop-slave --can vcan1 --dds without a scenario ran until SIGTERM and exited 0"
