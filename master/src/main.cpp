@@ -224,7 +224,7 @@ int main(int argc, char** argv) {
       "Exit status: 0 homed, engaged and parked without a fault after --duration or SIGINT/"
       "SIGTERM; 1 it did not (homing failed, a platform fault, not parked, plots failed); 2 bad "
       "setup (configuration, profiles, --out not writable, gnuplot missing); 3 the vehicle was "
-      "lost (--park-after-vehicle-loss) and the platform parked.");
+      "lost (--park-after-vehicle-loss) and the platform parked; 100 and up a bad command line.");
   drive->callback([&] {
     drive_options.profiles_file = drive_profiles_file;
     drive_options.out_dir = drive_out_dir;
