@@ -14,6 +14,7 @@
 
 #include "teleop/vehicle/motion_sensors.hpp"
 #include "teleop/vehicle/range_sensors.hpp"
+#include "teleop/vehicle/road.hpp"
 #include "teleop/vehicle/scenario.hpp"
 #include "teleop/vehicle/vehicle_model.hpp"
 
@@ -41,12 +42,17 @@ obstacles:
   obstacle_1: {shape: circle, center_m: [10, 1], radius_m: 0.3}
   obstacle_2: {shape: box, center_m: [20, 0], half_extents_m: [0.5, 2], yaw_deg: 30}
   obstacle_3: {shape: segment, from_m: [0, -3], to_m: [30, -3]}
+bumps:
+  bump_1: {from_m: [3, -2], to_m: [3, 2], length_m: 1.0, height_m: 0.05}
+  bump_2: {from_m: [6, -2], to_m: [6, 2], length_m: 0.5, height_m: 0.03, side: right}
 timeline:
   event_1: {time_s: 0, enable: true, gear: drive, throttle_fraction: 0.5}
   event_2: {time_s: 2, steering_angle_deg: 10, laser_fault: garbage}
 )",
                                           "t.yaml");
   VehicleState state = RestState(model, 0.0, 0.0, 0.0);
+  const RideModelConfig ride_config;
+  RideOnRoad ride;
   NoiseSource noise(1);
   SensorFaults faults;
   faults.imu = SensorFault::kGarbage;
@@ -59,7 +65,9 @@ timeline:
     in.throttle = script.driver.throttle_fraction;
     in.road_wheel_angle_setpoint_rad = script.driver.steering_angle_rad;
     StepVehicle(model, in, 0.005, state);
-    sum += MeasureImu(imu, state, k % 2 == 0 ? SensorFault::kNone : faults.imu, noise)
+    StepRide(ride_config, scenario.world.bumps, state, 0.005, ride);
+    sum += MeasureImu(imu, state, RideMotionNow(ride_config, ride),
+                      k % 2 == 0 ? SensorFault::kNone : faults.imu, noise)
                .specific_force_V_mps2.sum();
     sum += MeasureWheelSpeeds(wheel_speeds, model, state, SensorFault::kNone, noise).rear_left_mps;
     const RangeReadings readings =
