@@ -59,12 +59,31 @@ const char* EndReasonName(DriveEndReason reason) noexcept {
   return "unknown";
 }
 
+std::optional<DriveEndReason> DriveEndDue(const DriveOptions& options,
+                                          const DriveTick& tick) noexcept {
+  const bool time_up = options.duration_s > 0.0 && tick.elapsed_s >= options.duration_s;
+  if (!tick.driving) {
+    if (tick.stop_requested) return DriveEndReason::kSignal;
+    if (time_up) return DriveEndReason::kDuration;
+    if (tick.faults != kFaultNone || tick.elapsed_s > kDriveSettleTimeout_s) {
+      return DriveEndReason::kHomingFailed;
+    }
+    return std::nullopt;
+  }
+  if (tick.faults != kFaultNone) return DriveEndReason::kFault;
+  // Before any vehicle state the platform waits engaged at home: a slave may start later.
+  if (tick.vehicle_samples > 0 && tick.vehicle_stale_s > options.park_after_vehicle_loss_s) {
+    return DriveEndReason::kVehicleLost;
+  }
+  if (tick.stop_requested) return DriveEndReason::kSignal;
+  if (time_up) return DriveEndReason::kDuration;
+  return std::nullopt;
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Homing and parking each end well within this, or the run gives up on them.
-constexpr double kSettleTimeout_s = 30.0;
 // Loop statistics scan two histograms of 20000 bins: read them at this rate, not every tick.
 constexpr int kStatisticsEveryTicks = 25;
 
@@ -347,7 +366,6 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
     }
     last_vehicle_samples = snapshot.vehicle_samples;
     const double elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
-    const bool time_up = options.duration_s > 0.0 && elapsed_s >= options.duration_s;
     const bool stop_requested = stop.load();
 
     switch (phase) {
@@ -370,40 +388,27 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
           }
           break;
         }
-        if (stop_requested) {
-          summary.end_reason = DriveEndReason::kSignal;
+        [[fallthrough]];  // not engaged yet: the homing rules of DriveEndDue
+      case Phase::kDriving: {
+        const std::optional<DriveEndReason> end = DriveEndDue(
+            options, {.driving = phase == Phase::kDriving,
+                      .elapsed_s = elapsed_s,
+                      .stop_requested = stop_requested,
+                      .faults = snapshot.faults,
+                      .vehicle_samples = snapshot.vehicle_samples,
+                      .vehicle_stale_s = snapshot.vehicle_stale_s});
+        if (end) {
+          summary.end_reason = *end;
           phase = Phase::kParking;
-        } else if (time_up) {
-          summary.end_reason = DriveEndReason::kDuration;
-          phase = Phase::kParking;
-        } else if (elapsed_s > kSettleTimeout_s || snapshot.faults != kFaultNone) {
-          summary.end_reason = DriveEndReason::kHomingFailed;
-          phase = Phase::kParking;
+          if (*end == DriveEndReason::kVehicleLost) {
+            log << "teleop-master drive: vehicle lost: no fresh state from vehicle "
+                << options.vehicle_id << " for " << snapshot.vehicle_stale_s
+                << " s (--park-after-vehicle-loss " << options.park_after_vehicle_loss_s
+                << "): stopping the operator and parking" << std::endl;
+          }
         }
         break;
-      case Phase::kDriving:
-        // Before any vehicle state the platform waits engaged at home: a slave may start
-        // later. Once one was seen, a vehicle silent for longer than the bound is lost (the
-        // washout has faded the cue to home long before).
-        if (snapshot.faults != kFaultNone) {
-          summary.end_reason = DriveEndReason::kFault;
-          phase = Phase::kParking;
-        } else if (snapshot.vehicle_samples > 0 &&
-                   snapshot.vehicle_stale_s > options.park_after_vehicle_loss_s) {
-          summary.end_reason = DriveEndReason::kVehicleLost;
-          log << "teleop-master drive: vehicle lost: no fresh state from vehicle "
-              << options.vehicle_id << " for " << snapshot.vehicle_stale_s
-              << " s (--park-after-vehicle-loss " << options.park_after_vehicle_loss_s
-              << "): stopping the operator and parking" << std::endl;
-          phase = Phase::kParking;
-        } else if (stop_requested) {
-          summary.end_reason = DriveEndReason::kSignal;
-          phase = Phase::kParking;
-        } else if (time_up) {
-          summary.end_reason = DriveEndReason::kDuration;
-          phase = Phase::kParking;
-        }
-        break;
+      }
       case Phase::kParking:
       case Phase::kDone:
         break;
@@ -424,7 +429,7 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
       const bool at_rest =
           snapshot.mode == PlatformMode::kParked || snapshot.mode == PlatformMode::kOff;
       const double parking_s = std::chrono::duration<double>(Clock::now() - park_started).count();
-      if ((seen && at_rest) || parking_s > kSettleTimeout_s) {
+      if ((seen && at_rest) || parking_s > kDriveSettleTimeout_s) {
         phase = Phase::kDone;
       }
     }

@@ -31,6 +31,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -88,6 +89,29 @@ enum class DriveEndReason {
 [[nodiscard]] const char* EndReasonName(DriveEndReason reason) noexcept;
 /// The platform mode as the log and platform.csv name it ("engaged", ...).
 [[nodiscard]] const char* PlatformModeName(PlatformMode mode) noexcept;
+
+/// Homing and parking each end well within this (s, from the start and from the park
+/// request), or the drive gives up on them.
+inline constexpr double kDriveSettleTimeout_s = 30.0;
+
+/// What the supervisor knows at one tick, for DriveEndDue.
+struct DriveTick {
+  bool driving = false;  ///< engaged since homing (false: still homing)
+  double elapsed_s = 0.0;  ///< since the drive started (s)
+  bool stop_requested = false;  ///< SIGINT, SIGTERM or the caller
+  std::uint32_t faults = kFaultNone;  ///< latched in the controller
+  std::uint64_t vehicle_samples = 0;  ///< vehicle states the loop has taken
+  double vehicle_stale_s = 0.0;  ///< LoopSnapshot::vehicle_stale_s
+};
+
+/// The supervisor's rule for ending a drive, checked at every tick; nullopt: go on. The first
+/// that holds wins. While homing: a stop request -> kSignal, the duration -> kDuration, a
+/// latched fault or kDriveSettleTimeout_s passed -> kHomingFailed. While driving: a latched
+/// fault -> kFault; a vehicle seen once and not fresh for longer than
+/// `options.park_after_vehicle_loss_s` -> kVehicleLost (never before the first vehicle state:
+/// the platform waits engaged at home); a stop request -> kSignal; the duration -> kDuration.
+[[nodiscard]] std::optional<DriveEndReason> DriveEndDue(const DriveOptions& options,
+                                                        const DriveTick& tick) noexcept;
 
 /// Exit statuses of `teleop-master drive` (2 is bad setup, from main()).
 inline constexpr int kDriveExitOk = 0;
