@@ -130,4 +130,30 @@ TEST(SlaveSummary, NamesTheObstacleAndTheEmergencyStopAndIntegratesTheSpeed) {
   std::filesystem::remove_all(dir);
 }
 
+// The same drive, but the scripted driver falls silent at 3 s while the vehicle moves: one
+// stop, for link loss, at speed.
+TEST(SlaveSummary, NamesALinkLoss) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("slave_summary_link_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path scenario = dir / "summary.yaml";
+  std::ofstream(scenario) << kScenario;
+  const std::filesystem::path json = dir / "slave_summary.json";
+  ASSERT_EQ(RunSlave({TELEOP_SLAVE_BINARY, "--sim", "--scenario", scenario.string(), "--duration",
+                      "4.5", "--link-loss-at", "3", "--summary", json.string(), "--priority",
+                      "0"}),
+            0);
+  std::ifstream json_in(json);
+  const nlohmann::json summary = nlohmann::json::parse(json_in);
+  const nlohmann::json& stops = summary["stops"];
+  ASSERT_EQ(stops.size(), 1U) << stops.dump();
+  EXPECT_EQ(stops[0]["cause"], "link_loss");
+  EXPECT_GT(stops[0]["t_s"].get<double>(), 3.0);
+  EXPECT_LT(stops[0]["t_s"].get<double>(), 3.5);
+  EXPECT_GT(stops[0]["speed_mps"].get<double>(), 0.5);
+  EXPECT_EQ(summary["final_mode"], "stopping");
+  EXPECT_EQ(summary["latched_faults"], nlohmann::json::array());
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
