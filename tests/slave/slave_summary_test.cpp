@@ -1,7 +1,8 @@
 // teleop-slave --summary, through the real binary with its simulated vehicle and the
 // scenario's scripted driver (no DDS): the JSON parses, its distance is the integral of the
 // speed the CSV log shows, and its stops name the right causes for a drive towards a pole
-// (the supervisor's obstacle stop) followed by the operator's emergency stop.
+// (the supervisor's obstacle stop) followed by the operator's emergency stop; and a link loss
+// and a fault stop are named as such.
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -153,6 +154,32 @@ TEST(SlaveSummary, NamesALinkLoss) {
   EXPECT_GT(stops[0]["speed_mps"].get<double>(), 0.5);
   EXPECT_EQ(summary["final_mode"], "stopping");
   EXPECT_EQ(summary["latched_faults"], nlohmann::json::array());
+  std::filesystem::remove_all(dir);
+}
+
+// The same drive with the brake ECU's feedback frame stopping at 3 s: a fault stop that names
+// the fault.
+TEST(SlaveSummary, NamesAFaultStopAndItsFault) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("slave_summary_fault_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path scenario = dir / "summary.yaml";
+  std::ofstream(scenario) << kScenario;
+  const std::filesystem::path json = dir / "slave_summary.json";
+  ASSERT_EQ(RunSlave({TELEOP_SLAVE_BINARY, "--sim", "--scenario", scenario.string(), "--duration",
+                      "4.5", "--fault", "stop:0x182@3", "--summary", json.string(), "--priority",
+                      "0"}),
+            0);
+  std::ifstream json_in(json);
+  const nlohmann::json summary = nlohmann::json::parse(json_in);
+  const nlohmann::json& stops = summary["stops"];
+  ASSERT_EQ(stops.size(), 1U) << stops.dump();
+  EXPECT_EQ(stops[0]["cause"], "fault");
+  EXPECT_EQ(stops[0]["faults"], "feedback_timeout:brake");
+  EXPECT_GT(stops[0]["t_s"].get<double>(), 3.0);
+  EXPECT_GT(stops[0]["speed_mps"].get<double>(), 0.5);
+  EXPECT_EQ(summary["final_mode"], "fault_stop");
+  EXPECT_EQ(summary["latched_faults"], nlohmann::json::array({"feedback_timeout:brake"}));
   std::filesystem::remove_all(dir);
 }
 
