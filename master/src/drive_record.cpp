@@ -149,6 +149,8 @@ std::string MasterSummaryJson(const DriveSummary& summary) {
 }
 
 std::string DriveRecord::Finish(const DriveSummary& summary) {
+  csv_.flush();
+  const bool csv_written = static_cast<bool>(csv_);
   csv_.close();
   {
     std::ofstream json(dir_ / "master_summary.json");
@@ -156,6 +158,9 @@ std::string DriveRecord::Finish(const DriveSummary& summary) {
     if (!json) {
       return "cannot write " + (dir_ / "master_summary.json").string();
     }
+  }
+  if (!csv_written) {
+    return "writing " + (dir_ / "platform.csv").string() + " failed (the disk full?)";
   }
 
   const std::filesystem::path script_path = dir_ / "plots.gp";

@@ -34,7 +34,8 @@ class DriveRecord {
   void Append(const LoopSnapshot& snapshot);
 
   /// Closes platform.csv, writes master_summary.json and the plots. Returns an empty string,
-  /// or why the plots failed (the summary is written either way).
+  /// or what failed: writing the CSV or the summary, or the plots (the summary is written
+  /// whenever it can be).
   [[nodiscard]] std::string Finish(const DriveSummary& summary);
 
   [[nodiscard]] const std::filesystem::path& dir() const noexcept { return dir_; }

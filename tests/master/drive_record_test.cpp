@@ -64,6 +64,16 @@ TEST_F(DriveRecordTest, AFolderThatCannotBeCreatedIsAClearError) {
   EXPECT_NE(error.find("--out"), std::string::npos) << error;
 }
 
+TEST_F(DriveRecordTest, ACsvThatCannotBeWrittenIsAClearError) {
+  // platform.csv on a full disk: /dev/full takes the open but fails every write.
+  const std::filesystem::path dir = root_ / "run";
+  std::filesystem::create_directories(dir);
+  std::filesystem::create_symlink("/dev/full", dir / "platform.csv");
+  const std::string error = ErrorOf([&] { DriveRecord record(dir, "gnuplot", config_.home); });
+  EXPECT_NE(error.find("cannot write " + (dir / "platform.csv").string()), std::string::npos)
+      << error;
+}
+
 TEST_F(DriveRecordTest, AMissingGnuplotIsAClearErrorAndNothingIsCreated) {
   const std::filesystem::path dir = root_ / "run";
   const std::string error = ErrorOf(
