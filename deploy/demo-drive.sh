@@ -24,7 +24,7 @@ mkdir -p "$run"
 # longer, so that it outlives the master's parking.
 scenario_s=$(awk '/^duration_s:/ {print $2; exit}' "$scenario")
 [[ -n $scenario_s ]] || { echo "$0: $scenario has no duration_s" >&2; exit 2; }
-master_s=$(awk -v s="$scenario_s" 'BEGIN {print s + 10}')
+master_s=$(awk -v s="$scenario_s" 'BEGIN {print s + 5}')
 slave_s=$(awk -v s="$master_s" 'BEGIN {print s + 5}')
 
 # The slave waits for the master's first safe command.
