@@ -289,7 +289,7 @@ TEST(SlaveVehicle, TheDemoTurnsCrossesTheBumpAndStopsForTheVanThenTheEmergencySt
       f_z_max = std::max(f_z_max, r.vehicle_state.specific_force_V_mps2[2]);
       pitch_rate_abs = std::max(pitch_rate_abs, std::abs(r.vehicle_state.angular_rate_V_radps[1]));
     }
-    if (trace && (std::fmod(r.now_s + 1e-9, 0.5) < kPeriod_s || false)) {
+    if (trace && std::fmod(r.now_s + 1e-9, 0.5) < kPeriod_s) {
       const auto range = [&r](std::size_t i) {
         return r.ranges.ultrasonic_valid[i] ? r.ranges.ultrasonic_range_m[i] : -1.0;
       };
