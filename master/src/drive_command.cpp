@@ -72,7 +72,12 @@ std::optional<DriveEndReason> DriveEndDue(const DriveOptions& options,
   }
   if (tick.faults != kFaultNone) return DriveEndReason::kFault;
   // Before any vehicle state the platform waits engaged at home: a slave may start later.
-  if (tick.vehicle_samples > 0 && tick.vehicle_stale_s > options.park_after_vehicle_loss_s) {
+  // A lost vehicle's cue washes out first (the fade takes 2 s by default), so that the
+  // platform is at home when parking begins.
+  const bool washed_out = tick.cue_engagement <= 1e-9;
+  if (tick.vehicle_samples > 0 && tick.vehicle_stale_s > options.park_after_vehicle_loss_s &&
+      (washed_out ||
+       tick.vehicle_stale_s > options.park_after_vehicle_loss_s + kDriveSettleTimeout_s)) {
     return DriveEndReason::kVehicleLost;
   }
   if (tick.stop_requested) return DriveEndReason::kSignal;
@@ -396,7 +401,8 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
                       .stop_requested = stop_requested,
                       .faults = snapshot.faults,
                       .vehicle_samples = snapshot.vehicle_samples,
-                      .vehicle_stale_s = snapshot.vehicle_stale_s});
+                      .vehicle_stale_s = snapshot.vehicle_stale_s,
+                      .cue_engagement = snapshot.cue_engagement});
         if (end) {
           summary.end_reason = *end;
           phase = Phase::kParking;

@@ -102,14 +102,17 @@ struct DriveTick {
   std::uint32_t faults = kFaultNone;  ///< latched in the controller
   std::uint64_t vehicle_samples = 0;  ///< vehicle states the loop has taken
   double vehicle_stale_s = 0.0;  ///< LoopSnapshot::vehicle_stale_s
+  double cue_engagement = 0.0;  ///< LoopSnapshot::cue_engagement (0: washed out to home)
 };
 
 /// The supervisor's rule for ending a drive, checked at every tick; nullopt: go on. The first
 /// that holds wins. While homing: a stop request -> kSignal, the duration -> kDuration, a
 /// latched fault or kDriveSettleTimeout_s passed -> kHomingFailed. While driving: a latched
 /// fault -> kFault; a vehicle seen once and not fresh for longer than
-/// `options.park_after_vehicle_loss_s` -> kVehicleLost (never before the first vehicle state:
-/// the platform waits engaged at home); a stop request -> kSignal; the duration -> kDuration.
+/// `options.park_after_vehicle_loss_s`, once the washout has faded the cue out to home (or,
+/// should it not, kDriveSettleTimeout_s later) -> kVehicleLost (never before the first vehicle
+/// state: the platform waits engaged at home); a stop request -> kSignal; the duration ->
+/// kDuration.
 [[nodiscard]] std::optional<DriveEndReason> DriveEndDue(const DriveOptions& options,
                                                         const DriveTick& tick) noexcept;
 

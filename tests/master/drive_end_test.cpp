@@ -25,7 +25,8 @@ DriveTick Driving() {
           .stop_requested = false,
           .faults = kFaultNone,
           .vehicle_samples = 500,
-          .vehicle_stale_s = 0.0};
+          .vehicle_stale_s = 0.0,
+          .cue_engagement = 1.0};
 }
 
 DriveTick Homing() {
@@ -86,12 +87,20 @@ TEST(DriveEnd, AFaultWhileDrivingEndsItBeforeAnythingElse) {
   EXPECT_EQ(DriveEndDue(Options(), tick), DriveEndReason::kFault);
 }
 
-TEST(DriveEnd, AVehicleSilentForLongerThanTheBoundIsLost) {
+TEST(DriveEnd, AVehicleSilentForLongerThanTheBoundIsLostOnceItsCueWashedOut) {
   DriveTick tick = Driving();
+  tick.cue_engagement = 0.0;
   tick.vehicle_stale_s = 2.0;  // at the bound: not yet
   EXPECT_EQ(DriveEndDue(Options(), tick), std::nullopt);
   tick.vehicle_stale_s = 2.01;
   EXPECT_EQ(DriveEndDue(Options(), tick), DriveEndReason::kVehicleLost);
+  // Still fading out: wait for the washout to reach home first, but not for ever.
+  tick.cue_engagement = 0.01;
+  EXPECT_EQ(DriveEndDue(Options(), tick), std::nullopt);
+  tick.vehicle_stale_s = 2.0 + kDriveSettleTimeout_s + 0.01;
+  EXPECT_EQ(DriveEndDue(Options(), tick), DriveEndReason::kVehicleLost);
+  tick.vehicle_stale_s = 2.01;
+  tick.cue_engagement = 0.0;
   tick.stop_requested = true;  // lost before the signal: the vehicle's loss is the reason
   EXPECT_EQ(DriveEndDue(Options(), tick), DriveEndReason::kVehicleLost);
 }
@@ -108,6 +117,7 @@ TEST(DriveEnd, AVehicleLostWhileHomingEndsNothingUntilEngaged) {
   DriveTick tick = Homing();
   tick.vehicle_samples = 10;
   tick.vehicle_stale_s = 5.0;
+  tick.cue_engagement = 0.0;
   EXPECT_EQ(DriveEndDue(Options(), tick), std::nullopt);
   tick.driving = true;
   EXPECT_EQ(DriveEndDue(Options(), tick), DriveEndReason::kVehicleLost);
