@@ -281,6 +281,7 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
   // Fast DDS may call the reader back from more than one thread (UDP and shared memory);
   // LatestValue wants one writer, so they take turns here. The loop never takes this lock.
   std::mutex vehicle_writer_mutex;
+  std::uint64_t vehicle_states_received = 0;  // guarded by vehicle_writer_mutex
   dds::ReaderOptions reader_options;
   reader_options.key = options.vehicle_id;
   reader_options.queue_capacity = 0;  // the callback below is the only hand-off
@@ -290,6 +291,7 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
                                    MonotonicNowNs()};
         const std::lock_guard lock{vehicle_writer_mutex};
         vehicle_in.Write(sample);
+        ++vehicle_states_received;
       }};
   dds::Writer<messages::PlatformState> platform_writer{participant};
   dds::HealthPublisher health{participant, {.system_id = options.platform_id,
@@ -455,7 +457,12 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
   summary.cycle_median_s = statistics.cycle_median_s;
   summary.cycle_max_s = statistics.cycle_max_s;
   summary.start_lateness_p99_s = statistics.start_lateness_p99_s;
-  summary.vehicle_samples = snapshot.vehicle_samples;
+  {
+    // Every valid state the reader delivered; the loop takes only the newest of those that
+    // arrive within one of its cycles (snapshot.vehicle_samples).
+    const std::lock_guard lock{vehicle_writer_mutex};
+    summary.vehicle_samples = vehicle_states_received;
+  }
   summary.cue_active_s = snapshot.cue_active_s;
   summary.driver_controls_published = driver ? driver->published() : 0;
   summary.driver_realtime_priority = driver && driver->realtime();

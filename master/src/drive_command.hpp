@@ -133,7 +133,7 @@ struct DriveSummary {
   double cycle_median_s = 0.0;
   double cycle_max_s = 0.0;
   double start_lateness_p99_s = 0.0;
-  std::uint64_t vehicle_samples = 0;   ///< valid vehicle states received
+  std::uint64_t vehicle_samples = 0;   ///< valid vehicle states the reader delivered
   double cue_active_s = 0.0;           ///< loop time with a fresh cue while engaged
   /// Commanded vs encoder pose over the engaged cycles (translation m, rotation rad).
   double tracking_error_rms_m = 0.0;
