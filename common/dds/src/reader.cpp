@@ -80,7 +80,7 @@ class Reader<Msg>::Impl final : public fdds::DataReaderListener {
     return any;
   }
   ReaderStatus Status() const noexcept {
-    const std::lock_guard lock{mutex_};
+    const std::lock_guard lock{status_mutex_};
     return status_;
   }
 
@@ -95,21 +95,24 @@ class Reader<Msg>::Impl final : public fdds::DataReaderListener {
       Received<Msg> received;
       received.reception_stamp_ns = options_.clock();
       received.verdict = WireT::FromWire(wire_, received.message);
-      ++status_.received;
-      if (options_.key.has_value() && received.message.header.key != *options_.key) {
-        ++status_.filtered_by_key;
-        continue;
-      }
-      CheckSequence(info, received);
-      CheckAge(received);
-      ++status_.by_verdict[static_cast<std::size_t>(received.verdict)];
-      const bool valid = received.verdict == SampleVerdict::kValid;
-      if (valid) ++status_.accepted;
-      if (!valid && !options_.deliver_invalid) {
-        continue;
-      }
-      if (queue_.Enabled() && !queue_.TryPush(received)) {
-        ++status_.dropped_queue_full;
+      {
+        const std::lock_guard status_lock{status_mutex_};
+        ++status_.received;
+        if (options_.key.has_value() && received.message.header.key != *options_.key) {
+          ++status_.filtered_by_key;
+          continue;
+        }
+        CheckSequence(info, received);
+        CheckAge(received);
+        ++status_.by_verdict[static_cast<std::size_t>(received.verdict)];
+        const bool valid = received.verdict == SampleVerdict::kValid;
+        if (valid) ++status_.accepted;
+        if (!valid && !options_.deliver_invalid) {
+          continue;
+        }
+        if (queue_.Enabled() && !queue_.TryPush(received)) {
+          ++status_.dropped_queue_full;
+        }
       }
       if (on_sample_) {
         lock.unlock();
@@ -142,7 +145,7 @@ class Reader<Msg>::Impl final : public fdds::DataReaderListener {
       Report({EventKind::kLivelinessRegained, info.alive_count, 0},
              [&](ReaderStatus& s) { s.alive_writers = info.alive_count; });
     } else {
-      const std::lock_guard lock{mutex_};
+      const std::lock_guard lock{status_mutex_};
       status_.alive_writers = info.alive_count;
     }
   }
@@ -197,10 +200,13 @@ class Reader<Msg>::Impl final : public fdds::DataReaderListener {
     }
   }
 
+  // Fast DDS calls the listener holding its DataReader's mutex (deadline, liveliness), which
+  // take_next_sample() takes too: the listener must not wait for mutex_, held across the
+  // take in on_data_available; it takes only status_mutex_.
   template <class Update>
   void Report(const Event& event, Update update) {
     {
-      const std::lock_guard lock{mutex_};
+      const std::lock_guard lock{status_mutex_};
       update(status_);
     }
     if (options_.on_event) options_.on_event(event);
@@ -213,9 +219,13 @@ class Reader<Msg>::Impl final : public fdds::DataReaderListener {
   std::uint64_t max_age_ns_;
   std::uint64_t max_future_ns_;
   fdds::DataReader* reader_ = nullptr;
+  // Lock order: mutex_ (the wire buffer, the sequence check and the queue's producer side,
+  // held across take_next_sample()), then Fast DDS's reader mutex; status_mutex_ is a leaf,
+  // never held across a Fast DDS call.
   mutable std::mutex mutex_;
   typename WireT::Type wire_;
   std::map<WriterKey, std::uint64_t> last_sequence_;
+  mutable std::mutex status_mutex_;
   ReaderStatus status_;
 };
 

@@ -53,12 +53,10 @@ class Writer<Msg>::Impl final : public fdds::DataWriterListener {
   bool Write(const Msg& message) noexcept {
     const std::lock_guard lock{mutex_};
     WireT::ToWire(message, wire_);
-    if (writer_->write(&wire_)) {
-      ++status_.written;
-      return true;
-    }
-    ++status_.write_errors;
-    return false;
+    const bool written = writer_->write(&wire_);
+    const std::lock_guard status_lock{status_mutex_};
+    ++(written ? status_.written : status_.write_errors);
+    return written;
   }
 
   bool Publish(Msg& message) noexcept {
@@ -71,7 +69,7 @@ class Writer<Msg>::Impl final : public fdds::DataWriterListener {
   }
 
   WriterStatus Status() const noexcept {
-    const std::lock_guard lock{mutex_};
+    const std::lock_guard lock{status_mutex_};
     return status_;
   }
 
@@ -102,10 +100,12 @@ class Writer<Msg>::Impl final : public fdds::DataWriterListener {
   fdds::DataWriter* writer_ = nullptr;
 
  private:
+  // Fast DDS calls the listener holding its DataWriter's mutex, which write() takes too: the
+  // listener must not wait for mutex_, held across write(); it takes only status_mutex_.
   template <class Update>
   void Report(const Event& event, Update update) {
     {
-      const std::lock_guard lock{mutex_};
+      const std::lock_guard lock{status_mutex_};
       update(status_);
     }
     if (options_.on_event) options_.on_event(event);
@@ -113,9 +113,12 @@ class Writer<Msg>::Impl final : public fdds::DataWriterListener {
 
   Participant::Impl& participant_;
   WriterOptions options_;
+  // Lock order: mutex_ (the wire buffer and the numbering, held across write()), then Fast
+  // DDS's writer mutex; status_mutex_ is a leaf, never held across a Fast DDS call.
   mutable std::mutex mutex_;
   typename WireT::Type wire_;
   std::uint64_t sequence_ = 0;
+  mutable std::mutex status_mutex_;
   WriterStatus status_;
 };
 
