@@ -629,6 +629,7 @@ struct BareResult {
   Figures round_trip;
   std::uint64_t lost = 0;
   std::vector<std::uint64_t> sequences;  // of the pings sent
+  int lost_in_a_row = 0;
 };
 
 template <class End>
@@ -637,8 +638,11 @@ void BareBlocks(End& end, int round_trips, std::uint64_t& sequence, BareResult& 
     result.sequences.push_back(++sequence);
     if (auto us = end.RoundTripUs(sequence)) {
       result.round_trip.us.push_back(*us);
+      result.lost_in_a_row = 0;
     } else {
       ++result.lost;
+      // Best effort on loopback loses a ping now and then; a run of them is a dead echo.
+      if (++result.lost_in_a_row == 50) throw std::runtime_error{"the bare echo stopped answering"};
     }
   }
 }
@@ -673,6 +677,9 @@ bool WaitUntil(Done done, std::chrono::seconds timeout, teleop::test::Subprocess
 
 int RunMaster(const MasterOptions& options, const std::string& self) {
   using namespace teleop;
+  // A watchdog for the whole run: whatever hangs, the benchmark ends by itself (SIGALRM
+  // kills this process; the vehicle side follows through PR_SET_PDEATHSIG).
+  ::alarm(static_cast<unsigned>(kMaxMeasureS + 120));
   const auto run_start = Clock::now();
   const std::filesystem::path records =
       std::filesystem::temp_directory_path() /
