@@ -54,13 +54,13 @@ cp "$dest/platform.yaml" "$root$config/platform.yaml"
 ok "teleop-master reads $config/platform.yaml"
 # With the source tree (and the build tree in it) hidden under an empty tmpfs in a mount
 # namespace of its own, where that is permitted (root).
-if unshare --mount true 2> /dev/null; then
+if unshare --mount bash -c 'mount -t tmpfs none "$1"' _ "$source_dir" 2> /dev/null; then
   out=$(unshare --mount bash -c 'mount -t tmpfs none "$1" && cd / && "$2" kinematics workspace' \
     _ "$source_dir" "$root$bin/teleop-master" 2>&1)
   grep -q '"axes"' <<< "$out" || fail "installed teleop-master without the source tree: $out"
   ok "teleop-master runs with $source_dir hidden"
 else
-  echo "note: unshare --mount is not permitted here; the source tree stayed visible"
+  echo "note: a mount namespace with a tmpfs is not permitted here; the source tree stayed visible"
 fi
 
 # The installed slave reads the installed slave.yaml, vehicle.yaml and DDS profiles (an unknown
