@@ -101,10 +101,10 @@ need() {
     grep -qxF -- "$line" "$root$units/$unit" || fail "$unit: no line '$line'"
   done
 }
-need teleop-master.service "Restart=on-failure" "User=teleop" "LimitRTPRIO=90" \
+need teleop-master.service "Restart=on-failure" "RestartPreventExitStatus=1 2 3" "User=teleop" "LimitRTPRIO=90" \
   "LimitMEMLOCK=infinity" "KillSignal=SIGTERM" "TimeoutStopSec=30s" \
   "EnvironmentFile=-$config/master.env" "StartLimitBurst=3" "WantedBy=multi-user.target"
-need teleop-slave@.service "Restart=on-failure" "User=teleop" "LimitRTPRIO=90" \
+need teleop-slave@.service "Restart=on-failure" "RestartPreventExitStatus=2" "User=teleop" "LimitRTPRIO=90" \
   "LimitMEMLOCK=infinity" "KillSignal=SIGTERM" "TimeoutStopSec=10s" \
   "BindsTo=teleop-can@%i.service" "EnvironmentFile=-$config/slave.env" "StartLimitBurst=3"
 grep -qE "^After=.*teleop-can@%i\.service" "$root$units/teleop-slave@.service" ||
