@@ -61,6 +61,7 @@
 #include <chrono>
 #include <cinttypes>
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -218,19 +219,34 @@ class BareEnd {
     writer_->get_publication_matched_status(status);
     return status.current_count > 0;
   }
-  // One round trip (pinger only), in us; nullopt when the ping or its echo was lost.
-  std::optional<double> RoundTripUs(std::uint64_t sequence) {
+  // One round trip (pinger only), in us; nullopt when the ping or its echo was lost. The
+  // pinger spins for the echo (back to back, as dds_bench does), or sleeps on a condition
+  // variable as the apps' threads sleep between their samples (paced).
+  struct RoundTrip {
+    double round_trip_us = 0.0;
+    std::int64_t back_ns = 0;  // the echo's source stamp -> its arrival here
+  };
+  std::optional<RoundTrip> RoundTripUs(std::uint64_t sequence, bool spin) {
     wire_.vehicle_id(kVehicleId);
     wire_.sequence_number(sequence);
     const auto start = Clock::now();
     wire_.source_stamp_ns(teleop::dds::RealtimeNowNs());
     writer_->write(&wire_);
     const auto deadline = start + 100ms;
-    while (listener_.last_returned.load(std::memory_order_acquire) != sequence) {
-      if (Clock::now() > deadline) return std::nullopt;
-      std::this_thread::yield();  // spin politely, as dds_bench does
+    const auto returned = [&] {
+      return listener_.last_returned.load(std::memory_order_acquire) == sequence;
+    };
+    if (spin) {
+      while (!returned()) {
+        if (Clock::now() > deadline) return std::nullopt;
+        std::this_thread::yield();  // spin politely
+      }
+    } else {
+      std::unique_lock lock{listener_.mutex};
+      if (!listener_.returned.wait_until(lock, deadline, returned)) return std::nullopt;
     }
-    return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+    return RoundTrip{std::chrono::duration<double, std::micro>(Clock::now() - start).count(),
+                     listener_.last_back_ns.load(std::memory_order_acquire)};
   }
 
  private:
@@ -238,24 +254,35 @@ class BareEnd {
     fdds::DataWriter* echo_to = nullptr;
     BareArrivals* arrivals = nullptr;
     std::atomic<std::uint64_t> last_returned{0};
+    std::atomic<std::int64_t> last_back_ns{0};
+    std::mutex mutex;
+    std::condition_variable returned;
     Wire wire;
     void on_data_available(fdds::DataReader* reader) override {
       fdds::SampleInfo info;
       while (reader->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
         if (echo_to != nullptr) {
+          // The echo is stamped anew, so that the pinger measures the way back too.
           const std::int64_t arrival_ns = RealtimeNs();
+          const auto ping_source_ns = static_cast<std::int64_t>(wire.source_stamp_ns());
+          wire.source_stamp_ns(teleop::dds::RealtimeNowNs());
           echo_to->write(&wire);
           if (arrivals != nullptr) {
             const std::lock_guard lock{arrivals->mutex};
             if (arrivals->list.size() < arrivals->list.capacity()) {
-              arrivals->list.push_back({wire.sequence_number(),
-                                        static_cast<std::int64_t>(wire.source_stamp_ns()),
-                                        arrival_ns});
+              arrivals->list.push_back({wire.sequence_number(), ping_source_ns, arrival_ns});
             }
           }
         } else {
-          last_returned.store(wire.sequence_number(), std::memory_order_release);
+          const std::int64_t arrival_ns = RealtimeNs();
+          {
+            const std::lock_guard lock{mutex};
+            last_back_ns.store(arrival_ns - static_cast<std::int64_t>(wire.source_stamp_ns()),
+                               std::memory_order_release);
+            last_returned.store(wire.sequence_number(), std::memory_order_release);
+          }
+          returned.notify_one();
         }
       }
     }
@@ -603,16 +630,18 @@ void CheckNotNegative(Check& check, const char* path, const char* stage, const F
   }
 }
 
-// The bare one-way p50 of one type and pacing: half the round trip, and measured by stamps.
+// The bare one-way p50 of one type and pacing: half the round trip, and measured by stamps
+// out (master -> vehicle, path 1's direction) and back (vehicle -> master, path 2's).
 struct BareOneWay {
   double half_round_trip_us = 0.0;
-  double measured_us = 0.0;
+  double out_us = 0.0;
+  double back_us = 0.0;
 };
 
 // Issue 7's target: the path without waits at p50 <= 1.5 x the bare one-way p50. The first
 // line is the verdict (half the classic back-to-back round trip); the others put it beside the
 // bare ping-pong paced as the paths are, and beside one-way times measured by stamps.
-void PrintTarget(double path_us, const BareOneWay& hot, const BareOneWay& paced) {
+void PrintTarget(double path_us, const BareOneWay& hot, const BareOneWay& paced, bool back) {
   const auto line = [path_us](const char* against, double bare_us, bool verdict) {
     const double ratio = path_us / bare_us;
     std::printf("  %-44s %7.1f / %7.1f = %5.2f%s\n", against, path_us, bare_us, ratio,
@@ -621,23 +650,28 @@ void PrintTarget(double path_us, const BareOneWay& hot, const BareOneWay& paced)
   std::printf("target: without-waits p50 <= 1.5 x bare one-way p50\n");
   line("vs half the back-to-back round trip:", hot.half_round_trip_us, true);
   line("vs half the paced round trip:", paced.half_round_trip_us, false);
-  line("vs the measured one-way, back to back:", hot.measured_us, false);
-  line("vs the measured one-way, paced:", paced.measured_us, false);
+  line(back ? "vs the measured way back, back to back:" : "vs the measured way out, back to back:",
+       back ? hot.back_us : hot.out_us, false);
+  line(back ? "vs the measured way back, paced:" : "vs the measured way out, paced:",
+       back ? paced.back_us : paced.out_us, false);
 }
 
 struct BareResult {
   Figures round_trip;
+  Figures back;  // measured one way, vehicle -> master
   std::uint64_t lost = 0;
   std::vector<std::uint64_t> sequences;  // of the pings sent
   int lost_in_a_row = 0;
 };
 
 template <class End>
-void BareBlocks(End& end, int round_trips, std::uint64_t& sequence, BareResult& result) {
+void BareBlocks(End& end, int round_trips, std::uint64_t& sequence, BareResult& result,
+                bool spin = true) {
   for (int i = 0; i < round_trips; ++i) {
     result.sequences.push_back(++sequence);
-    if (auto us = end.RoundTripUs(sequence)) {
-      result.round_trip.us.push_back(*us);
+    if (auto trip = end.RoundTripUs(sequence, spin)) {
+      result.round_trip.us.push_back(trip->round_trip_us);
+      result.back.Add(trip->back_ns);
       result.lost_in_a_row = 0;
     } else {
       ++result.lost;
@@ -792,9 +826,9 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
       std::this_thread::sleep_until(next);
       BareResult& result = controls_turn ? paced_controls : paced_state;
       if (controls_turn) {
-        BareBlocks(bare.controls, 1, bare_sequence, result);
+        BareBlocks(bare.controls, 1, bare_sequence, result, /*spin=*/false);
       } else {
-        BareBlocks(bare.state, 1, bare_sequence, result);
+        BareBlocks(bare.state, 1, bare_sequence, result, /*spin=*/false);
       }
       controls_turn = !controls_turn;
     }
@@ -849,8 +883,9 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
   std::printf("\nBare Fast DDS ping-pong: bare DataWriter/DataReader of the same wire types and "
               "topic QoS profiles (best effort, keep last 1, deadline, liveliness), echoed by a "
               "listener in the vehicle process, loops running. Back to back: half before, half "
-              "after the paths. Paced: one per type every 10 ms during the paths, as their "
-              "samples come.\n");
+              "after the paths, the pinger spinning for the echo. Paced: one per type every 10 ms "
+              "during the paths, as their samples come, the pinger sleeping as the apps' threads "
+              "do. Out: master -> vehicle (path 1's direction); back: vehicle -> master (path 2's).\n");
   std::printf("| %-30s | %8s | %8s | %9s | %s |\n", "bare (us)", "p50", "p99", "max", "what it is");
   std::printf("|--------------------------------|----------|----------|-----------|------------------|\n");
   std::map<std::uint64_t, const BareArrival*> arrival_of;
@@ -867,10 +902,12 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
                 r.round_trip.us.size(), r.lost);
     std::printf("| %-30s | %8.1f | %8.1f | %9.1f | half the round trip |\n", "  one way", one_way.Quantile(0.5),
                 one_way.Quantile(0.99), one_way.Max());
-    std::printf("| %-30s | %8.1f | %8.1f | %9.1f | ping's source stamp -> echo listener's stamp, %zu pings |\n",
-                "  one way, measured", measured.Quantile(0.5), measured.Quantile(0.99),
+    std::printf("| %-30s | %8.1f | %8.1f | %9.1f | out: ping's source stamp -> echo listener's stamp, %zu pings |\n",
+                "  one way, measured out", measured.Quantile(0.5), measured.Quantile(0.99),
                 measured.Max(), measured.us.size());
-    return BareOneWay{one_way.Quantile(0.5), measured.Quantile(0.5)};
+    std::printf("| %-30s | %8.1f | %8.1f | %9.1f | back: echo's source stamp -> pinger listener's stamp |\n",
+                "  one way, measured back", r.back.Quantile(0.5), r.back.Quantile(0.99), r.back.Max());
+    return BareOneWay{one_way.Quantile(0.5), measured.Quantile(0.5), r.back.Quantile(0.5)};
   };
   const BareOneWay hot_controls = bare_row("driver_controls, back to back", bare_controls);
   const BareOneWay hot_state = bare_row("vehicle_state, back to back", bare_state);
@@ -932,7 +969,7 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
                 ", rejected by the supervisor %" PRIu64 ", no frame after %" PRIu64
                 ", matched %zu\n",
                 published, in_window, taken, in_window - taken, rejected, no_frame, full.us.size());
-    PrintTarget(no_waits.Quantile(0.5), hot_controls, paced_controls_one_way);
+    PrintTarget(no_waits.Quantile(0.5), hot_controls, paced_controls_one_way, /*back=*/false);
     const std::array<std::pair<const char*, const Figures*>, 5> stages{
         {{"full", &full}, {"DDS transit", &transit}, {"wait: 200 Hz cycle", &wait_cycle},
          {"wait: CAN cycle", &wait_can}, {"slave processing", &processing}}};
@@ -1047,7 +1084,7 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
                 ", repeated IMU values %" PRIu64 "\n",
                 frames_in_window, full.us.size(), frames_not_reaching, rx.size(), writer_gaps, samples_without_frame,
                 cycles_unmatched, duplicate_values);
-    PrintTarget(no_waits.Quantile(0.5), hot_state, paced_state_one_way);
+    PrintTarget(no_waits.Quantile(0.5), hot_state, paced_state_one_way, /*back=*/true);
     const std::array<std::pair<const char*, const Figures*>, 6> stages{
         {{"full", &full}, {"slave processing", &slave_processing},
          {"wait: publisher", &wait_publisher}, {"DDS transit", &transit},
