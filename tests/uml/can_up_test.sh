@@ -3,13 +3,15 @@
 # kernel and the real ip: creates and brings up vcan1 (--vcan), is idempotent, takes it down,
 # fails with its statuses for a missing interface (3) and for non-CAN or wrong-kind ones (4);
 # then teleop-slave runs as a real vehicle does (--can vcan1 --dds, no scenario) until SIGTERM,
-# sending its actuator commands on the bus. The fake-ip test (tests/deploy) checks the
-# bitrate path, which needs a real controller.
-#   can_up_test.sh CAN_UP_SH TELEOP_SLAVE DOMAIN
+# sending its actuator commands on the bus; and, as an unprivileged user with the real-time
+# limits of its systemd unit, gets SCHED_FIFO and mlockall (without them: the warning). The
+# fake-ip test (tests/deploy) checks the bitrate path, which needs a real controller.
+#   can_up_test.sh CAN_UP_SH TELEOP_SLAVE DOMAIN SLAVE_UNIT_TEMPLATE
 set -uo pipefail
 can_up=$1
 slave=$2
 domain=$3
+unit=$4
 work=$(mktemp -d)
 trap 'kill "${slave_pid:-}" 2> /dev/null || true; rm -rf "$work"' EXIT
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
@@ -58,3 +60,23 @@ grep -v '^t=' "$work/slave.log" | head -n 20
 [[ $status == 0 ]] || fail "the slave exited $status after SIGTERM"
 grep -qF "stopped by a signal" "$work/slave.log" || fail "the slave did not report the signal"
 echo "ok: teleop-slave --can vcan1 --dds without a scenario ran until SIGTERM and exited 0"
+
+# The unit's limits (LimitRTPRIO, LimitMEMLOCK) for the user nobody: the loop gets both; with
+# no real-time limits it runs, warning that it did not.
+rtprio=$(sed -n 's/^LimitRTPRIO=//p' "$unit")
+memlock=$(sed -n 's/^LimitMEMLOCK=//p' "$unit")
+[[ $rtprio =~ ^[0-9]+$ && $memlock == infinity ]] || fail "$unit: LimitRTPRIO '$rtprio', LimitMEMLOCK '$memlock'"
+run_as_nobody() {
+  prlimit "$@" setpriv --reuid=65534 --regid=65534 --clear-groups \
+    "$slave" --can vcan1 --dds --domain "$domain" --duration 1 > "$work/nobody.log" 2>&1 ||
+    { cat "$work/nobody.log"; fail "the slave as nobody exited non-zero"; }
+}
+run_as_nobody --rtprio="$rtprio" --memlock=unlimited
+if grep -F "warning" "$work/nobody.log"; then
+  fail "as nobody with LimitRTPRIO=$rtprio and LimitMEMLOCK=infinity the slave did not get SCHED_FIFO and mlockall"
+fi
+echo "ok: as nobody with the unit's limits: SCHED_FIFO and mlockall granted"
+run_as_nobody --rtprio=0 --memlock=65536
+grep -F "warning" "$work/nobody.log" | grep -qF "SCHED_FIFO not granted" ||
+  { cat "$work/nobody.log"; fail "as nobody without limits the slave did not warn"; }
+echo "ok: as nobody without them: $(grep -F warning "$work/nobody.log")"
