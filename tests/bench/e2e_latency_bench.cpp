@@ -190,11 +190,11 @@ class BareEnd {
   using Wire = typename Bare::WireType;
 
   BareEnd(fdds::DomainParticipant& participant, teleop::dds::TopicId id, bool pinger,
-          BareArrivals* arrivals)
+          BareArrivals* arrivals, std::string_view variant = "")
       : participant_(participant) {
     listener_.arrivals = arrivals;
     const teleop::dds::TopicInfo& info = teleop::dds::Info(id);
-    const std::string base = "bench/e2e/" + std::string{info.short_name};
+    const std::string base = "bench/e2e/" + std::string{info.short_name} + std::string{variant};
     fdds::Topic* ping = Bare::Topic(participant, base + "/ping");
     fdds::Topic* pong = Bare::Topic(participant, base + "/pong");
     publisher_ = participant.create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
@@ -364,6 +364,14 @@ class RecordingSource final : public teleop::slave::DriverControlsSource {
   std::int64_t reception_ns_ = 0;
 };
 
+// A round trip of the vehicle side's own paced pinger (vehicle_state, path 2's direction).
+struct ReversePing {
+  std::uint64_t sequence = 0;
+  std::int64_t sent_ns = 0;
+  std::int64_t round_trip_ns = 0;  // 0: lost
+  std::int64_t back_ns = 0;        // master -> vehicle, the echo's way
+};
+
 struct VehicleOptions {
   std::uint32_t domain = kDefaultDomain;
   std::filesystem::path records;
@@ -395,6 +403,10 @@ int RunVehicle(const VehicleOptions& options) {
   BareArrivals arrivals;
   arrivals.list.reserve(200'000);
   BarePair bare{participant.Native(), /*pinger=*/false, &arrivals};
+  // vehicle_state pinged from here, every 10 ms by a thread that sleeps between its pings as
+  // the SlavePublisher does: the bare twin of path 2's DDS leg; the master echoes.
+  BareEnd<BareVehicleState> reverse{participant.Native(), teleop::dds::TopicId::kVehicleState,
+                                    /*pinger=*/true, nullptr, "/reverse"};
   slave::DdsDriverControlsSource dds_source(participant, kVehicleId);
   RecordingSource source(dds_source);
   LatestValue<slave::SlaveOutputs> outputs;
@@ -444,7 +456,29 @@ int RunVehicle(const VehicleOptions& options) {
   if (!setup.warning.empty()) std::fprintf(stderr, "vehicle: warning: %s\n", setup.warning.c_str());
   std::printf("vehicle: running\n");
   std::fflush(stdout);
+  std::vector<ReversePing> reverse_pings;
+  reverse_pings.reserve(static_cast<std::size_t>(kMaxRunS * 100.0));
+  std::atomic<bool> reverse_stop{false};
+  std::thread reverse_thread([&] {
+    auto next = Clock::now();
+    std::uint64_t sequence = 0;
+    while (!reverse_stop.load()) {
+      next += 10ms;
+      std::this_thread::sleep_until(next);
+      if (!reverse.Matched()) continue;
+      ReversePing ping;
+      ping.sequence = ++sequence;
+      ping.sent_ns = RealtimeNs();
+      if (const auto trip = reverse.RoundTripUs(sequence, /*spin=*/false)) {
+        ping.round_trip_ns = std::llround(trip->round_trip_us * 1e3);
+        ping.back_ns = trip->back_ns;
+      }
+      if (reverse_pings.size() < reverse_pings.capacity()) reverse_pings.push_back(ping);
+    }
+  });
   (void)slave::WaitForEndOfRun(kMaxRunS);
+  reverse_stop.store(true);
+  reverse_thread.join();
   loop.Stop();
 
   std::FILE* file = std::fopen(options.records.c_str(), "w");
@@ -463,6 +497,10 @@ int RunVehicle(const VehicleOptions& options) {
                    a.arrival_ns);
     }
   }
+  for (const ReversePing& r : reverse_pings) {
+    std::fprintf(file, "R %" PRIu64 " %" PRId64 " %" PRId64 " %" PRId64 "\n", r.sequence, r.sent_ns,
+                 r.round_trip_ns, r.back_ns);
+  }
   const bool written = std::fclose(file) == 0;
   const LoopStatistics stats = loop.Statistics();
   const slave::VehicleIoCounters& io = controller.io().counters();
@@ -476,6 +514,7 @@ int RunVehicle(const VehicleOptions& options) {
 struct VehicleRecords {
   std::vector<StepRecord> steps;
   std::vector<BareArrival> arrivals;
+  std::vector<ReversePing> reverse_pings;
 };
 
 VehicleRecords ReadVehicleRecords(const std::filesystem::path& path) {
@@ -487,6 +526,16 @@ VehicleRecords ReadVehicleRecords(const std::filesystem::path& path) {
     char* end = line;
     const auto next_int = [&end] { return std::strtoll(end, &end, 10); };
     const auto next_double = [&end] { return std::strtod(end, &end); };
+    if (line[0] == 'R') {
+      end = line + 1;
+      ReversePing r;
+      r.sequence = static_cast<std::uint64_t>(next_int());
+      r.sent_ns = next_int();
+      r.round_trip_ns = next_int();
+      r.back_ns = next_int();
+      records.reverse_pings.push_back(r);
+      continue;
+    }
     if (line[0] == 'B') {
       end = line + 1;
       BareArrival a;
@@ -630,30 +679,27 @@ void CheckNotNegative(Check& check, const char* path, const char* stage, const F
   }
 }
 
-// The bare one-way p50 of one type and pacing: half the round trip, and measured by stamps
-// out (master -> vehicle, path 1's direction) and back (vehicle -> master, path 2's).
-struct BareOneWay {
-  double half_round_trip_us = 0.0;
-  double out_us = 0.0;
-  double back_us = 0.0;
-};
-
 // Issue 7's target: the path without waits at p50 <= 1.5 x the bare one-way p50. The first
 // line is the verdict (half the classic back-to-back round trip); the others put it beside the
-// bare ping-pong paced as the paths are, and beside one-way times measured by stamps.
-void PrintTarget(double path_us, const BareOneWay& hot, const BareOneWay& paced, bool back) {
+// bare ping-pong paced as the paths are, and beside one-way times measured by stamps in the
+// path's own direction.
+struct BareReference {
+  double back_to_back_half_us = 0.0;
+  double paced_half_us = 0.0;
+  double back_to_back_measured_us = 0.0;
+  double paced_measured_us = 0.0;
+};
+void PrintTarget(double path_us, const BareReference& bare) {
   const auto line = [path_us](const char* against, double bare_us, bool verdict) {
     const double ratio = path_us / bare_us;
-    std::printf("  %-44s %7.1f / %7.1f = %5.2f%s\n", against, path_us, bare_us, ratio,
+    std::printf("  %-56s %7.1f / %7.1f = %5.2f%s\n", against, path_us, bare_us, ratio,
                 verdict ? (ratio <= 1.5 ? "  -> target met" : "  -> target NOT met") : "");
   };
   std::printf("target: without-waits p50 <= 1.5 x bare one-way p50\n");
-  line("vs half the back-to-back round trip:", hot.half_round_trip_us, true);
-  line("vs half the paced round trip:", paced.half_round_trip_us, false);
-  line(back ? "vs the measured way back, back to back:" : "vs the measured way out, back to back:",
-       back ? hot.back_us : hot.out_us, false);
-  line(back ? "vs the measured way back, paced:" : "vs the measured way out, paced:",
-       back ? paced.back_us : paced.out_us, false);
+  line("vs half the back-to-back round trip:", bare.back_to_back_half_us, true);
+  line("vs half the paced round trip:", bare.paced_half_us, false);
+  line("vs the measured one way (same direction), back to back:", bare.back_to_back_measured_us, false);
+  line("vs the measured one way (same direction), paced:", bare.paced_measured_us, false);
 }
 
 struct BareResult {
@@ -729,6 +775,10 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
 
   teleop::dds::Participant participant{ParticipantOptionsFor(options.domain, "bench-master")};
   BarePair bare{participant.Native(), /*pinger=*/true};
+  BareArrivals reverse_arrivals;  // the vehicle side's pings of vehicle_state, arriving here
+  reverse_arrivals.list.reserve(static_cast<std::size_t>(kMaxRunS * 100.0));
+  BareEnd<BareVehicleState> reverse_echo{participant.Native(), teleop::dds::TopicId::kVehicleState,
+                                         /*pinger=*/false, &reverse_arrivals, "/reverse"};
 
   LatestValue<master::VehicleSample> vehicle_in;
   LatestValue<master::LoopSnapshot> snapshots;
@@ -793,7 +843,10 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
     const std::lock_guard lock{rx_mutex};
     return received.size();
   };
-  if (!WaitUntil([&] { return bare.Matched() && operator_thread.Matched() && rx_count() > 0; },
+  if (!WaitUntil([&] {
+        return bare.Matched() && reverse_echo.Matched() && operator_thread.Matched() &&
+               rx_count() > 0;
+      },
                  30s, child)) {
     throw std::runtime_error{"no DDS match with the vehicle process within 30 s"};
   }
@@ -813,24 +866,18 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
   // It runs until both paths have a few percent more samples than asked for (some do not
   // reach their end, see the counts), or for at most kMaxMeasureS.
   operator_thread.Start();
-  // Meanwhile, the bare ping-pong paced as the paths are: one round trip per type every 10 ms
-  // (the two types 5 ms apart), so that each ping, like each path sample, finds the threads
-  // of both processes idle, not warm from the previous one.
-  BareResult paced_controls, paced_state;
+  // Meanwhile, the bare ping-pong of driver_controls paced as path 1 is: one round trip every
+  // 10 ms from a thread that sleeps in between, so that each ping, like each path sample, finds
+  // the threads of both processes idle, not warm from the previous one. (vehicle_state's paced
+  // twin pings from the vehicle side all along.)
+  BareResult paced_controls;
   std::atomic<bool> paced_stop{false};
   std::thread paced([&] {
     auto next = Clock::now();
-    bool controls_turn = true;
     while (!paced_stop.load()) {
-      next += 5ms;
+      next += 10ms;
       std::this_thread::sleep_until(next);
-      BareResult& result = controls_turn ? paced_controls : paced_state;
-      if (controls_turn) {
-        BareBlocks(bare.controls, 1, bare_sequence, result, /*spin=*/false);
-      } else {
-        BareBlocks(bare.state, 1, bare_sequence, result, /*spin=*/false);
-      }
-      controls_turn = !controls_turn;
+      BareBlocks(bare.controls, 1, bare_sequence, paced_controls, /*spin=*/false);
     }
   });
   const std::int64_t window_start_ns = RealtimeNs() + kWarmupNs;
@@ -882,37 +929,77 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
   // ---- bare ping-pong -------------------------------------------------------------------------
   std::printf("\nBare Fast DDS ping-pong: bare DataWriter/DataReader of the same wire types and "
               "topic QoS profiles (best effort, keep last 1, deadline, liveliness), echoed by a "
-              "listener in the vehicle process, loops running. Back to back: half before, half "
-              "after the paths, the pinger spinning for the echo. Paced: one per type every 10 ms "
-              "during the paths, as their samples come, the pinger sleeping as the apps' threads "
-              "do. Out: master -> vehicle (path 1's direction); back: vehicle -> master (path 2's).\n");
+              "listener on the other side, loops running. Back to back: pinged from the master "
+              "side, half before and half after the paths, the pinger spinning for the echo. "
+              "Paced: every 10 ms during the paths, as their samples come, the pinger sleeping as "
+              "the apps' threads do; driver_controls from the master side (path 1's direction), "
+              "vehicle_state from the vehicle side (path 2's).\n");
   std::printf("| %-30s | %8s | %8s | %9s | %s |\n", "bare (us)", "p50", "p99", "max", "what it is");
   std::printf("|--------------------------------|----------|----------|-----------|------------------|\n");
+  struct BareFigures {
+    Figures round_trip, out, back;
+    std::uint64_t lost = 0;
+  };
+  const auto print_bare = [](const char* name, const char* out, const char* back,
+                             const BareFigures& f) {
+    Figures half;
+    for (double us : f.round_trip.us) half.us.push_back(0.5 * us);
+    std::printf("| %-30s | %8.1f | %8.1f | %9.1f | round trip, %zu samples, %" PRIu64 " lost |\n",
+                name, f.round_trip.Quantile(0.5), f.round_trip.Quantile(0.99), f.round_trip.Max(),
+                f.round_trip.us.size(), f.lost);
+    std::printf("| %-30s | %8.1f | %8.1f | %9.1f | half the round trip |\n", "  one way", half.Quantile(0.5),
+                half.Quantile(0.99), half.Max());
+    std::printf("| %-30s | %8.1f | %8.1f | %9.1f | %s: source stamp -> the other side's listener |\n",
+                "  one way, measured ping", f.out.Quantile(0.5), f.out.Quantile(0.99), f.out.Max(), out);
+    std::printf("| %-30s | %8.1f | %8.1f | %9.1f | %s: the echo's source stamp -> the pinger's listener |\n",
+                "  one way, measured echo", f.back.Quantile(0.5), f.back.Quantile(0.99), f.back.Max(), back);
+    return half.Quantile(0.5);
+  };
+  // Pings from here: the way out is measured at the vehicle side's echo.
   std::map<std::uint64_t, const BareArrival*> arrival_of;
   for (const BareArrival& a : vehicle_records.arrivals) arrival_of.emplace(a.sequence, &a);
-  const auto bare_row = [&arrival_of](const char* name, const BareResult& r) {
-    Figures one_way, measured;
-    for (double us : r.round_trip.us) one_way.us.push_back(0.5 * us);
+  const auto from_master = [&arrival_of](const BareResult& r) {
+    BareFigures f;
+    f.round_trip = r.round_trip;
+    f.back = r.back;
+    f.lost = r.lost;
     for (std::uint64_t sequence : r.sequences) {
       const auto it = arrival_of.find(sequence);
-      if (it != arrival_of.end()) measured.Add(it->second->arrival_ns - it->second->source_ns);
+      if (it != arrival_of.end()) f.out.Add(it->second->arrival_ns - it->second->source_ns);
     }
-    std::printf("| %-30s | %8.1f | %8.1f | %9.1f | round trip, %zu samples, %" PRIu64 " lost |\n",
-                name, r.round_trip.Quantile(0.5), r.round_trip.Quantile(0.99), r.round_trip.Max(),
-                r.round_trip.us.size(), r.lost);
-    std::printf("| %-30s | %8.1f | %8.1f | %9.1f | half the round trip |\n", "  one way", one_way.Quantile(0.5),
-                one_way.Quantile(0.99), one_way.Max());
-    std::printf("| %-30s | %8.1f | %8.1f | %9.1f | out: ping's source stamp -> echo listener's stamp, %zu pings |\n",
-                "  one way, measured out", measured.Quantile(0.5), measured.Quantile(0.99),
-                measured.Max(), measured.us.size());
-    std::printf("| %-30s | %8.1f | %8.1f | %9.1f | back: echo's source stamp -> pinger listener's stamp |\n",
-                "  one way, measured back", r.back.Quantile(0.5), r.back.Quantile(0.99), r.back.Max());
-    return BareOneWay{one_way.Quantile(0.5), measured.Quantile(0.5), r.back.Quantile(0.5)};
+    return f;
   };
-  const BareOneWay hot_controls = bare_row("driver_controls, back to back", bare_controls);
-  const BareOneWay hot_state = bare_row("vehicle_state, back to back", bare_state);
-  const BareOneWay paced_controls_one_way = bare_row("driver_controls, paced", paced_controls);
-  const BareOneWay paced_state_one_way = bare_row("vehicle_state, paced", paced_state);
+  // Pings from the vehicle side during the measurement: the way out is measured here.
+  BareFigures reverse;
+  {
+    const std::lock_guard lock{reverse_arrivals.mutex};
+    std::map<std::uint64_t, const BareArrival*> reverse_arrival_of;
+    for (const BareArrival& a : reverse_arrivals.list) reverse_arrival_of.emplace(a.sequence, &a);
+    for (const ReversePing& ping : vehicle_records.reverse_pings) {
+      if (ping.sent_ns < window_start_ns || ping.sent_ns > window_end_ns) continue;
+      if (ping.round_trip_ns == 0) {
+        ++reverse.lost;
+        continue;
+      }
+      reverse.round_trip.Add(ping.round_trip_ns);
+      reverse.back.Add(ping.back_ns);
+      const auto it = reverse_arrival_of.find(ping.sequence);
+      if (it != reverse_arrival_of.end()) reverse.out.Add(it->second->arrival_ns - it->second->source_ns);
+    }
+  }
+  const BareFigures hot_controls = from_master(bare_controls);
+  const BareFigures hot_state = from_master(bare_state);
+  const BareFigures paced_controls_figures = from_master(paced_controls);
+  const double hot_controls_half = print_bare("driver_controls, back to back", "master -> vehicle", "vehicle -> master", hot_controls);
+  const double hot_state_half = print_bare("vehicle_state, back to back", "master -> vehicle", "vehicle -> master", hot_state);
+  const double paced_controls_half = print_bare("driver_controls, paced", "master -> vehicle", "vehicle -> master", paced_controls_figures);
+  const double reverse_half = print_bare("vehicle_state, paced (vehicle)", "vehicle -> master", "master -> vehicle", reverse);
+  // Path 1 runs master -> vehicle (the pings' way out from here), path 2 vehicle -> master
+  // (the echo's way back of the master's pings, the way out of the vehicle side's).
+  const BareReference path1_bare{hot_controls_half, paced_controls_half,
+                                 hot_controls.out.Quantile(0.5), paced_controls_figures.out.Quantile(0.5)};
+  const BareReference path2_bare{hot_state_half, reverse_half, hot_state.back.Quantile(0.5),
+                                 reverse.out.Quantile(0.5)};
 
   // ---- path 1 ---------------------------------------------------------------------------------
   {
@@ -969,7 +1056,7 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
                 ", rejected by the supervisor %" PRIu64 ", no frame after %" PRIu64
                 ", matched %zu\n",
                 published, in_window, taken, in_window - taken, rejected, no_frame, full.us.size());
-    PrintTarget(no_waits.Quantile(0.5), hot_controls, paced_controls_one_way, /*back=*/false);
+    PrintTarget(no_waits.Quantile(0.5), path1_bare);
     const std::array<std::pair<const char*, const Figures*>, 5> stages{
         {{"full", &full}, {"DDS transit", &transit}, {"wait: 200 Hz cycle", &wait_cycle},
          {"wait: CAN cycle", &wait_can}, {"slave processing", &processing}}};
@@ -1084,7 +1171,7 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
                 ", repeated IMU values %" PRIu64 "\n",
                 frames_in_window, full.us.size(), frames_not_reaching, rx.size(), writer_gaps, samples_without_frame,
                 cycles_unmatched, duplicate_values);
-    PrintTarget(no_waits.Quantile(0.5), hot_state, paced_state_one_way, /*back=*/true);
+    PrintTarget(no_waits.Quantile(0.5), path2_bare);
     const std::array<std::pair<const char*, const Figures*>, 6> stages{
         {{"full", &full}, {"slave processing", &slave_processing},
          {"wait: publisher", &wait_publisher}, {"DDS transit", &transit},
