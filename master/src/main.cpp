@@ -207,6 +207,11 @@ int main(int argc, char** argv) {
   drive->add_option("--stale-after", drive_options.vehicle_state_timeout_s,
                     "a vehicle state older than this (s) is stale: the cue washes out")
       ->capture_default_str();
+  drive->add_option("--priority", drive_options.fifo_priority,
+                    "SCHED_FIFO priority of the platform loop (0: none; the scripted operator's "
+                    "thread runs 10 below it)")
+      ->check(CLI::Range(0, 99))
+      ->capture_default_str();
   drive->add_flag("--ideal-sensors", drive_options.ideal_sensors,
                   "potentiometers without noise, hysteresis, dead band or quantisation");
   drive->add_option("--park-after-vehicle-loss", drive_options.park_after_vehicle_loss_s,

@@ -1,7 +1,7 @@
 # The whole system as separate processes: teleop-master drive (the scripted operator, its
 # simulated platform following the cues) and teleop-slave (its simulated vehicle), over DDS:
 # on loopback, and across two network namespaces ("hosts") with loss, a cut link and a
-# discovery server; in user-mode Linux with tc netem. Bash scripts on the real binaries.
+# discovery server; through tc netem in user-mode Linux. Bash scripts on the real binaries.
 # Label "system".
 set(TELEOP_SYSTEM_SCENARIO ${CMAKE_CURRENT_SOURCE_DIR}/drive_rearm.yaml)
 set(TELEOP_SYSTEM_BINARIES $<TARGET_FILE:teleop-master> $<TARGET_FILE:teleop-slave>)
@@ -20,3 +20,7 @@ teleop_add_system_test(system.kill_slave kill_slave_test.sh 221 90)
 teleop_add_system_test(system.two_hosts_loss two_hosts_test.sh 222 120 loss)
 teleop_add_system_test(system.two_hosts_cut two_hosts_test.sh 223 150 cut)
 teleop_add_system_test(system.two_hosts_discovery two_hosts_test.sh 224 120 discovery)
+# 30 ms delay and 10 % loss each way through tc netem in a user-mode Linux guest that bridges
+# the two hosts (this machine's kernel has no netem); skipped where linux.uml is missing.
+teleop_add_system_test(system.two_hosts_netem two_hosts_test.sh 225 180 netem)
+set_tests_properties(system.two_hosts_netem PROPERTIES LABELS "system;uml")

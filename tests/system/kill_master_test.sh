@@ -12,7 +12,7 @@ start slave "$slave" --sim --dds --domain "$domain" --scenario "$scenario" --dur
 start master "$master" drive --domain "$domain" --driver-scenario "$scenario" --duration 60
 # The master homes and engages its platform (a few seconds), then its operator arms the
 # vehicle and drives off.
-wait_for_line "$work/slave.log" "mode driving" 1600 || fail "the slave never started driving"
+wait_for_text "$work/slave.log" "mode driving" 40 || fail "the slave never started driving"
 sleep 3
 speed_col=$(csv_column "$work/slave.csv" speed_mps)
 throttle_col=$(csv_column "$work/slave.csv" DriveCommand.accelerator)
@@ -24,7 +24,7 @@ awk -v v="$moving" -v a="$throttle" 'BEGIN { exit !(v > 0.3 && a > 0.05) }' ||
 
 killed_at=$(now_s)
 kill -9 "$master_pid"; wait "$master_pid" 2> /dev/null
-wait_for_line "$work/slave.log" "stop cause link_loss" 400 ||
+wait_for_text "$work/slave.log" "stop cause link_loss" 10 ||
   fail "the slave did not notice the master's death"
 noticed_at=$(now_s)
 awk -v a="$killed_at" -v b="$noticed_at" 'BEGIN {

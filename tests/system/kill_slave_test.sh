@@ -11,7 +11,7 @@ start slave "$slave" --sim --dds --domain "$domain" --scenario "$scenario" --dur
   --priority 0
 start master "$master" drive --domain "$domain" --driver-scenario "$scenario" --duration 60 \
   --out "$work/master"
-wait_for_line "$work/slave.log" "mode driving" 1600 || fail "the slave never started driving"
+wait_for_text "$work/slave.log" "mode driving" 40 || fail "the slave never started driving"
 sleep 3
 kill -9 "$slave_pid"; wait "$slave_pid" 2> /dev/null
 killed_at=$(now_s)

@@ -1,5 +1,5 @@
 # Shared by the system tests (tests/system): master, slave and tools as separate processes.
-# They source it; it sources tests/uml/lib.sh for fail and wait_for_line.
+# They source it; it sources tests/uml/lib.sh for fail.
 # shellcheck source=../uml/lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/../uml/lib.sh"
 
@@ -34,10 +34,22 @@ trap cleanup EXIT
 
 now_s() { date +%s.%N; }
 
+# wait_for_text FILE TEXT SECONDS: waits until FILE has a line containing TEXT, bounded in
+# time rather than in tries (inside user-mode Linux one try of wait_for_line takes ten times
+# its 25 ms).
+wait_for_text() {
+  local file=$1 text=$2 deadline=$((SECONDS + $3))
+  while ((SECONDS < deadline)); do
+    grep -qF -- "$text" "$file" 2> /dev/null && return 0
+    sleep 0.025
+  done
+  return 1
+}
+
 # wait_exit PID SECONDS: waits, bounded, for PID to end; its status in exit_status (or fails).
 wait_exit() {
-  local pid=$1 limit=$2
-  for _ in $(seq 1 $((limit * 20))); do
+  local pid=$1 limit=$2 deadline=$((SECONDS + $2))
+  while ((SECONDS < deadline)); do
     if ! kill -0 "$pid" 2> /dev/null; then
       wait "$pid"
       exit_status=$?

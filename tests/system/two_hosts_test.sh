@@ -19,18 +19,61 @@ mode=$1 master=$2 slave=$3 scenario=$4 domain=$5
 source "$(dirname "$0")/lib.sh"
 
 [[ $(id -u) -eq 0 ]] || { echo "SKIP: needs root for ip netns"; exit 77; }
-m=teleop_m_$$ v=teleop_v_$$
+m=teleop_m_$$ v=teleop_v_$$ r=teleop_r_$$
 master_ip=192.168.42.10 vehicle_ip=192.168.42.20  # the addresses the lan profile names
 ip netns add "$m" 2> /dev/null || { echo "SKIP: ip netns add failed: no network namespaces"; exit 77; }
 ip netns add "$v" || fail "ip netns add $v"
-remove_namespaces() { ip netns del "$m" 2> /dev/null; ip netns del "$v" 2> /dev/null; }
+stop_file=$work/router.stop
+remove_namespaces() {
+  touch "$stop_file"  # a user-mode Linux router ends by itself, printing what netem did
+  if [[ -n ${router_pid:-} ]] && kill -0 "$router_pid" 2> /dev/null; then
+    wait_exit "$router_pid" 30
+  fi
+  for ns in "$m" "$v" "$r"; do ip netns del "$ns" 2> /dev/null; done
+}
 trap 'status=$?; remove_namespaces; (exit $status); cleanup' EXIT
 for ns in "$m" "$v"; do
-  ip netns exec "$ns" sysctl -q -w net.ipv6.conf.all.disable_ipv6=1 net.ipv6.conf.default.disable_ipv6=1 ||
+  [[ ! -d /proc/sys/net/ipv6 ]] || ip netns exec "$ns" sysctl -q -w net.ipv6.conf.all.disable_ipv6=1 net.ipv6.conf.default.disable_ipv6=1 ||
     fail "sysctl in $ns"
   ip -n "$ns" link set lo up || fail "lo up in $ns"
 done
-ip -n "$m" link add vm type veth peer name vv netns "$v" || fail "veth pair"
+if [[ $mode == netem ]]; then
+  # This machine's kernel has no netem: the link runs through user-mode Linux, whose kernel
+  # has it. A third namespace holds the two host-side veth ends; the guest, started in it,
+  # attaches to them as vec0 and vec1 (raw sockets) and bridges them through netem. The
+  # master and the slave themselves run here at full speed. A packet socket also receives
+  # what it sends, which the guest's bridge would take for frames from the other side: a
+  # classic BPF filter on the guest's sockets drops those (skb pkt_type PACKET_OUTGOING).
+  ip netns add "$r" || fail "ip netns add $r"
+  ip -n "$m" link add vm type veth peer name ra netns "$r" || fail "veth pair vm-ra"
+  ip -n "$v" link add vv type veth peer name rb netns "$r" || fail "veth pair vv-rb"
+  for dev in ra rb; do ip -n "$r" link set "$dev" up || fail "$dev up"; done
+  # struct sock_filter[4], little endian: ld pkttype; jeq OUTGOING (4); ret 0; ret 65535.
+  printf '\x20\x00\x00\x00\x04\xf0\xff\xff\x15\x00\x00\x01\x04\x00\x00\x00' > "$work/no-outgoing.bpf"
+  printf '\x06\x00\x00\x00\x00\x00\x00\x00\x06\x00\x00\x00\xff\xff\x00\x00' >> "$work/no-outgoing.bpf"
+  uml_dir=$(cd "$(dirname "$0")/../uml" && pwd)
+  start router ip netns exec "$r" bash "$uml_dir/run-in-uml.sh" --vcan 0 \
+    --module lib/crc-ccitt.ko --module net/ipv6/ipv6.ko --module net/llc/llc.ko \
+    --module net/802/stp.ko --module net/bridge/bridge.ko --module net/sched/sch_netem.ko \
+    --kernel-arg "vec0:transport=raw,ifname=ra,bpffile=$work/no-outgoing.bpf" \
+    --kernel-arg "vec1:transport=raw,ifname=rb,bpffile=$work/no-outgoing.bpf" \
+    --timeout 300 -- bash "$(cd "$(dirname "$0")" && pwd)/netem_router.sh" \
+    "$work/router.ready" "$stop_file" delay 30ms loss 10%
+  deadline=$((SECONDS + 60))
+  while [[ ! -e $work/router.ready ]] && ((SECONDS < deadline)); do
+    if ! kill -0 "$router_pid" 2> /dev/null; then
+      wait "$router_pid"
+      router_status=$?
+      cat "$work/router.log"
+      [[ $router_status -eq 77 ]] && exit 77
+      fail "the user-mode Linux router ended before it was ready"
+    fi
+    sleep 0.1
+  done
+  [[ -e $work/router.ready ]] || fail "the user-mode Linux router was not ready within 60 s"
+else
+  ip -n "$m" link add vm type veth peer name vv netns "$v" || fail "veth pair"
+fi
 ip -n "$m" addr add "$master_ip/24" dev vm && ip -n "$m" link set vm up || fail "vm up"
 ip -n "$v" addr add "$vehicle_ip/24" dev vv && ip -n "$v" link set vv up || fail "vv up"
 # A participant made before its interface is operationally up finds no usable interface.
@@ -39,6 +82,12 @@ for _ in $(seq 1 200); do
      $(ip netns exec "$v" cat /sys/class/net/vv/operstate) == up ]] && break
   sleep 0.05
 done
+if [[ $mode == netem ]]; then
+  ip netns exec "$m" ping -c 3 -i 0.2 -W 2 "$vehicle_ip" > "$work/ping.log" 2>&1 ||
+    ip netns exec "$m" ping -c 3 -i 0.2 -W 2 "$vehicle_ip" >> "$work/ping.log" 2>&1 ||
+    fail "no ping through the router: $(cat "$work/ping.log")"
+  echo "through the router: $(grep rtt "$work/ping.log" | tail -n 1)"
+fi
 
 # nft_drop NS DEV RULE...: a counting drop rule on NS's output through DEV.
 nft_drop() {
@@ -57,19 +106,24 @@ nft_dropped() {  # packets dropped by NS's rules
 master_dds=(--profile lan --interface "$master_ip" --peer "$vehicle_ip")
 slave_dds=(--profile lan --interface "$vehicle_ip" --peer "$master_ip")
 park_after=2
+slave_config=()
 case $mode in
   loss)
     nft_drop "$m" vm meta l4proto udp numgen random mod 100 '<' 10
     nft_drop "$v" vv meta l4proto udp numgen random mod 100 '<' 10
     ;;
   netem)
-    for pair in "$m vm" "$v vv"; do
-      read -r ns dev <<< "$pair"
-      if ! ip netns exec "$ns" tc qdisc add dev "$dev" root netem delay 30ms loss 10% 2> "$work/tc.err"; then
-        echo "SKIP: tc netem is not available here ($(cat "$work/tc.err")); it runs inside user-mode Linux"
-        exit 77
-      fi
-    done
+    # The guest forwarding the frames stalls now and then on this shared machine (up to a few
+    # hundred ms seen), which the slave's 0.1 s link-loss and command-age bounds take for a
+    # lost link; the network's own 30 ms and 10 % would need 7 samples lost in a row. Here
+    # the bounds are 0.5 s: the test shows DDS through real delay and loss, the loss test
+    # the bounds themselves.
+    sed -e 's/^  link_loss_timeout_s: 0.100$/  link_loss_timeout_s: 0.5/' \
+      -e 's/^  max_command_age_s: 0.100$/  max_command_age_s: 0.5/' \
+      "$(dirname "$0")/../../deploy/config/slave.yaml" > "$work/slave.yaml"
+    [[ $(grep -cE "link_loss_timeout_s: 0.5$|max_command_age_s: 0.5$" "$work/slave.yaml") == 2 ]] ||
+      fail "slave.yaml no longer has the expected lines"
+    slave_config=(--config "$work/slave.yaml")
     ;;
   cut) park_after=20 ;;  # the master waits out the cut instead of parking
   discovery)
@@ -81,19 +135,19 @@ case $mode in
     # The server on the master's host, from the shipped profile (on the LAN transport).
     profiles=$(cd "$(dirname "$0")/../../deploy/dds" && pwd)/teleop_profiles.xml
     start server ip netns exec "$m" stdbuf -oL fast-discovery-server -x "discovery-server@$profiles"
-    wait_for_line "$work/server.log" "Server is running" 400 || fail "the discovery server did not start"
+    wait_for_text "$work/server.log" "Server is running" 10 || fail "the discovery server did not start"
     master_dds=(--profile discovery-client --interface "$master_ip" --discovery-server "$master_ip:11811")
     slave_dds=(--profile discovery-client --interface "$vehicle_ip" --discovery-server "$master_ip:11811")
     ;;
   *) fail "unknown mode $mode" ;;
 esac
 
-start slave ip netns exec "$v" "$slave" --sim --dds --domain "$domain" "${slave_dds[@]}" \
+start slave ip netns exec "$v" "$slave" "${slave_config[@]}" --sim --dds --domain "$domain" "${slave_dds[@]}" \
   --scenario "$scenario" --duration 60 --priority 0 --log "$work/slave.csv"
 start master ip netns exec "$m" "$master" drive --domain "$domain" "${master_dds[@]}" \
   --driver-scenario "$scenario" --duration 60 --out "$work/master" \
   --park-after-vehicle-loss "$park_after"
-wait_for_line "$work/slave.log" "mode driving" 2400 || fail "the slave never started driving"
+wait_for_text "$work/slave.log" "mode driving" 60 || fail "the slave never started driving"
 armed_t=$(grep -m1 "mode driving" "$work/slave.log" | sed -E 's/^t=([0-9.]+) s.*/\1/')
 echo "armed at slave time $armed_t s"
 
@@ -101,7 +155,7 @@ if [[ $mode == cut ]]; then
   sleep 3
   cut_at=$(now_s)
   ip -n "$v" link set vv down || fail "cut"
-  wait_for_line "$work/slave.log" "stop cause link_loss" 400 || fail "the slave did not notice the cut"
+  wait_for_text "$work/slave.log" "stop cause link_loss" 10 || fail "the slave did not notice the cut"
   awk -v a="$cut_at" -v b="$(now_s)" 'BEGIN { d = b - a
     printf "link down -> link-loss stop seen: %.3f s\n", d; exit !(d <= 1.1) }' ||
     fail "the link loss took longer than 0.1 s + 1 s of margin to notice"
@@ -110,11 +164,11 @@ if [[ $mode == cut ]]; then
   echo "link up again; the operator re-arms at scenario time 14 s"
   # Past the re-arm at 14 s and a few seconds of driving after it.
   rearm_t=$(awk -v a="$armed_t" 'BEGIN { print a + 13.5 }')
-  wait_for_line "$work/slave.log" "stop cause none" 1 > /dev/null
-  for _ in $(seq 1 600); do
+  deadline=$((SECONDS + 40))
+  while ((SECONDS < deadline)); do
     last_t=$(tail -n 1 "$work/slave.csv" | cut -d, -f1)
     awk -v l="$last_t" -v r="$rearm_t" 'BEGIN { exit !(l > r + 4) }' && break
-    sleep 0.05
+    sleep 0.1
   done
 else
   sleep 10
@@ -131,7 +185,11 @@ wait_exit "$slave_pid" 10
 [[ $exit_status -eq 0 ]] || fail "teleop-slave exited with $exit_status"
 case $mode in
   loss) echo "nftables dropped $(nft_dropped "$m") datagrams leaving the master's host, $(nft_dropped "$v") leaving the vehicle's" ;;
-  netem) ip netns exec "$m" tc -s qdisc show dev vm | head -n 3 ;;
+  netem)
+    touch "$stop_file"
+    wait_exit "$router_pid" 30
+    grep "^netem on" "$work/router.log"
+    ;;
 esac
 
 t_col=$(csv_column "$work/slave.csv" t_s)

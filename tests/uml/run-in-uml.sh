@@ -2,11 +2,13 @@
 # run-in-uml.sh: runs one command inside user-mode Linux (Debian's `user-mode-linux`), whose
 # kernel has the SocketCAN modules this machine's kernel lacks, on the host's own filesystem.
 #
-#   run-in-uml.sh [--vcan N] [--timeout SECONDS] [--mem SIZE] [--workdir DIR] [--] COMMAND [ARG...]
+#   run-in-uml.sh [--vcan N] [--module PATH]... [--kernel-arg ARG]... [--timeout SECONDS]
+#                 [--mem SIZE] [--workdir DIR] [--] COMMAND [ARG...]
 #
 # Boots linux.uml with a generated init script that mounts /proc, /sys, a tmpfs on /dev/shm and
 # /run, brings lo up, loads can-dev, can, can-raw and vcan, creates vcan0 .. vcan(N-1) (default
-# N = 1), then runs COMMAND in DIR (default: the current directory) with this shell's
+# N = 1), loads each --module (a path under the kernel's module folder, e.g.
+# net/sched/sch_netem.ko), then runs COMMAND in DIR (default: the current directory) with this shell's
 # environment, writes its exit status and output to files on the host filesystem and halts.
 # The host side prints the output and exits with COMMAND's status.
 #
@@ -16,12 +18,16 @@
 set -u
 
 vcan_count=1
+extra_modules=()
+kernel_args=()
 timeout_s=120
 mem=512M
 workdir=$PWD
 while [[ $# -gt 0 ]]; do
   case $1 in
     --vcan) vcan_count=$2; shift 2 ;;
+    --module) extra_modules+=("$2"); shift 2 ;;
+    --kernel-arg) kernel_args+=("$2"); shift 2 ;;
     --timeout) timeout_s=$2; shift 2 ;;
     --mem) mem=$2; shift 2 ;;
     --workdir) workdir=$2; shift 2 ;;
@@ -31,7 +37,7 @@ while [[ $# -gt 0 ]]; do
   esac
 done
 if [[ $# -eq 0 ]]; then
-  echo "usage: run-in-uml.sh [--vcan N] [--timeout S] [--mem SIZE] [--workdir DIR] [--] COMMAND [ARG...]" >&2
+  echo "usage: run-in-uml.sh [--vcan N] [--module PATH]... [--kernel-arg ARG]... [--timeout S] [--mem SIZE] [--workdir DIR] [--] COMMAND [ARG...]" >&2
   exit 2
 fi
 
@@ -89,8 +95,9 @@ setup() {
   version=\$(ls $modules_root | head -n 1)
   modules=$modules_root/\$version/kernel
   for module in drivers/net/can/dev/can-dev.ko net/can/can.ko net/can/can-raw.ko \\
-                drivers/net/can/vcan.ko; do
-    insmod "\$modules/\$module"
+                drivers/net/can/vcan.ko ${extra_modules[*]}; do
+    # setup runs as an if's condition, where set -e does not apply: fail explicitly.
+    insmod "\$modules/\$module" || { echo "insmod \$module failed"; return 1; }
   done
   for ((i = 0; i < $vcan_count; ++i)); do
     ip link add dev vcan\$i type vcan
@@ -113,7 +120,8 @@ chmod +x "$run_dir/init"
 
 start=$(date +%s.%N)
 timeout --kill-after=10 "$timeout_s" "$uml" "mem=$mem" rootfstype=hostfs rootflags=/ rw \
-  "init=$run_dir/init" con=null con0=fd:0,fd:1 < /dev/null > "$run_dir/console.log" 2>&1
+  "init=$run_dir/init" con=null con0=fd:0,fd:1 "${kernel_args[@]}" < /dev/null \
+  > "$run_dir/console.log" 2>&1
 uml_status=$?
 elapsed=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
 
