@@ -30,11 +30,22 @@
 //   the vehicle age it reports (transit + time since arrival, which differs by about 10 ms
 //   between samples).
 //
+// The bare ping-pong: DataWriter / DataReader of the same wire types with the same topic
+// profiles, echoed by a listener on the other side. Back to back (the pinger spins for the
+// echo) before and after the paths; paced during them, one ping every 10 ms from a thread that
+// sleeps in between as the apps' threads do: driver_controls from the master side, vehicle_state
+// from the vehicle side, each in its path's direction. One-way times are half the round trip,
+// and also measured by stamps (source stamp -> the receiving listener), as the paths' DDS
+// transit is.
+//
 // Each path is printed as the full latency and as its stages; "without waits" is the full
 // latency minus the sampling waits of the periodic stages (the 200 Hz cycle and the 10 ms
 // command cycle on path 1; the 100 Hz publisher and the 1 kHz loop on path 2), i.e. DDS
 // transit plus processing. The 1.5x target of issue 7 compares that p50 with half the bare
-// round trip's p50. Samples that do not match are counted and printed, never guessed at.
+// back-to-back round trip's p50 (the verdict), and beside it with the other bare figures.
+// Samples that do not match are counted and printed, never guessed at. --check makes the exit
+// status say whether the matching held (no negative stage, every cycle traced, enough
+// samples); it never judges speed.
 
 #include <sys/prctl.h>
 #include <unistd.h>
