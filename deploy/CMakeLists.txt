@@ -3,7 +3,8 @@
 #   bin/teleop-master, teleop-slave, teleop-spy, teleop-vehicle-sim   (their own CMakeLists)
 #   sbin/teleop-can-up                        deploy/can/can-up.sh
 #   <sysconfdir>/teleop/*.yaml, *.env         configuration; dds/teleop_profiles.xml
-#   lib/systemd/system/teleop-master.service, teleop-slave@.service, teleop-can@.service
+#   lib/systemd/system/teleop-master.service, teleop-slave@.service, teleop-can@.service,
+#                      teleop-discovery-server.service
 #   lib/sysusers.d/teleop.conf                the teleop system user
 #   share/teleop/scenarios/*.yaml, can/vehicle.dbc
 # TELEOP_CONFIG_INSTALL_DIR and TELEOP_INSTALLED_CONFIG_DIR come from the top CMakeLists.txt.
@@ -54,7 +55,8 @@ teleop_install_config(systemd/slave.env DESTINATION ${TELEOP_CONFIG_INSTALL_DIR}
 set(TELEOP_UNIT_BIN_DIR "${CMAKE_INSTALL_FULL_BINDIR}")
 set(TELEOP_UNIT_SBIN_DIR "${CMAKE_INSTALL_FULL_SBINDIR}")
 set(TELEOP_UNIT_CONFIG_DIR "${TELEOP_INSTALLED_CONFIG_DIR}")
-foreach(unit teleop-master.service teleop-slave@.service teleop-can@.service)
+foreach(unit teleop-master.service teleop-slave@.service teleop-can@.service
+    teleop-discovery-server.service)
   configure_file(systemd/${unit}.in ${CMAKE_CURRENT_BINARY_DIR}/systemd/${unit} @ONLY)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/systemd/${unit} DESTINATION ${TELEOP_SYSTEMD_UNIT_DIR})
 endforeach()

@@ -102,8 +102,8 @@
     </participant>
 
     <!-- The discovery server itself, on the LAN transport:
-           fast-discovery-server -x discovery-server@/usr/share/teleop/dds/teleop_profiles.xml
-         (or `fastdds discovery -x ...`). Its transport must be whitelisted like the clients':
+           fast-discovery-server -x discovery-server@/usr/local/etc/teleop/dds/teleop_profiles.xml
+         (the installed copy; teleop-discovery-server.service runs it). Its transport must be whitelisted like the clients':
          a server with Fast DDS's default transports answers a client on its own host at
          127.0.0.1, where a whitelisted client does not listen, and that client then never
          finds anyone. Edit the address for the site (the master's host). -->

@@ -34,7 +34,8 @@ done
 for f in "$config/platform.yaml" "$config/slave.yaml" "$config/vehicle.yaml" \
   "$config/operator.yaml" "$config/master.env" "$config/slave.env" \
   "$config/dds/teleop_profiles.xml" "$units/teleop-master.service" \
-  "$units/teleop-slave@.service" "$units/teleop-can@.service" "$sysusers/teleop.conf" \
+  "$units/teleop-slave@.service" "$units/teleop-can@.service" \
+  "$units/teleop-discovery-server.service" "$sysusers/teleop.conf" \
   "$data/scenarios/slave_drive.yaml" "$data/scenarios/demo.yaml" "$data/can/vehicle.dbc"; do
   [[ -f $root$f ]] || fail "$f is not installed"
 done
@@ -112,6 +113,10 @@ grep -qE "^After=.*teleop-can@%i\.service" "$root$units/teleop-slave@.service" |
 need teleop-can@.service "Type=oneshot" "RemainAfterExit=yes" \
   "BindsTo=sys-subsystem-net-devices-%i.device" "After=sys-subsystem-net-devices-%i.device" \
   "ExecStart=$sbin/teleop-can-up \$TELEOP_CAN_OPTIONS %i" "ExecStop=$sbin/teleop-can-up --down %i"
+need teleop-discovery-server.service "Restart=on-failure" "User=teleop" \
+  "ExecStart=/usr/bin/fast-discovery-server -x discovery-server@$config/dds/teleop_profiles.xml"
+grep -q 'profile_name="discovery-server"' "$root$config/dds/teleop_profiles.xml" ||
+  fail "the installed profiles file has no discovery-server profile"
 grep -qE "^ExecStart=$bin/teleop-master drive " "$root$units/teleop-master.service" ||
   fail "teleop-master.service does not run $bin/teleop-master drive"
 grep -qE "^ExecStart=$bin/teleop-slave --can %i --dds " "$root$units/teleop-slave@.service" ||
@@ -122,13 +127,14 @@ ok "the units have their restart policy, real-time limits, user, stop and depend
 # that every ExecStart program exists); any message is a failure.
 if command -v systemd-analyze > /dev/null; then
   mkdir -p "$dest/verify"
-  for unit in teleop-master.service teleop-slave@.service teleop-can@.service; do
+  for unit in teleop-master.service teleop-slave@.service teleop-can@.service \
+    teleop-discovery-server.service; do
     sed "s|=$prefix/|=$root$prefix/|; s|=-$prefix/|=-$root$prefix/|" "$root$units/$unit" > "$dest/verify/$unit"
   done
   cp "$dest/verify/teleop-slave@.service" "$dest/verify/teleop-slave@can0.service"
   cp "$dest/verify/teleop-can@.service" "$dest/verify/teleop-can@can0.service"
   out=$(cd "$dest/verify" && systemd-analyze verify teleop-master.service \
-    teleop-slave@can0.service teleop-can@can0.service 2>&1)
+    teleop-slave@can0.service teleop-can@can0.service teleop-discovery-server.service 2>&1)
   status=$?
   [[ $status == 0 && -z $out ]] || fail "systemd-analyze verify (exit $status): $out"
   ok "systemd-analyze verify: no complaint"
