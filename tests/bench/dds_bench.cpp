@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "../../common/dds/src/wire.hpp"  // private: only to fill the bare sample alike
+#include "bare_dds.hpp"
 #include "../dds/sample_messages.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/dds/reader.hpp"
@@ -195,38 +196,20 @@ class BarePath {
     }
   };
 
-  static fdds::Topic* TopicIn(fdds::DomainParticipant& participant, const std::string& name) {
-    fdds::TypeSupport type{new typename WireOf<Msg>::PubSub()};
-    type->auto_fill_type_information(false);
-    type->auto_fill_type_object(false);
-    type.register_type(&participant);  // already registered by the wrappers: a no-op
-    if (auto* existing = dynamic_cast<fdds::Topic*>(participant.lookup_topicdescription(name))) {
-      return existing;
-    }
-    return participant.create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  }
   static fdds::DataWriter* MakeWriter(fdds::DomainParticipant& participant,
                                       const std::string& topic, const std::string& profile) {
     auto* publisher = participant.create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-    fdds::DataWriterQos qos;
-    if (publisher->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
-      throw std::runtime_error{"no profile " + profile};
-    }
-    auto* writer = publisher->create_datawriter(TopicIn(participant, topic), qos);
-    if (writer == nullptr) throw std::runtime_error{"bare writer"};
-    return writer;
+    return teleop::bench::MakeBareWriter(
+        *publisher, teleop::bench::BareTopic<typename WireOf<Msg>::PubSub>(participant, topic),
+        profile);
   }
   static fdds::DataReader* MakeReader(fdds::DomainParticipant& participant,
                                       const std::string& topic, const std::string& profile,
                                       fdds::DataReaderListener* listener) {
     auto* subscriber = participant.create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-    fdds::DataReaderQos qos;
-    if (subscriber->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
-      throw std::runtime_error{"no profile " + profile};
-    }
-    auto* reader = subscriber->create_datareader(TopicIn(participant, topic), qos, listener);
-    if (reader == nullptr) throw std::runtime_error{"bare reader"};
-    return reader;
+    return teleop::bench::MakeBareReader(
+        *subscriber, teleop::bench::BareTopic<typename WireOf<Msg>::PubSub>(participant, topic),
+        profile, listener);
   }
 
   EchoListener echo_listener_;

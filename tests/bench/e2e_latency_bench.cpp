@@ -87,6 +87,7 @@
 #include <utility>
 #include <vector>
 
+#include "bare_dds.hpp"
 #include "dds_link.hpp"
 #include "drive_loop.hpp"
 #include "subprocess.hpp"
@@ -143,42 +144,13 @@ template <class Wire, class PubSub>
 struct BareType {
   using WireType = Wire;
   static fdds::Topic* Topic(fdds::DomainParticipant& participant, const std::string& name) {
-    fdds::TypeSupport type{new PubSub()};
-    type->auto_fill_type_information(false);
-    type->auto_fill_type_object(false);
-    type.register_type(&participant);  // the wrappers registered it already: then a no-op
-    if (auto* existing = dynamic_cast<fdds::Topic*>(participant.lookup_topicdescription(name))) {
-      return existing;
-    }
-    auto* topic = participant.create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-    if (topic == nullptr) throw std::runtime_error{"bare topic " + name};
-    return topic;
+    return teleop::bench::BareTopic<PubSub>(participant, name);
   }
 };
 using BareDriverControls = BareType<teleop::msg::DriverControls, teleop::msg::DriverControlsPubSubType>;
 using BareVehicleState = BareType<teleop::msg::VehicleState, teleop::msg::VehicleStatePubSubType>;
-
-fdds::DataWriter* MakeBareWriter(fdds::Publisher& publisher, fdds::Topic* topic,
-                                 std::string_view profile) {
-  fdds::DataWriterQos qos;
-  if (publisher.get_datawriter_qos_from_profile(std::string{profile}, qos) != ReturnCode_t::RETCODE_OK) {
-    throw std::runtime_error{"no profile " + std::string{profile}};
-  }
-  auto* writer = publisher.create_datawriter(topic, qos);
-  if (writer == nullptr) throw std::runtime_error{"bare writer"};
-  return writer;
-}
-
-fdds::DataReader* MakeBareReader(fdds::Subscriber& subscriber, fdds::Topic* topic,
-                                 std::string_view profile, fdds::DataReaderListener* listener) {
-  fdds::DataReaderQos qos;
-  if (subscriber.get_datareader_qos_from_profile(std::string{profile}, qos) != ReturnCode_t::RETCODE_OK) {
-    throw std::runtime_error{"no profile " + std::string{profile}};
-  }
-  auto* reader = subscriber.create_datareader(topic, qos, listener);
-  if (reader == nullptr) throw std::runtime_error{"bare reader"};
-  return reader;
-}
+using teleop::bench::MakeBareReader;
+using teleop::bench::MakeBareWriter;
 
 // The pings' arrivals at the echo, stamped as the wrappers stamp a reception (CLOCK_REALTIME
 // in the listener, after the take): with the ping's source stamp, a one-way time measured
