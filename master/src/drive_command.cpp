@@ -30,6 +30,7 @@
 #include "teleop/dds/writer.hpp"
 #include "teleop/messages/platform_state.hpp"
 #include "teleop/master/hw/driver_controls_generator.hpp"
+#include "teleop/master/hw/operator_input.hpp"
 #include "teleop/master/hw/scripted_driver.hpp"
 #include "teleop/messages/driver_controls.hpp"
 #include "teleop/messages/vehicle_state.hpp"
@@ -135,15 +136,17 @@ int DriverPriority(int loop_priority) noexcept {
   return loop_priority <= 0 ? 0 : std::max(loop_priority - 10, 1);
 }
 
-// The operator as a scripted driver: plays a scenario's timeline from its own 100 Hz thread
-// and writes the stamped driver controls (the generator numbers and stamps them, so Write,
-// not Publish).
+// The operator's 100 Hz driver-controls stream: polls the operator input (the scripted
+// driver of a scenario, or the evdev wheel and pedals) from its own thread and writes the
+// stamped driver controls (the generator numbers and stamps them, so Write, not Publish).
+// Samples the input does not stand behind (a lost device) are published too: they are the
+// safe stop, which the slave acts on at once rather than after its link-loss timeout.
 class DriverPublisher {
  public:
-  DriverPublisher(dds::Participant& participant, const vehicle::Scenario& scenario,
+  DriverPublisher(dds::Participant& participant, std::unique_ptr<hw::OperatorInput> input,
                   std::uint32_t vehicle_id, int fifo_priority)
-      : driver_(scenario.timeline, hw::ScriptInterpolation::kStep),
-        generator_(driver_, vehicle_id),
+      : input_(std::move(input)),
+        generator_(*input_, vehicle_id),
         writer_(participant),
         fifo_priority_(fifo_priority) {}
   ~DriverPublisher() { Stop(); }
@@ -178,6 +181,12 @@ class DriverPublisher {
     }
   }
   [[nodiscard]] std::uint64_t published() const noexcept { return published_.load(); }
+  [[nodiscard]] std::uint64_t invalid() const noexcept { return invalid_.load(); }
+  /// Why the last sample was the safe stop, or none while the input is valid.
+  [[nodiscard]] std::optional<hw::InputFault> fault() const noexcept {
+    const int fault = fault_.load();
+    return fault < 0 ? std::nullopt : std::optional{static_cast<hw::InputFault>(fault)};
+  }
 
  private:
   void Run() {
@@ -187,23 +196,33 @@ class DriverPublisher {
       std::this_thread::sleep_until(next);  // the publisher's own pace
       const double now_s = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
       const hw::DriverControlsSample sample = generator_.Step(now_s, dds::RealtimeNowNs());
+      if (!sample.valid) {
+        invalid_.fetch_add(1);
+      }
+      fault_.store(sample.fault ? static_cast<int>(*sample.fault) : -1);
       if (writer_.Write(sample.controls)) {
         published_.fetch_add(1);
       }
     }
   }
 
-  hw::ScriptedDriver driver_;
+  std::unique_ptr<hw::OperatorInput> input_;
   hw::DriverControlsGenerator generator_;
   dds::Writer<messages::DriverControls> writer_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> published_{0};
+  std::atomic<std::uint64_t> invalid_{0};
+  std::atomic<int> fault_{-1};
   int fifo_priority_;
   bool realtime_ = false;
   std::thread thread_;
 };
 
 void CheckOptions(const DriveOptions& options) {
+  if (!options.driver_scenario.empty() && !options.operator_config.empty()) {
+    throw std::invalid_argument(
+        "--driver-scenario and --operator-input both name the operator: give one");
+  }
   if (!(options.duration_s >= 0.0) || options.duration_s > 86400.0) {
     throw std::invalid_argument("--duration must be in [0, 86400] s (0: until stopped)");
   }
@@ -303,9 +322,21 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
 
   std::optional<DriverPublisher> driver;
   if (!options.driver_scenario.empty()) {
-    driver.emplace(participant, vehicle::LoadScenario(options.driver_scenario),
+    driver.emplace(participant,
+                   std::make_unique<hw::ScriptedDriver>(
+                       vehicle::LoadScenario(options.driver_scenario).timeline,
+                       hw::ScriptInterpolation::kStep),
                    options.vehicle_id, DriverPriority(options.fifo_priority));
+  } else if (!options.operator_config.empty()) {
+    // The devices are opened now; one that is missing is "lost" until it appears.
+    const double now_s = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+    auto input = std::make_unique<hw::EvdevOperatorInput>(
+        hw::LoadOperatorInputConfig(options.operator_config), now_s);
+    log << "teleop-master drive: operator input: " << input->Describe() << std::endl;
+    driver.emplace(participant, std::move(input), options.vehicle_id,
+                   DriverPriority(options.fifo_priority));
   }
+  std::optional<hw::InputFault> last_input_fault;
 
   auto drive_loop = std::make_unique<DriveLoop>(config, options, vehicle_in, snapshots);
   PeriodicLoop loop{std::chrono::nanoseconds{std::llround(period_s * 1e9)},
@@ -366,6 +397,16 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
     publish(snapshot);
     if (record) {
       record->Append(snapshot);
+    }
+    // The operator's input lost or back (a wheel unplugged and replugged): said once each way.
+    if (driver && driver->published() > 0 && driver->fault() != last_input_fault) {
+      last_input_fault = driver->fault();
+      log << "teleop-master drive: operator input "
+          << (last_input_fault ? std::string{"lost ("} +
+                                     std::string{hw::ToString(*last_input_fault)} +
+                                     "): publishing the safe stop"
+                               : std::string{"valid"})
+          << std::endl;
     }
     if (last_vehicle_samples == 0 && snapshot.vehicle_samples > 0) {
       log << "teleop-master drive: vehicle " << options.vehicle_id << ": first vehicle state"
@@ -466,6 +507,7 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
   summary.cue_active_s = snapshot.cue_active_s;
   summary.driver_controls_published = driver ? driver->published() : 0;
   summary.driver_realtime_priority = driver && driver->realtime();
+  summary.operator_input_invalid_samples = driver ? driver->invalid() : 0;
   // The loop thread has been joined: its totals are this thread's to read now.
   const DriveTotals& totals = drive_loop->totals();
   summary.tracking_error_rms_m = TranslationErrorRms_m(totals);
@@ -540,7 +582,8 @@ int RunDriveCommand(const PlatformConfig& config, const DriveOptions& options, s
       << summary.cue_active_s << " s; platform states published: "
       << summary.platform_states_published << "; driver controls published: "
       << summary.driver_controls_published << " (SCHED_FIFO "
-      << (summary.driver_realtime_priority ? "yes" : "no") << ")\n";
+      << (summary.driver_realtime_priority ? "yes" : "no") << "), "
+      << summary.operator_input_invalid_samples << " of them the safe stop for a lost input\n";
   out << "  cue age (vehicle -> platform, over the cycles with a fresh cue): p50 "
       << summary.cue_age_p50_s * 1e3 << " ms, p99 " << summary.cue_age_p99_s * 1e3
       << " ms, max " << summary.cue_age_max_s * 1e3 << " ms\n";

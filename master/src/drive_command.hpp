@@ -69,6 +69,11 @@ struct DriveOptions {
   /// When set, the operator is the scripted driver of this scenario's timeline: its driver
   /// controls are published at 100 Hz from the moment the platform engages until parking.
   std::filesystem::path driver_scenario;
+  /// When set (and no driver scenario is), the operator is at the wheel and pedals: evdev
+  /// devices mapped by this operator.yaml. The same 100 Hz stream, from the moment the
+  /// platform engages; while a device is lost (unplugged) the samples are the safe stop
+  /// (dead-man released, full brake), so the vehicle stops at once.
+  std::filesystem::path operator_config;
   /// Once a vehicle state has been seen: when none has been fresh for longer than this (s),
   /// the vehicle is lost: the operator stops, the platform parks, the drive ends.
   double park_after_vehicle_loss_s = 2.0;
@@ -150,7 +155,10 @@ struct DriveSummary {
   bool realtime_priority = false;
   bool memory_locked = false;
   std::string setup_warning;
-  bool driver_realtime_priority = false;  ///< the scripted operator's thread got SCHED_FIFO
+  bool driver_realtime_priority = false;  ///< the operator's publisher thread got SCHED_FIFO
+  /// Driver-controls samples published as the safe stop because the input was lost or gave
+  /// values out of range.
+  std::uint64_t operator_input_invalid_samples = 0;
   std::string plot_error;                 ///< why the run folder's plots failed; empty: fine
 };
 

@@ -5,6 +5,7 @@
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -198,6 +199,13 @@ int main(int argc, char** argv) {
                     "publish the driver controls of this scenario's timeline (the scripted "
                     "operator) at 100 Hz while engaged")
       ->check(CLI::ExistingFile);
+  std::optional<std::string> operator_input;
+  CLI::Option* operator_input_option =
+      drive->add_option("--operator-input", operator_input,
+                        "the operator at the wheel and pedals (evdev): their mapping file "
+                        "(no value: operator.yaml beside platform.yaml); driver controls at "
+                        "100 Hz while engaged, the safe stop while a device is lost")
+          ->expected(0, 1);
   drive->add_option("--vehicle-id", drive_options.vehicle_id,
                     "the vehicle whose state drives the cues")
       ->capture_default_str();
@@ -233,6 +241,16 @@ int main(int argc, char** argv) {
   drive->callback([&] {
     drive_options.profiles_file = drive_profiles_file;
     drive_options.out_dir = drive_out_dir;
+    if (operator_input_option->count() > 0) {
+      if (operator_input && !operator_input->empty()) {
+        drive_options.operator_config = *operator_input;
+      } else {
+        drive_options.operator_config =
+            config_option.empty()
+                ? teleop::DefaultConfigPath("operator.yaml")
+                : std::filesystem::path{config_option}.parent_path() / "operator.yaml";
+      }
+    }
     status = teleop::master::RunDriveCommand(load_config(), drive_options, std::cout);
   });
 

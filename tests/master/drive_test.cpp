@@ -2,9 +2,12 @@
 // core's setup errors. Every participant uses the loopback profile, each
 // test its own domain id; every wait has a deadline.
 
+#include <fcntl.h>
+#include <linux/input.h>
 #include <pthread.h>
 #include <sched.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,6 +16,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <future>
 #include <iterator>
 #include <sstream>
@@ -426,6 +430,108 @@ TEST(DriveBinary, HelpDocumentsTheExitStatuses) {
   EXPECT_NE(help.Out().find("--park-after-vehicle-loss"), std::string::npos) << help.Out();
   EXPECT_NE(help.Out().find("--out"), std::string::npos) << help.Out();
   EXPECT_NE(help.Out().find("3 the vehicle was lost"), std::string::npos) << help.Out();
+}
+
+// The operator at the wheel and pedals: `drive --operator-input FILE` publishes what the evdev
+// devices give (here a FIFO standing in for the node, with the raw ranges in the mapping, as
+// tests/master/operator_input_test.cpp does), and when the device goes away (the FIFO's
+// writer closes: end of file, as an unplugged wheel gives ENODEV) the samples become the safe
+// stop at once and the master says so.
+TEST(DriveBinary, TheOperatorsWheelDrivesAndItsUnplugIsTheSafeStop) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("teleop_drive_evdev_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path node = dir / "event-wheel";
+  ASSERT_EQ(::mkfifo(node.c_str(), 0600), 0);
+  int device = ::open(node.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
+  ASSERT_GE(device, 0);
+  const auto event = [&device](std::uint16_t type, std::uint16_t code, std::int32_t value) {
+    input_event e{};
+    e.type = type;
+    e.code = code;
+    e.value = value;
+    ASSERT_EQ(::write(device, &e, sizeof e), static_cast<ssize_t>(sizeof e));
+  };
+  const std::filesystem::path mapping = dir / "operator.yaml";
+  std::ofstream{mapping} << "devices:\n  device_1: {path: \"" << node.string() << "\"}\n"
+                         << "axes:\n"
+                            "  steering: {device: 1, code: 0, raw_min: -1000, raw_max: 1000, dead_zone_fraction: 0, inverted: false}\n"
+                            "  throttle: {device: 1, code: 2, raw_min: 0, raw_max: 1000, dead_zone_fraction: 0, inverted: false}\n"
+                            "  brake: {device: 1, code: 5, raw_min: 0, raw_max: 1000, dead_zone_fraction: 0, inverted: false}\n"
+                            "max_road_wheel_angle_deg: 30\n"
+                            "buttons:\n"
+                            "  enable: {device: 1, code: 288}\n"
+                            "  emergency_stop: {device: 1, code: 289}\n"
+                            "  emergency_stop_clear: {device: 1, code: 290}\n"
+                            "  gear_up: {device: 1, code: 291}\n"
+                            "  gear_down: {device: 1, code: 292}\n"
+                            "reopen_interval_s: 0.5\n";
+
+  dds::Participant participant{Loopback(226, "drive-evdev-test")};
+  dds::ReaderOptions reader_options;
+  reader_options.key = 1;
+  dds::Reader<m::DriverControls> controls_reader{participant, reader_options};
+  test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--config",
+                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "226", "--duration", "30",
+                          "--operator-input", mapping.string()}};
+  // Once the platform follows, the operator holds the dead-man, half brake, and steers half
+  // right (raw -500 of -1000: the mapping is not inverted, so raw max is full left).
+  ASSERT_TRUE(drive.WaitForOutput("engaged", 30s)) << drive.Out() << drive.Err();
+  event(EV_KEY, 288, 1);
+  event(EV_ABS, 5, 500);
+  event(EV_ABS, 0, -500);
+  event(EV_SYN, SYN_REPORT, 0);
+
+  // take_until: samples until `done` says so or the deadline; the last one in `latest`.
+  m::DriverControls latest{};
+  const auto take_until = [&](const std::function<bool(const m::DriverControls&)>& done) {
+    const auto give_up = std::chrono::steady_clock::now() + 30s;
+    dds::Received<m::DriverControls> sample;
+    while (std::chrono::steady_clock::now() < give_up) {
+      while (controls_reader.TryTake(sample)) {
+        latest = sample.message;
+        if (done(latest)) return true;
+      }
+      std::this_thread::sleep_for(5ms);
+    }
+    return false;
+  };
+  ASSERT_TRUE(take_until([](const m::DriverControls& c) { return c.enable; }))
+      << drive.Out() << drive.Err();
+  EXPECT_NEAR(latest.brake_fraction, 0.5, 1e-9);
+  EXPECT_NEAR(latest.throttle_fraction, 0.0, 1e-9);
+  EXPECT_NEAR(latest.steering_angle_rad, -0.5 * 30.0 * M_PI / 180.0, 1e-9);
+
+  ::close(device);  // unplugged
+  ASSERT_TRUE(take_until([](const m::DriverControls& c) { return !c.enable; }))
+      << drive.Out() << drive.Err();
+  EXPECT_EQ(latest.brake_fraction, 1.0);
+  EXPECT_EQ(latest.throttle_fraction, 0.0);
+  EXPECT_TRUE(drive.WaitForOutput("operator input lost (device lost)", 10s))
+      << drive.Out() << drive.Err();
+  ::kill(drive.Pid(), SIGTERM);
+  const std::optional<int> code = drive.Wait(60s);
+  ASSERT_TRUE(code.has_value()) << drive.Out() << drive.Err();
+  EXPECT_EQ(*code, 0) << drive.Out() << drive.Err();
+  EXPECT_NE(drive.Out().find("of them the safe stop for a lost input"), std::string::npos)
+      << drive.Out();
+  std::filesystem::remove_all(dir);
+}
+
+// Both operators at once is a setup error (exit 2), as is a mapping that does not load.
+TEST(DriveBinary, AnOperatorInputThatCannotBeUsedIsASetupError) {
+  test::Subprocess both{{TELEOP_MASTER_BINARY, "drive", "--config",
+                         TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "226", "--duration", "1",
+                         "--operator-input", TELEOP_DEFAULT_PLATFORM_CONFIG, "--driver-scenario",
+                         TELEOP_DEFAULT_PLATFORM_CONFIG}};
+  EXPECT_EQ(both.Wait(30s).value_or(-1), 2) << both.Err();
+  EXPECT_NE(both.Err().find("give one"), std::string::npos) << both.Err();
+  test::Subprocess missing{{TELEOP_MASTER_BINARY, "drive", "--config",
+                            TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "226", "--duration", "1",
+                            "--operator-input", "/nonexistent/operator.yaml"}};
+  EXPECT_EQ(missing.Wait(30s).value_or(-1), 2) << missing.Err();
+  EXPECT_NE(missing.Err().find("/nonexistent/operator.yaml"), std::string::npos)
+      << missing.Err();
 }
 
 }  // namespace
