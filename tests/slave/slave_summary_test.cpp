@@ -48,6 +48,26 @@ int RunSlave(std::vector<std::string> args) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+// Runs the scenario for 4.5 s with the extra options (a link loss, a fault) and returns the
+// --summary JSON; `name` keeps the test's files apart.
+nlohmann::json SummaryOfShortRun(const std::string& name, std::vector<std::string> extra) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path scenario = dir / "summary.yaml";
+  std::ofstream(scenario) << kScenario;
+  const std::filesystem::path json = dir / "slave_summary.json";
+  std::vector<std::string> args{TELEOP_SLAVE_BINARY, "--sim", "--scenario", scenario.string(),
+                                "--duration", "4.5", "--summary", json.string(), "--priority",
+                                "0"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  EXPECT_EQ(RunSlave(args), 0);
+  std::ifstream json_in(json);
+  nlohmann::json summary = json_in.good() ? nlohmann::json::parse(json_in) : nlohmann::json{};
+  std::filesystem::remove_all(dir);
+  return summary;
+}
+
 std::vector<std::string> SplitCsv(const std::string& line) {
   std::vector<std::string> fields;
   std::stringstream stream(line);
@@ -134,18 +154,8 @@ TEST(SlaveSummary, NamesTheObstacleAndTheEmergencyStopAndIntegratesTheSpeed) {
 // The same drive, but the scripted driver falls silent at 3 s while the vehicle moves: one
 // stop, for link loss, at speed.
 TEST(SlaveSummary, NamesALinkLoss) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("slave_summary_link_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::filesystem::path scenario = dir / "summary.yaml";
-  std::ofstream(scenario) << kScenario;
-  const std::filesystem::path json = dir / "slave_summary.json";
-  ASSERT_EQ(RunSlave({TELEOP_SLAVE_BINARY, "--sim", "--scenario", scenario.string(), "--duration",
-                      "4.5", "--link-loss-at", "3", "--summary", json.string(), "--priority",
-                      "0"}),
-            0);
-  std::ifstream json_in(json);
-  const nlohmann::json summary = nlohmann::json::parse(json_in);
+  const nlohmann::json summary =
+      SummaryOfShortRun("slave_summary_link_test", {"--link-loss-at", "3"});
   const nlohmann::json& stops = summary["stops"];
   ASSERT_EQ(stops.size(), 1U) << stops.dump();
   EXPECT_EQ(stops[0]["cause"], "link_loss");
@@ -154,24 +164,13 @@ TEST(SlaveSummary, NamesALinkLoss) {
   EXPECT_GT(stops[0]["speed_mps"].get<double>(), 0.5);
   EXPECT_EQ(summary["final_mode"], "stopping");
   EXPECT_EQ(summary["latched_faults"], nlohmann::json::array());
-  std::filesystem::remove_all(dir);
 }
 
 // The same drive with the brake ECU's feedback frame stopping at 3 s: a fault stop that names
 // the fault.
 TEST(SlaveSummary, NamesAFaultStopAndItsFault) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("slave_summary_fault_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::filesystem::path scenario = dir / "summary.yaml";
-  std::ofstream(scenario) << kScenario;
-  const std::filesystem::path json = dir / "slave_summary.json";
-  ASSERT_EQ(RunSlave({TELEOP_SLAVE_BINARY, "--sim", "--scenario", scenario.string(), "--duration",
-                      "4.5", "--fault", "stop:0x182@3", "--summary", json.string(), "--priority",
-                      "0"}),
-            0);
-  std::ifstream json_in(json);
-  const nlohmann::json summary = nlohmann::json::parse(json_in);
+  const nlohmann::json summary =
+      SummaryOfShortRun("slave_summary_fault_test", {"--fault", "stop:0x182@3"});
   const nlohmann::json& stops = summary["stops"];
   ASSERT_EQ(stops.size(), 1U) << stops.dump();
   EXPECT_EQ(stops[0]["cause"], "fault");
@@ -180,7 +179,6 @@ TEST(SlaveSummary, NamesAFaultStopAndItsFault) {
   EXPECT_GT(stops[0]["speed_mps"].get<double>(), 0.5);
   EXPECT_EQ(summary["final_mode"], "fault_stop");
   EXPECT_EQ(summary["latched_faults"], nlohmann::json::array({"feedback_timeout:brake"}));
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -17,6 +17,7 @@ endfunction()
 
 teleop_add_system_test(system.kill_master kill_master_test.sh 220 90)
 teleop_add_system_test(system.kill_slave kill_slave_test.sh 221 90)
+teleop_add_system_test(system.operator_unplug operator_unplug_test.sh 227 90)
 teleop_add_system_test(system.two_hosts_loss two_hosts_test.sh 222 120 loss)
 teleop_add_system_test(system.two_hosts_cut two_hosts_test.sh 223 150 cut)
 teleop_add_system_test(system.two_hosts_discovery two_hosts_test.sh 224 120 discovery)

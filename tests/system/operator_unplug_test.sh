@@ -1,0 +1,89 @@
+#!/bin/bash
+# The operator at a wheel (evdev; a FIFO stands in for the device node, the mapping gives the
+# raw ranges, as tests/master/operator_input_test.cpp does): master and slave as processes on
+# loopback. The operator arms and drives the vehicle with dead-man, gear button, brake and
+# throttle; then the wheel is unplugged while the vehicle moves: the master publishes the safe
+# stop at once and the vehicle stops (dead-man released); plugged back in, nothing moves
+# until the operator presses the dead-man again.
+#   operator_unplug_test.sh TELEOP_MASTER TELEOP_SLAVE SCENARIO DOMAIN
+set -u
+master=$1 slave=$2 scenario=$3 domain=$4
+source "$(dirname "$0")/lib.sh"
+
+wheel=$work/event-wheel
+mkfifo "$wheel" || fail "mkfifo"
+plug() { exec 3<> "$wheel"; }  # read-write: never blocks, and the reader sees no end of file
+unplug() { exec 3>&-; }        # the last writer gone: end of file, as ENODEV for a real node
+# event TYPE CODE VALUE: one struct input_event (x86-64: 16 bytes of time, u16, u16, s32).
+event() { perl -e 'print pack("x16 S< S< l<", @ARGV)' "$@" >&3; }
+syn() { event 0 0 0; }
+EV_KEY=1 EV_ABS=3
+cat > "$work/operator.yaml" <<YAML
+devices:
+  device_1: {path: "$wheel"}
+axes:
+  steering: {device: 1, code: 0, raw_min: -1000, raw_max: 1000, dead_zone_fraction: 0, inverted: false}
+  throttle: {device: 1, code: 2, raw_min: 0, raw_max: 1000, dead_zone_fraction: 0, inverted: false}
+  brake: {device: 1, code: 5, raw_min: 0, raw_max: 1000, dead_zone_fraction: 0, inverted: false}
+max_road_wheel_angle_deg: 30
+buttons:
+  enable: {device: 1, code: 288}
+  emergency_stop: {device: 1, code: 289}
+  emergency_stop_clear: {device: 1, code: 290}
+  gear_drive: {device: 1, code: 291}
+  gear_park: {device: 1, code: 292}
+reopen_interval_s: 0.5
+YAML
+
+start slave "$slave" --sim --dds --domain "$domain" --scenario "$scenario" --duration 60 \
+  --priority 0 --log "$work/slave.csv"
+start master "$master" drive --domain "$domain" --operator-input "$work/operator.yaml" \
+  --duration 60
+plug  # after the starts: a child holding the writer end would never let the reader see it go
+wait_for_text "$work/master.log" "drive: engaged" 40 || fail "the platform did not engage"
+# Dead-man held, drive selected, foot on the brake: the slave's safe first command.
+event $EV_KEY 288 1; event $EV_KEY 291 1; event $EV_ABS 5 400; syn
+event $EV_KEY 291 0; syn
+wait_for_text "$work/slave.log" "mode driving" 10 || fail "the operator's wheel did not arm the vehicle"
+event $EV_ABS 5 0; event $EV_ABS 2 300; syn  # off the brake, a third of the throttle
+sleep 3
+speed_col=$(csv_column "$work/slave.csv" speed_mps)
+moving=$(tail -n 1 "$work/slave.csv" | cut -d, -f"$speed_col")
+echo "driving from the wheel: $moving m/s"
+awk -v v="$moving" 'BEGIN { exit !(v > 0.3) }' || fail "the wheel's throttle did not move the vehicle"
+
+unplugged_at=$(now_s)
+unplug
+wait_for_text "$work/slave.log" "stop cause dead_man_released" 5 ||
+  fail "the vehicle did not stop when the wheel went away"
+awk -v a="$unplugged_at" -v b="$(now_s)" 'BEGIN {
+  printf "unplug -> the slave stopping (dead-man released): %.3f s\n", b - a }'
+wait_for_text "$work/master.log" "operator input lost (device lost)" 5 ||
+  fail "the master did not report the lost wheel"
+
+plug  # back in, the throttle still where it was in the last frame: no fresh dead-man press
+wait_for_text "$work/master.log" "operator input valid" 10 || fail "the master did not reopen the wheel"
+event $EV_ABS 2 300; syn
+sleep 2
+kill -TERM "$master_pid"
+wait_exit "$master_pid" 40
+[[ $exit_status -eq 0 ]] || fail "teleop-master drive exited with $exit_status"
+kill -TERM "$slave_pid"
+wait_exit "$slave_pid" 10
+[[ $exit_status -eq 0 ]] || fail "teleop-slave exited with $exit_status"
+
+# From the stop on: a standstill within the controlled stop's time and no driving again.
+awk -F, -v t="$(csv_column "$work/slave.csv" t_s)" -v m="$(csv_column "$work/slave.csv" mode)" \
+  -v c="$(csv_column "$work/slave.csv" stop_cause)" -v v="$speed_col" '
+  NR == 1 { next }
+  !seen && $c == "dead_man_released" { seen = 1; t0 = $t; v0 = $v; next }
+  seen && !stopped && $v <= 0.05 { stopped = 1; t1 = $t }
+  seen && $m == "driving" && drove == "" { drove = $t }
+  END {
+    if (!seen || !stopped) { print "FAIL: no standstill after the unplug"; exit 1 }
+    bound = v0 / 2.5 + 1.0
+    printf "stopped from %.2f m/s in %.3f s (bound %.2f s)\n", v0, t1 - t0, bound
+    if (t1 - t0 > bound) exit 1
+    if (drove != "") { printf "FAIL: driving again at t=%s s without a dead-man press\n", drove; exit 1 }
+  }' "$work/slave.csv" || fail "the vehicle did not stop safely, or drove again"
+echo "PASS"
