@@ -132,6 +132,10 @@ std::string FaultList(std::uint32_t faults) {
 // cycle, but above every normal thread, so that load does not stall its 100 Hz stream past
 // the slave's 100 ms link-loss bound (seen in session 1). 0 (normal scheduling) when the loop
 // itself does not ask for SCHED_FIFO.
+// The master's Health.active_faults: the platform's latched faults (kFault*, bits 0-9) and
+// this bit while the operator's input is lost (its samples are the safe stop).
+constexpr std::uint32_t kHealthOperatorInputLost = 1u << 31;
+
 int DriverPriority(int loop_priority) noexcept {
   return loop_priority <= 0 ? 0 : std::max(loop_priority - 10, 1);
 }
@@ -382,7 +386,9 @@ DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
       last_mode = s.mode;
       last_faults = s.faults;
     }
-    health.Update(static_cast<std::uint16_t>(s.mode), PlatformModeName(s.mode), s.faults, s.faults);
+    const std::uint32_t input_lost = driver && driver->fault() ? kHealthOperatorInputLost : 0;
+    health.Update(static_cast<std::uint16_t>(s.mode), PlatformModeName(s.mode), s.faults,
+                  s.faults | input_lost);
   };
 
   while (phase != Phase::kDone) {

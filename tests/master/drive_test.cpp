@@ -35,6 +35,7 @@
 #include "teleop/dds/writer.hpp"
 #include "teleop/master/platform_config.hpp"
 #include "teleop/messages/driver_controls.hpp"
+#include "teleop/messages/health.hpp"
 
 namespace teleop::master {
 namespace {
@@ -471,6 +472,7 @@ TEST(DriveBinary, TheOperatorsWheelDrivesAndItsUnplugIsTheSafeStop) {
   dds::ReaderOptions reader_options;
   reader_options.key = 1;
   dds::Reader<m::DriverControls> controls_reader{participant, reader_options};
+  dds::Reader<m::Health> health_reader{participant, reader_options};
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--config",
                           TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "226", "--duration", "30",
                           "--operator-input", mapping.string()}};
@@ -509,6 +511,18 @@ TEST(DriveBinary, TheOperatorsWheelDrivesAndItsUnplugIsTheSafeStop) {
   EXPECT_EQ(latest.throttle_fraction, 0.0);
   EXPECT_TRUE(drive.WaitForOutput("operator input lost (device lost)", 10s))
       << drive.Out() << drive.Err();
+  // The master's health says so too: bit 31 of its active faults, no platform fault latched.
+  bool health_says_lost = false;
+  const auto health_give_up = std::chrono::steady_clock::now() + 10s;
+  dds::Received<m::Health> health;
+  while (!health_says_lost && std::chrono::steady_clock::now() < health_give_up) {
+    while (health_reader.TryTake(health)) {
+      health_says_lost = (health.message.active_faults & (1u << 31)) != 0 &&
+                         health.message.latched_faults == 0;
+    }
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_TRUE(health_says_lost);
   ::kill(drive.Pid(), SIGTERM);
   const std::optional<int> code = drive.Wait(60s);
   ASSERT_TRUE(code.has_value()) << drive.Out() << drive.Err();
