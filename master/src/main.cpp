@@ -190,7 +190,8 @@ int main(int argc, char** argv) {
   drive->add_option("--peer", drive_options.initial_peers,
                     "IPv4 address of a peer (repeatable; replaces the profile's initial peers)");
   drive->add_option("--discovery-server", drive_options.discovery_server,
-                    "Fast DDS discovery server IP[:PORT] (port 11811 by default; for the discovery-client profile)");
+                    "Fast DDS discovery server IP[:PORT] (port 11811 by default; for the "
+                    "discovery-client profile)");
   drive->add_option("--duration", drive_options.duration_s,
                     "seconds from the start until parking (homing included); 0: until SIGINT "
                     "or SIGTERM")

@@ -299,7 +299,8 @@ int main(int argc, char** argv) {
   app.add_option("--peer", options.peers,
                  "IPv4 address of a peer (repeatable; replaces the profile's initial peers)");
   app.add_option("--discovery-server", options.discovery_server,
-                 "Fast DDS discovery server IP[:PORT] (port 11811 by default; for the discovery-client profile)");
+                 "Fast DDS discovery server IP[:PORT] (port 11811 by default; for the "
+                 "discovery-client profile)");
   app.add_option("--vehicle-id", options.vehicle_id, "this vehicle's key on the DDS topics")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);

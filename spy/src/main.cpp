@@ -248,7 +248,8 @@ int main(int argc, char** argv) {
   app.add_option("--peer", common.peers, "initial peer IPv4 address (repeatable; replaces the "
                  "profile's)");
   app.add_option("--discovery-server", common.discovery_server,
-                 "Fast DDS discovery server IP[:PORT] (port 11811 by default; for the discovery-client profile)");
+                 "Fast DDS discovery server IP[:PORT] (port 11811 by default; for the "
+                 "discovery-client profile)");
 
   bool json = false;
   auto* participants = app.add_subcommand("participants", "participants on the domain");

@@ -2,12 +2,9 @@
 // core's setup errors. Every participant uses the loopback profile, each
 // test its own domain id; every wait has a deadline.
 
-#include <fcntl.h>
-#include <linux/input.h>
 #include <pthread.h>
 #include <sched.h>
 #include <signal.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -28,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "drive_command.hpp"
+#include "fake_input_device.hpp"
 #include "sample_messages.hpp"
 #include "subprocess.hpp"
 #include "teleop/dds/participant.hpp"
@@ -439,26 +437,18 @@ TEST(DriveBinary, HelpDocumentsTheExitStatuses) {
 // writer closes: end of file, as an unplugged wheel gives ENODEV) the samples become the safe
 // stop at once and the master says so.
 TEST(DriveBinary, TheOperatorsWheelDrivesAndItsUnplugIsTheSafeStop) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("teleop_drive_evdev_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::filesystem::path node = dir / "event-wheel";
-  ASSERT_EQ(::mkfifo(node.c_str(), 0600), 0);
-  int device = ::open(node.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
-  ASSERT_GE(device, 0);
-  const auto event = [&device](std::uint16_t type, std::uint16_t code, std::int32_t value) {
-    input_event e{};
-    e.type = type;
-    e.code = code;
-    e.value = value;
-    ASSERT_EQ(::write(device, &e, sizeof e), static_cast<ssize_t>(sizeof e));
-  };
-  const std::filesystem::path mapping = dir / "operator.yaml";
-  std::ofstream{mapping} << "devices:\n  device_1: {path: \"" << node.string() << "\"}\n"
-                         << "axes:\n"
-                            "  steering: {device: 1, code: 0, raw_min: -1000, raw_max: 1000, dead_zone_fraction: 0, inverted: false}\n"
-                            "  throttle: {device: 1, code: 2, raw_min: 0, raw_max: 1000, dead_zone_fraction: 0, inverted: false}\n"
-                            "  brake: {device: 1, code: 5, raw_min: 0, raw_max: 1000, dead_zone_fraction: 0, inverted: false}\n"
+  const hw::test_support::TempDir dir;
+  hw::test_support::FakeDevice wheel{dir.path() / "event-wheel"};
+  const std::filesystem::path mapping = dir.path() / "operator.yaml";
+  std::ofstream{mapping} << "devices:\n  device_1: {path: \"" << wheel.path().string()
+                         << "\"}\n"
+                            "axes:\n"
+                            "  steering: {device: 1, code: 0, raw_min: -1000, raw_max: 1000,"
+                            " dead_zone_fraction: 0, inverted: false}\n"
+                            "  throttle: {device: 1, code: 2, raw_min: 0, raw_max: 1000,"
+                            " dead_zone_fraction: 0, inverted: false}\n"
+                            "  brake: {device: 1, code: 5, raw_min: 0, raw_max: 1000,"
+                            " dead_zone_fraction: 0, inverted: false}\n"
                             "max_road_wheel_angle_deg: 30\n"
                             "buttons:\n"
                             "  enable: {device: 1, code: 288}\n"
@@ -479,10 +469,10 @@ TEST(DriveBinary, TheOperatorsWheelDrivesAndItsUnplugIsTheSafeStop) {
   // Once the platform follows, the operator holds the dead-man, half brake, and steers half
   // right (raw -500 of -1000: the mapping is not inverted, so raw max is full left).
   ASSERT_TRUE(drive.WaitForOutput("engaged", 30s)) << drive.Out() << drive.Err();
-  event(EV_KEY, 288, 1);
-  event(EV_ABS, 5, 500);
-  event(EV_ABS, 0, -500);
-  event(EV_SYN, SYN_REPORT, 0);
+  wheel.Key(288, 1);
+  wheel.Abs(5, 500);
+  wheel.Abs(0, -500);
+  wheel.Syn();
 
   // take_until: samples until `done` says so or the deadline; the last one in `latest`.
   m::DriverControls latest{};
@@ -504,7 +494,7 @@ TEST(DriveBinary, TheOperatorsWheelDrivesAndItsUnplugIsTheSafeStop) {
   EXPECT_NEAR(latest.throttle_fraction, 0.0, 1e-9);
   EXPECT_NEAR(latest.steering_angle_rad, -0.5 * 30.0 * M_PI / 180.0, 1e-9);
 
-  ::close(device);  // unplugged
+  wheel.Unplug();
   ASSERT_TRUE(take_until([](const m::DriverControls& c) { return !c.enable; }))
       << drive.Out() << drive.Err();
   EXPECT_EQ(latest.brake_fraction, 1.0);
@@ -529,7 +519,6 @@ TEST(DriveBinary, TheOperatorsWheelDrivesAndItsUnplugIsTheSafeStop) {
   EXPECT_EQ(*code, 0) << drive.Out() << drive.Err();
   EXPECT_NE(drive.Out().find("of them the safe stop for a lost input"), std::string::npos)
       << drive.Out();
-  std::filesystem::remove_all(dir);
 }
 
 // Both operators at once is a setup error (exit 2), as is a mapping that does not load.

@@ -23,6 +23,7 @@
 #include <utility>
 
 #include "allocation_counter.hpp"
+#include "fake_input_device.hpp"
 
 #include "teleop/core/config_reader.hpp"
 #include "teleop/core/units.hpp"
@@ -33,6 +34,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using messages::Gear;
+using test_support::FakeDevice;
+using test_support::TempDir;
 
 constexpr std::uint16_t kEnableButton = BTN_TRIGGER;
 constexpr std::uint16_t kStopButton = BTN_THUMB;
@@ -43,75 +46,6 @@ constexpr std::uint16_t kDriveButton = BTN_PINKIE;
 
 constexpr double kMaxAngle_rad = DegToRad(30.0);  // max_road_wheel_angle_deg of the test configs
 constexpr double kReopenInterval_s = 0.5;
-
-// A private directory for the FIFOs of one test.
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "teleop_opi_XXXXXX").string();
-    const char* made = ::mkdtemp(pattern.data());
-    if (made == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = made;
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  [[nodiscard]] const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-// The writing end of a FIFO that stands in for an evdev node. It is opened O_RDWR so that it
-// never blocks and the reader never sees end of file until Unplug() closes it.
-class FakeDevice {
- public:
-  explicit FakeDevice(fs::path path) : path_{std::move(path)} {
-    if (::mkfifo(path_.c_str(), 0600) != 0) throw std::runtime_error("mkfifo failed");
-    Plug();
-  }
-  ~FakeDevice() { Unplug(); }
-  FakeDevice(const FakeDevice&) = delete;
-  FakeDevice& operator=(const FakeDevice&) = delete;
-
-  void Plug() {
-    fd_ = ::open(path_.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
-    if (fd_ < 0) throw std::runtime_error("cannot open the FIFO");
-  }
-  void Unplug() {
-    if (fd_ >= 0) ::close(fd_);
-    fd_ = -1;
-  }
-  void Event(std::uint16_t type, std::uint16_t code, std::int32_t value) {
-    input_event event{};
-    event.type = type;
-    event.code = code;
-    event.value = value;
-    Write(&event, sizeof event);
-  }
-  void Abs(std::uint16_t code, std::int32_t value) { Event(EV_ABS, code, value); }
-  void Key(std::uint16_t code, std::int32_t value) { Event(EV_KEY, code, value); }
-  void Syn() { Event(EV_SYN, SYN_REPORT, 0); }
-  void Press(std::uint16_t code) {
-    Key(code, 1);
-    Syn();
-  }
-  void Release(std::uint16_t code) {
-    Key(code, 0);
-    Syn();
-  }
-  void Write(const void* data, std::size_t size) {
-    ASSERT_EQ(::write(fd_, data, size), static_cast<ssize_t>(size));
-  }
-  [[nodiscard]] const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-  int fd_ = -1;
-};
 
 // A config whose one device is `path`: steering raw 0..1000 inverted with a 10 % dead zone,
 // throttle 0..255 with 5 %, brake 0..255 inverted without one.

@@ -32,10 +32,8 @@ awk -v a="$killed_at" -v b="$noticed_at" 'BEGIN {
   exit !(d <= 1.1) }' || fail "the link loss took longer than 0.1 s + 1 s of margin to notice"
 
 sleep 4  # the stop, then standing still with nobody commanding
-kill -TERM "$slave_pid"
-wait_exit "$slave_pid" 10
-[[ $exit_status -eq 0 ]] || fail "teleop-slave exited with $exit_status"
-check_link_loss_stop "$work/slave.csv" || fail "the vehicle did not stop safely"
+stop_cleanly "$slave_pid" 10 teleop-slave
+check_stop "$work/slave.csv" link_loss || fail "the vehicle did not stop safely"
 grep -q "end .*mode=stopping stop_cause=link_loss" "$work/slave.log" ||
   fail "the slave did not end stopped for the link loss: $(grep 'end t=' "$work/slave.log")"
 echo "PASS"

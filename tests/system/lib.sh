@@ -65,27 +65,36 @@ csv_column() {
   head -n 1 "$1" | tr ',' '\n' | grep -nx -- "$2" | cut -d: -f1
 }
 
-# check_link_loss_stop CSV [REARM_T]: the slave's cycle log after its first link-loss stop: the
-# vehicle reaches a standstill within the controlled stop's time (speed / its deceleration of
-# slave.yaml, 2.5 m/s^2) plus 1 s of margin for this shared machine, and does not drive again
-# before slave time REARM_T (default: never). Prints the figures.
-check_link_loss_stop() {
-  local csv=$1 rearm_t=${2:-inf}
+# stop_cleanly PID SECONDS WHAT: SIGTERM, then WHAT must end within SECONDS with status 0.
+stop_cleanly() {
+  kill -TERM "$1"
+  wait_exit "$1" "$2"
+  [[ $exit_status -eq 0 ]] || fail "$3 exited with $exit_status"
+}
+
+# check_stop CSV CAUSE [REARM_T]: the slave's cycle log after its first stop for CAUSE (its
+# stop_cause column: link_loss, dead_man_released): the vehicle reaches a standstill within
+# the controlled stop's time (speed / its deceleration of slave.yaml, 2.5 m/s^2) plus 1 s of
+# margin for this shared machine, and does not drive again before slave time REARM_T
+# (default: never). Prints the figures.
+check_stop() {
+  local csv=$1 stop_cause=$2 rearm_t=${3:-inf}
   local t mode cause speed
   t=$(csv_column "$csv" t_s)
   mode=$(csv_column "$csv" mode)
   cause=$(csv_column "$csv" stop_cause)
   speed=$(csv_column "$csv" speed_mps)
-  awk -F, -v t="$t" -v m="$mode" -v c="$cause" -v v="$speed" -v rearm="$rearm_t" '
+  awk -F, -v t="$t" -v m="$mode" -v c="$cause" -v v="$speed" -v rearm="$rearm_t" \
+    -v why="$stop_cause" '
     NR == 1 { next }
-    !seen && $c == "link_loss" { seen = 1; t0 = $t; v0 = $v; next }
+    !seen && $c == why { seen = 1; t0 = $t; v0 = $v; next }
     seen && !stopped && $v <= 0.05 { stopped = 1; t1 = $t }
     seen && $m == "driving" && drove == "" { drove = $t }
     END {
-      if (!seen) { print "FAIL: no link-loss stop in the slave log"; exit 1 }
-      if (!stopped) { print "FAIL: the vehicle never came to a standstill after the link loss"; exit 1 }
+      if (!seen) { printf "FAIL: no %s stop in the slave log\n", why; exit 1 }
+      if (!stopped) { printf "FAIL: the vehicle never came to a standstill after the %s stop\n", why; exit 1 }
       bound = v0 / 2.5 + 1.0
-      printf "link-loss stop at t=%.3f s from %.2f m/s, standstill %.3f s later (bound %.2f s)\n", t0, v0, t1 - t0, bound
+      printf "%s stop at t=%.3f s from %.2f m/s, standstill %.3f s later (bound %.2f s)\n", why, t0, v0, t1 - t0, bound
       if (t1 - t0 > bound) { print "FAIL: the stop took longer than the bound"; exit 1 }
       if (drove != "" && (rearm == "inf" || drove + 0 < rearm + 0)) {
         printf "FAIL: the vehicle drove again at t=%s s before the re-arm\n", drove; exit 1

@@ -65,25 +65,10 @@ plug  # back in, the throttle still where it was in the last frame: no fresh dea
 wait_for_text "$work/master.log" "operator input valid" 10 || fail "the master did not reopen the wheel"
 event $EV_ABS 2 300; syn
 sleep 2
-kill -TERM "$master_pid"
-wait_exit "$master_pid" 40
-[[ $exit_status -eq 0 ]] || fail "teleop-master drive exited with $exit_status"
-kill -TERM "$slave_pid"
-wait_exit "$slave_pid" 10
-[[ $exit_status -eq 0 ]] || fail "teleop-slave exited with $exit_status"
+stop_cleanly "$master_pid" 40 "teleop-master drive"
+stop_cleanly "$slave_pid" 10 teleop-slave
 
-# From the stop on: a standstill within the controlled stop's time and no driving again.
-awk -F, -v t="$(csv_column "$work/slave.csv" t_s)" -v m="$(csv_column "$work/slave.csv" mode)" \
-  -v c="$(csv_column "$work/slave.csv" stop_cause)" -v v="$speed_col" '
-  NR == 1 { next }
-  !seen && $c == "dead_man_released" { seen = 1; t0 = $t; v0 = $v; next }
-  seen && !stopped && $v <= 0.05 { stopped = 1; t1 = $t }
-  seen && $m == "driving" && drove == "" { drove = $t }
-  END {
-    if (!seen || !stopped) { print "FAIL: no standstill after the unplug"; exit 1 }
-    bound = v0 / 2.5 + 1.0
-    printf "stopped from %.2f m/s in %.3f s (bound %.2f s)\n", v0, t1 - t0, bound
-    if (t1 - t0 > bound) exit 1
-    if (drove != "") { printf "FAIL: driving again at t=%s s without a dead-man press\n", drove; exit 1 }
-  }' "$work/slave.csv" || fail "the vehicle did not stop safely, or drove again"
+# From the stop on: a standstill within the controlled stop's time and no driving again (no
+# fresh dead-man press came).
+check_stop "$work/slave.csv" dead_man_released || fail "the vehicle did not stop safely, or drove again"
 echo "PASS"

@@ -6,14 +6,15 @@
 # MODE:
 #   loss       nftables drops 10 % of the UDP datagrams leaving each host: the vehicle keeps
 #              driving (no link-loss stop) and the platform keeps getting its cues.
-#   netem      the same with `tc netem delay 30ms loss 10%` on both ends (needs sch_netem:
-#              user-mode Linux has it, this machine's kernel does not).
+#   netem      the same with `tc netem delay 30ms loss 10%` each way, in a user-mode Linux
+#              guest that bridges the two hosts (this machine's kernel has no netem); the
+#              slave's link-loss and command-age bounds are 0.5 s there (see below).
 #   cut        the link goes down (ip link set down) for 3 s while driving: the vehicle stops
 #              within its bound, nothing hangs, and when the link is back the slave stays
 #              stopped, through the operator's open throttle, until the operator re-arms.
 #   discovery  discovery through a Fast DDS discovery server on the master's host (multicast
 #              dropped on both hosts) instead of initial peers.
-# Exit status: 0 pass, 1 fail, 77 skip (not root, no namespaces, no netem).
+# Exit status: 0 pass, 1 fail, 77 skip (not root, no namespaces, no user-mode Linux).
 set -u
 mode=$1 master=$2 slave=$3 scenario=$4 domain=$5
 source "$(dirname "$0")/lib.sh"
@@ -127,7 +128,8 @@ case $mode in
     ;;
   cut) park_after=20 ;;  # the master waits out the cut instead of parking
   discovery)
-    command -v fastdds > /dev/null || fail "fastdds (package fastdds-tools) not found"
+    command -v fast-discovery-server > /dev/null ||
+      fail "fast-discovery-server (package fastdds-tools) not found"
     for pair in "$m vm" "$v vv"; do
       read -r ns dev <<< "$pair"
       nft_drop "$ns" "$dev" ip daddr 224.0.0.0/4
@@ -177,12 +179,8 @@ fi
 # The window the checks look at ends here: stopping the master ends the operator's commands,
 # which the slave then rightly takes for a link loss.
 window_end_t=$(tail -n 1 "$work/slave.csv" | cut -d, -f1)
-kill -TERM "$master_pid"
-wait_exit "$master_pid" 40
-[[ $exit_status -eq 0 ]] || fail "teleop-master drive exited with $exit_status"
-kill -TERM "$slave_pid"
-wait_exit "$slave_pid" 10
-[[ $exit_status -eq 0 ]] || fail "teleop-slave exited with $exit_status"
+stop_cleanly "$master_pid" 40 "teleop-master drive"
+stop_cleanly "$slave_pid" 10 teleop-slave
 case $mode in
   loss) echo "nftables dropped $(nft_dropped "$m") datagrams leaving the master's host, $(nft_dropped "$v") leaving the vehicle's" ;;
   netem)
@@ -196,7 +194,7 @@ t_col=$(csv_column "$work/slave.csv" t_s)
 cause_col=$(csv_column "$work/slave.csv" stop_cause)
 speed_col=$(csv_column "$work/slave.csv" speed_mps)
 if [[ $mode == cut ]]; then
-  check_link_loss_stop "$work/slave.csv" "$rearm_t" > "$work/stop.txt"
+  check_stop "$work/slave.csv" link_loss "$rearm_t" > "$work/stop.txt"
   stop_status=$?
   cat "$work/stop.txt"
   [[ $stop_status -eq 0 ]] || fail "the vehicle did not stop, or drove before the re-arm"
