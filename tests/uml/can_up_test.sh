@@ -66,9 +66,18 @@ echo "ok: teleop-slave --can vcan1 --dds without a scenario ran until SIGTERM an
 rtprio=$(sed -n 's/^LimitRTPRIO=//p' "$unit")
 memlock=$(sed -n 's/^LimitMEMLOCK=//p' "$unit")
 [[ $rtprio =~ ^[0-9]+$ && $memlock == infinity ]] || fail "$unit: LimitRTPRIO '$rtprio', LimitMEMLOCK '$memlock'"
+# nobody may not be able to reach the checkout (a clone inside a 0700 folder, as mktemp -d
+# makes it): the binary and the files it reads go to a folder it can read, named explicitly.
+deploy=$(cd "$(dirname "$can_up")/.." && pwd)
+public=$work/public
+mkdir -p "$public" && chmod 755 "$work" "$public"
+cp "$slave" "$deploy/config/slave.yaml" "$deploy/dds/teleop_profiles.xml" "$public/" &&
+  chmod -R a+rX "$public" || fail "cannot copy the slave for nobody"
 run_as_nobody() {
   prlimit "$@" setpriv --reuid=65534 --regid=65534 --clear-groups \
-    "$slave" --can vcan1 --dds --domain "$domain" --duration 1 > "$work/nobody.log" 2>&1 ||
+    "$public/$(basename "$slave")" --config "$public/slave.yaml" \
+    --profiles-file "$public/teleop_profiles.xml" --can vcan1 --dds --domain "$domain" \
+    --duration 1 > "$work/nobody.log" 2>&1 ||
     { cat "$work/nobody.log"; fail "the slave as nobody exited non-zero"; }
 }
 run_as_nobody --rtprio="$rtprio" --memlock=unlimited
