@@ -50,6 +50,15 @@ else()
     "/prefix/${TELEOP_CONFIG_INSTALL_DIR}")
 endif()
 
+# The git revision every binary's --version names, read when the build tree is configured (a
+# build from a release tarball has none); configuring again refreshes it.
+execute_process(COMMAND git -C "${PROJECT_SOURCE_DIR}" rev-parse --short=12 HEAD
+  OUTPUT_VARIABLE TELEOP_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
+  RESULT_VARIABLE git_result ERROR_QUIET)
+if(NOT git_result EQUAL 0 OR TELEOP_GIT_REVISION STREQUAL "")
+  set(TELEOP_GIT_REVISION "unknown")
+endif()
+
 if(TELEOP_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -50,6 +50,20 @@ function(teleop_install_config file)
   ")
 endfunction()
 
+# teleop_install_script(SCRIPT NAME): installs a script of this folder as sbin/NAME, with its
+# `version="source tree"` line naming this release, as the binaries' --version does.
+function(teleop_install_script script name)
+  file(READ ${script} text)
+  string(REPLACE "\nversion=\"source tree\"\n"
+    "\nversion=\"${PROJECT_VERSION} (git ${TELEOP_GIT_REVISION})\"\n" released "${text}")
+  if(released STREQUAL text)
+    message(FATAL_ERROR "${script} has no version=\"source tree\" line")
+  endif()
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/scripts/${name} "${released}")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${script})
+  install(PROGRAMS ${CMAKE_CURRENT_BINARY_DIR}/scripts/${name} DESTINATION ${CMAKE_INSTALL_SBINDIR})
+endfunction()
+
 foreach(file platform.yaml hardware.yaml potentiometers_iio.yaml slave.yaml vehicle.yaml
     operator.yaml)
   teleop_install_config(config/${file} DESTINATION ${TELEOP_CONFIG_INSTALL_DIR})
@@ -77,9 +91,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/systemd/teleop.tmpfiles DESTINATION ${
 # and group only; the tmpfiles entry above gives it to root:teleop.
 install(DIRECTORY DESTINATION ${TELEOP_CONFIG_INSTALL_DIR}/security
   DIRECTORY_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE)
-install(PROGRAMS security/teleop-pki.sh DESTINATION ${CMAKE_INSTALL_SBINDIR} RENAME teleop-pki)
+teleop_install_script(security/teleop-pki.sh teleop-pki)
 
-install(PROGRAMS can/can-up.sh DESTINATION ${CMAKE_INSTALL_SBINDIR} RENAME teleop-can-up)
+teleop_install_script(can/can-up.sh teleop-can-up)
 
 install(FILES scenarios/demo.yaml scenarios/slave_drive.yaml
   DESTINATION ${CMAKE_INSTALL_DATADIR}/teleop/scenarios)

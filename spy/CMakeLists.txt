@@ -13,7 +13,7 @@ target_link_libraries(teleop_spy_lib
 teleop_set_warnings(teleop_spy_lib)
 
 add_executable(teleop-spy src/main.cpp)
-target_link_libraries(teleop-spy PRIVATE teleop_spy_lib teleop::dds_cli fastrtps
+target_link_libraries(teleop-spy PRIVATE teleop_spy_lib teleop::dds_cli teleop::core fastrtps
   Threads::Threads)
 teleop_set_warnings(teleop-spy)
 install(TARGETS teleop-spy RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

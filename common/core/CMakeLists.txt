@@ -4,7 +4,8 @@ add_library(teleop_core
   src/fresh_path.cpp
   src/wall_clock.cpp
   src/demand.cpp
-  src/periodic_loop.cpp)
+  src/periodic_loop.cpp
+  src/version.cpp)
 add_library(teleop::core ALIAS teleop_core)
 target_include_directories(teleop_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
@@ -14,4 +15,7 @@ target_compile_definitions(teleop_core PRIVATE
   TELEOP_INSTALLED_CONFIG_DIR="${TELEOP_INSTALLED_CONFIG_DIR}"
   TELEOP_BIN_TO_CONFIG_DIR="${TELEOP_BIN_TO_CONFIG_DIR}"
   TELEOP_BUILD_DIR="${PROJECT_BINARY_DIR}")
+# TELEOP_GIT_REVISION comes from the top CMakeLists.txt.
+set_source_files_properties(src/version.cpp PROPERTIES COMPILE_DEFINITIONS
+  "TELEOP_PROJECT_VERSION=\"${PROJECT_VERSION}\";TELEOP_GIT_REVISION=\"${TELEOP_GIT_REVISION}\"")
 teleop_set_warnings(teleop_core)

@@ -24,6 +24,8 @@
 set -u
 
 prog=can-up.sh
+# The installed copy names its release here (deploy/CMakeLists.txt writes it).
+version="source tree"
 bitrate=500000
 restart_ms=100
 txqueuelen=32
@@ -61,6 +63,7 @@ while [[ $# -gt 0 ]]; do
     --vcan) mode=vcan; shift ;;
     --down) mode=down; shift ;;
     -h | --help) usage 0 ;;
+    --version) echo "teleop-can-up $version"; exit 0 ;;
     -*) echo "$prog: unknown option $1" >&2; usage ;;
     *) [[ -z $iface ]] || usage; iface=$1; shift ;;
   esac

@@ -48,8 +48,11 @@ umask 077
 die() { echo "teleop-pki: $*" >&2; exit 2; }
 usage() { sed -n '2,/^set -euo/p' "$0" | sed -e '$d' -e 's/^# \{0,1\}//'; exit "${1:-0}"; }
 
+# The installed copy names its release here (deploy/CMakeLists.txt writes it).
+version="source tree"
 dir=./teleop-pki
 [[ $# -gt 0 ]] || usage 2
+if [[ $1 == --version ]]; then echo "teleop-pki $version"; exit 0; fi
 if [[ $1 == --dir ]]; then
   [[ $# -ge 2 ]] || die "--dir needs a folder"
   dir=$2

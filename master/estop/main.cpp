@@ -37,6 +37,7 @@
 #include "station_button.hpp"
 #include "teleop/dds/cli_options.hpp"
 #include "teleop/dds/participant.hpp"
+#include "teleop/core/version.hpp"
 
 namespace {
 
@@ -64,6 +65,7 @@ std::string_view Trim(std::string_view text) {
 int main(int argc, char** argv) {
   CLI::App app{"teleop-estop: an emergency-stop station of its own. Commands on stdin, one per "
                "line: engage (e), release (r), status (s), quit (q)"};
+  app.set_version_flag("--version", teleop::VersionLine("teleop-estop"));
   teleop::dds::CliOptions dds_options;
   teleop::dds::AddCliOptions(app, dds_options, "estop");
   std::string station = DefaultStation();

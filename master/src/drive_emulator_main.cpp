@@ -42,6 +42,7 @@
 #include "teleop/master/platform_config.hpp"
 #include "teleop/master/platform_hardware.hpp"
 #include "teleop/master/platform_setup.hpp"
+#include "teleop/core/version.hpp"
 
 namespace {
 
@@ -392,6 +393,7 @@ int Run(const Options& options) {
 int main(int argc, char** argv) {
   CLI::App app{"teleop-drive-emulator: six emulated CiA 402 servo drives around the simulated "
                "Stewart platform, and the ADC module of its potentiometers, on SocketCAN"};
+  app.set_version_flag("--version", teleop::VersionLine("teleop-drive-emulator"));
   Options options;
   app.add_option("--config", options.config,
                  "platform configuration (default: deploy/config/platform.yaml or the installed copy)");

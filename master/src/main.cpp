@@ -22,6 +22,7 @@
 #include "teleop/core/default_paths.hpp"
 #include "teleop/master/platform_config.hpp"
 #include "teleop/master/platform_hardware.hpp"
+#include "teleop/core/version.hpp"
 
 namespace {
 
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
 
   CLI::App app{"teleop-master: the driving simulator's side of teleop (Stewart platform, "
                "motion cues, operator input)"};
+  app.set_version_flag("--version", teleop::VersionLine("teleop-master"));
   app.require_subcommand(1);
 
   std::string config_option;

@@ -23,6 +23,7 @@
 #include "teleop/slave/sim/vehicle_emulator.hpp"
 #include "teleop/vehicle/scenario.hpp"
 #include "teleop/vehicle/vehicle_config.hpp"
+#include "teleop/core/version.hpp"
 
 namespace {
 
@@ -94,6 +95,7 @@ int Run(const Options& options) {
 
 int main(int argc, char** argv) {
   CLI::App app{"teleop-vehicle-sim: the simulated vehicle's ECUs on a SocketCAN interface"};
+  app.set_version_flag("--version", teleop::VersionLine("teleop-vehicle-sim"));
   Options options;
   app.add_option("--can", options.can_interface, "SocketCAN interface (e.g. vcan0)")->required();
   app.add_option("--scenario", options.scenario, "scenario file (world, start, faults)")

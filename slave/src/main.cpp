@@ -41,6 +41,7 @@
 #include "teleop/slave/slave_controller.hpp"
 #include "teleop/vehicle/scenario.hpp"
 #include "teleop/vehicle/vehicle_config.hpp"
+#include "teleop/core/version.hpp"
 
 namespace {
 
@@ -288,6 +289,7 @@ int Run(const Options& options) {
 int main(int argc, char** argv) {
   CLI::App app{"teleop-slave: the vehicle's side of teleop (200 Hz actuator loops on CAN, "
                "safety supervisor)"};
+  app.set_version_flag("--version", teleop::VersionLine("teleop-slave"));
   Options options;
   app.add_option("--config", options.config,
                  "slave configuration file (default: deploy/config/slave.yaml of the source "

@@ -29,6 +29,7 @@
 #include "teleop/dds/participant.hpp"
 #include "teleop/dds/reader.hpp"
 #include "teleop/dds/topics.hpp"
+#include "teleop/core/version.hpp"
 
 namespace {
 
@@ -273,6 +274,7 @@ void AddStreamOptions(CLI::App& sub, StreamOptions& stream, bool echo) {
 
 int main(int argc, char** argv) {
   CLI::App app{"teleop-spy: participants, topics and samples on the teleop DDS domain"};
+  app.set_version_flag("--version", teleop::VersionLine("teleop-spy"));
   app.require_subcommand(1);
   CommonOptions common;
   tdds::AddCliOptions(app, common.dds, "spy");

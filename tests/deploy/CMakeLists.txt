@@ -14,3 +14,10 @@ set_tests_properties(deploy.install PROPERTIES TIMEOUT 300)
 add_test(NAME deploy.pki
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pki_test.sh ${PROJECT_SOURCE_DIR}/deploy/security/teleop-pki.sh)
 set_tests_properties(deploy.pki PROPERTIES TIMEOUT 120)
+# Every program's --help and --version.
+add_test(NAME deploy.help_version
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/help_version_test.sh ${PROJECT_VERSION}
+    ${TELEOP_GIT_REVISION} ${PROJECT_SOURCE_DIR}
+    $<TARGET_FILE:teleop-master> $<TARGET_FILE:teleop-slave> $<TARGET_FILE:teleop-spy>
+    $<TARGET_FILE:teleop-view> $<TARGET_FILE:teleop-estop> $<TARGET_FILE:teleop-drive-emulator>
+    $<TARGET_FILE:teleop-vehicle-sim> $<TARGET_FILE:teleop-can-dbc>)

@@ -157,5 +157,12 @@ fi
 # The CAN bring-up script, installed: its usage (the behaviour is tests/deploy/can_up_test.sh).
 out=$("$root$sbin/teleop-can-up" --help 2>&1)
 [[ $? == 0 && $out == *"usage:"* ]] || fail "teleop-can-up --help: $out"
+# The installed scripts name the release, as the binaries do.
+version=$("$root$bin/teleop-master" --version | sed 's/^teleop-master //')
+for script in teleop-can-up teleop-pki; do
+  out=$("$root$sbin/$script" --version 2>&1)
+  [[ $out == "$script $version" ]] || fail "$script --version: '$out', not '$script $version'"
+done
+ok "the installed scripts' --version: $version"
 
 [[ $failures == 0 ]] || exit 1

@@ -2,6 +2,7 @@
 //   teleop-can-dbc                 print to standard output
 //   teleop-can-dbc --output FILE   write FILE
 //   teleop-can-dbc --check FILE    exit 1 (saying how to regenerate) when FILE differs
+//   teleop-can-dbc --help | --version
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -12,11 +13,14 @@
 
 #include "teleop/can/dbc_writer.hpp"
 #include "teleop/can/vehicle_protocol.hpp"
+#include "teleop/core/version.hpp"
 
 namespace {
 
+constexpr const char* kUsage = "usage: teleop-can-dbc [--output FILE | --check FILE | --help | --version]\n";
+
 int Usage() {
-  std::cerr << "usage: teleop-can-dbc [--output FILE | --check FILE]\n";
+  std::cerr << kUsage;
   return 2;
 }
 
@@ -27,6 +31,14 @@ int main(int argc, char** argv) {
   if (argc == 1) {
     std::cout << dbc;
     return std::cout.good() ? 0 : 1;
+  }
+  if (argc == 2 && (std::string_view(argv[1]) == "--help" || std::string_view(argv[1]) == "-h")) {
+    std::cout << "teleop-can-dbc: the vehicle bus's DBC, generated from the protocol table\n" << kUsage;
+    return 0;
+  }
+  if (argc == 2 && std::string_view(argv[1]) == "--version") {
+    std::cout << teleop::VersionLine("teleop-can-dbc") << "\n";
+    return 0;
   }
   if (argc != 3) {
     return Usage();

@@ -30,6 +30,7 @@
 #include "teleop/dds/reader.hpp"
 #include "teleop/dds/topics.hpp"
 #include "teleop/master/platform_config.hpp"
+#include "teleop/core/version.hpp"
 
 namespace {
 
@@ -257,6 +258,7 @@ int Run(const Options& options) {
 
 int main(int argc, char** argv) {
   CLI::App app{"teleop-view: the live view of the teleop DDS domain (Foxglove WebSocket + page)"};
+  app.set_version_flag("--version", teleop::VersionLine("teleop-view"));
   Options options;
   app.add_option("--port", options.server.websocket_port, "Foxglove WebSocket port");
   app.add_option("--http", options.server.http_port, "the page's HTTP port");
