@@ -71,6 +71,7 @@ add_subdirectory(slave)
 add_subdirectory(spy)
 # The deployment: configuration, DDS profiles, systemd units, the CAN bring-up script.
 add_subdirectory(deploy)
+include(cmake/TeleopPackaging.cmake)
 
 if(TELEOP_BUILD_TESTS OR TELEOP_BUILD_BENCHMARKS)
   add_subdirectory(tests)

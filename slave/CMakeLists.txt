@@ -40,10 +40,10 @@ target_link_libraries(teleop-slave PRIVATE
   teleop::slave_lib teleop::vehicle_sim teleop::vehicle teleop::can teleop::core teleop::dds
   teleop::dds_cli nlohmann_json::nlohmann_json Threads::Threads)
 teleop_set_warnings(teleop-slave)
-install(TARGETS teleop-slave RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS teleop-slave RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT slave)
 
 add_executable(teleop-vehicle-sim sim/vehicle_sim_main.cpp)
 target_link_libraries(teleop-vehicle-sim PRIVATE
   teleop::slave_lib teleop::vehicle_sim teleop::vehicle teleop::can teleop::core CLI11::CLI11)
 teleop_set_warnings(teleop-vehicle-sim)
-install(TARGETS teleop-vehicle-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS teleop-vehicle-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT slave)

@@ -16,5 +16,5 @@ add_executable(teleop-spy src/main.cpp)
 target_link_libraries(teleop-spy PRIVATE teleop_spy_lib teleop::dds_cli teleop::core fastrtps
   Threads::Threads)
 teleop_set_warnings(teleop-spy)
-install(TARGETS teleop-spy RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS teleop-spy RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT common)
 add_subdirectory(view)

@@ -34,7 +34,7 @@ target_compile_definitions(teleop-view PRIVATE
 target_link_libraries(teleop-view PRIVATE teleop_view_lib teleop_view_scene_lib teleop_spy_lib teleop::master_lib
   teleop::core teleop::dds teleop::dds_cli Threads::Threads)
 teleop_set_warnings(teleop-view)
-install(TARGETS teleop-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS teleop-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT master)
 
 # The page's folder beside the binary (www/): the project's files and three.js from the npm
 # packages of web/ (deploy/install-deps.sh runs npm ci there). Copied on every build, cheaply.
@@ -43,4 +43,5 @@ add_custom_target(teleop_view_web ALL
     -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/www -P ${CMAKE_CURRENT_SOURCE_DIR}/copy_web.cmake
   COMMENT "teleop-view: the page's files")
 add_dependencies(teleop-view teleop_view_web)
-install(DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/www/ DESTINATION ${CMAKE_INSTALL_DATADIR}/teleop/view)
+install(DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/www/ DESTINATION ${CMAKE_INSTALL_DATADIR}/teleop/view
+  COMPONENT master)

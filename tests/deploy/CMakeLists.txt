@@ -21,3 +21,9 @@ add_test(NAME deploy.help_version
     $<TARGET_FILE:teleop-master> $<TARGET_FILE:teleop-slave> $<TARGET_FILE:teleop-spy>
     $<TARGET_FILE:teleop-view> $<TARGET_FILE:teleop-estop> $<TARGET_FILE:teleop-drive-emulator>
     $<TARGET_FILE:teleop-vehicle-sim> $<TARGET_FILE:teleop-can-dbc>)
+# The Debian packages: built with CPack from this tree, their contents, conffiles and
+# dependencies, and dpkg's install and upgrade into a scratch root.
+add_test(NAME deploy.packages
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_BINARY_DIR}
+    ${TELEOP_INSTALLED_CONFIG_DIR} ${PROJECT_VERSION})
+set_tests_properties(deploy.packages PROPERTIES TIMEOUT 300)

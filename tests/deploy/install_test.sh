@@ -1,9 +1,10 @@
 #!/bin/bash
 # `cmake --install` of the build tree into a DESTDIR: the FHS layout under the prefix, the
 # installed binaries reading the installed configuration and DDS profiles (never the source
-# tree, which is still on this machine), the site's edited configuration kept on a reinstall,
-# the systemd units (their required keys; systemd-analyze verify where it is installed) and the
-# CAN bring-up script. Creates no DDS participant: every DDS check fails at the profile.
+# tree, which is still on this machine), the systemd units (their required keys;
+# systemd-analyze verify where it is installed) and the CAN bring-up script. A site's edits
+# surviving an upgrade are dpkg's conffile handling (tests/deploy/package_test.sh). Creates no
+# DDS participant: every DDS check fails at the profile.
 #
 #   install_test.sh SOURCE_DIR BUILD_DIR PREFIX BINDIR SBINDIR CONFIG_DIR UNIT_DIR SYSUSERS_DIR DATADIR
 # (the last six as this build installs them; relative ones are under PREFIX).
@@ -85,17 +86,6 @@ out=$(cd / && timeout 20 "$root$bin/teleop-spy" --profile no-such-profile partic
 [[ $out == *"$root$config/dds/teleop_profiles.xml"* ]] ||
   fail "teleop-spy did not use the installed profiles: $out"
 ok "teleop-spy reads $config/dds/teleop_profiles.xml"
-
-# A reinstall keeps the site's edits (slave.yaml above, slave.env here) and puts the new
-# file beside each as .new; an unedited file is simply up to date.
-echo "TELEOP_DDS_DOMAIN=7" >> "$root$config/slave.env"
-DESTDIR=$dest cmake --install "$build" > "$dest/reinstall.log" 2>&1 || fail "the reinstall failed"
-grep -q "TELEOP_DDS_DOMAIN=7" "$root$config/slave.env" || fail "the reinstall overwrote slave.env"
-grep -q "installed_copy_probe" "$root$config/slave.yaml" || fail "the reinstall overwrote slave.yaml"
-[[ -f $root$config/slave.env.new && -f $root$config/slave.yaml.new ]] ||
-  fail "no slave.env.new / slave.yaml.new beside the edited files"
-[[ ! -e $root$config/master.env.new ]] || fail "master.env.new although master.env was not edited"
-ok "a reinstall keeps edited configuration (new copies as .new)"
 
 # The units: what a deployment relies on.
 # need UNIT LINE...: UNIT has each LINE exactly.
