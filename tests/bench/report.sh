@@ -26,20 +26,25 @@ dds_round_trips=2000
 e2e_samples=5000
 security_samples=1000
 
-usage() { sed -n '5,10p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '6,11p' "$0" | sed 's/^# \{0,1\}//' >&2; exit "$1"; }
+value() { (($# >= 2)) || { echo "report.sh: $1 needs a value" >&2; usage 2; }; }
 while (($#)); do
   case "$1" in
-    --build) build_dir="$(cd "$2" && pwd)"; shift 2 ;;
-    --out) out="$2"; shift 2 ;;
-    --loop-seconds) loop_seconds="$2"; shift 2 ;;
+    --build) value "$@"
+             build_dir="$(cd "$2" 2>/dev/null && pwd)" ||
+               { echo "report.sh: no build tree $2" >&2; exit 2; }
+             shift 2 ;;
+    --out) value "$@"; out="$2"; shift 2 ;;
+    --loop-seconds) value "$@"; loop_seconds="$2"; shift 2 ;;
     --quick) repetitions=2; min_time=0.02; loop_seconds=3; dds_round_trips=200
              e2e_samples=300; security_samples=100; shift ;;
-    -h|--help) usage ;;
-    *) echo "report.sh: unknown argument $1" >&2; usage ;;
+    -h|--help) usage 0 ;;
+    *) echo "report.sh: unknown argument $1" >&2; usage 2 ;;
   esac
 done
-[[ "$loop_seconds" =~ ^[0-9]+$ ]] && ((loop_seconds > 0 && loop_seconds <= 600)) ||
-  { echo "report.sh: --loop-seconds must be a whole number in 1..600" >&2; exit 2; }
+if ! [[ "$loop_seconds" =~ ^[0-9]+$ ]] || ((10#$loop_seconds < 1 || 10#$loop_seconds > 600)); then
+  echo "report.sh: --loop-seconds must be a whole number in 1..600" >&2; exit 2
+fi
 bench_dir="${build_dir}/tests/bench"
 [[ -d "$bench_dir" ]] || { echo "report.sh: no benchmarks in ${bench_dir} (build first)" >&2; exit 2; }
 command -v jq >/dev/null || { echo "report.sh: jq is needed (deploy/debian-packages.txt)" >&2; exit 2; }
