@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The test command: installs what the build and the tests need, builds with warnings as errors,
-# and runs every test with CTest. Benchmarks are built but not run (see the README).
+# and runs every test with CTest. Benchmarks are built but not run (tests/bench/report.sh runs them).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 deploy/install-deps.sh
@@ -8,5 +8,5 @@ deploy/install-deps.sh
 if [[ -x ../shared/tools/net-guard ]]; then ../shared/tools/net-guard || true; fi
 deploy/build.sh ci
 # The load drives (label load) are run on purpose, not here: under both cores' load one drive
-# in eight still ends in a false link-loss stop (the README, tests/system: ctest -L load).
+# in eight still ends in a false link-loss stop (docs/testing.md: ctest -L load).
 ctest --preset ci --parallel 2 --label-exclude load
