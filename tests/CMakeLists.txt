@@ -11,7 +11,7 @@ function(teleop_add_gtest name)
 endfunction()
 
 # teleop_add_benchmark(NAME SOURCES a.cpp ... LIBS ...): a Google Benchmark executable, built
-# with the project but never run by ctest (benchmarks are run on purpose, see the README).
+# with the project but never run by ctest (benchmarks are run on purpose: tests/bench/report.sh).
 function(teleop_add_benchmark name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})

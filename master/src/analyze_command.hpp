@@ -12,8 +12,8 @@
 
 namespace teleop::master {
 
-/// Motion parameters and outputs. Defaults are the ones documented in the README; the test
-/// motions default to the same parameters as `teleop-master run` (RunOptions).
+/// Motion parameters and outputs. Defaults are the ones common/dynamics/README.md documents;
+/// the test motions default to the same parameters as `teleop-master run` (RunOptions).
 struct AnalyzeOptions {
   /// One of MotionNames(): y-sine, roll-sine, circle, envelope-x ... envelope-yaw, envelope
   /// (the six envelope axes) or all.

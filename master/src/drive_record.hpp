@@ -85,7 +85,7 @@ class DriveRecord {
   bool have_engaged_ = false;  // some row was engaged (tracking error has points)
 };
 
-/// master_summary.json's text for `summary` (an object with exactly the keys the README
+/// master_summary.json's text for `summary` (an object with exactly the keys docs/master.md
 /// lists).
 [[nodiscard]] std::string MasterSummaryJson(const DriveSummary& summary);
 

@@ -151,7 +151,7 @@ TEST_F(RecordReplayTest, ReplayRepeatsEverySampleWithItsTiming) {
   ASSERT_FALSE(errors_ms.empty());
   std::sort(errors_ms.begin(), errors_ms.end());
   const auto at = [&](double q) { return errors_ms[static_cast<std::size_t>(q * static_cast<double>(errors_ms.size() - 1))]; };
-  // Printed, not asserted: timing is a measurement (the README reports it).
+  // Printed, not asserted: timing is a measurement (common/mcap/README.md reports it).
   std::printf("replay timing: |replayed - recorded interval| p50 %.3f ms, p99 %.3f ms, max %.3f ms over %zu intervals\n",
               at(0.5), at(0.99), errors_ms.back(), errors_ms.size());
 }

@@ -2,7 +2,7 @@
 /// @file
 /// Loading the IIO potentiometers' configuration block (`potentiometers_iio`, sample in
 /// deploy/config/potentiometers_iio.yaml) through teleop::ConfigMap: every key required
-/// (except where the README says), units in the keys, hard bounds, errors naming the file,
+/// (except where master/hw/README.md says), units in the keys, hard bounds, errors naming the file,
 /// line and key. Not real-time safe.
 
 #include <filesystem>
