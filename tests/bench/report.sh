@@ -13,7 +13,7 @@
 # Every run is bounded: the Google benchmarks by their minimum time and repetition count, the
 # others by their sample counts, and each by a time limit after which the report says that it
 # was stopped. DDS benchmarks use the loopback profile and their own domains (dds_bench 200
-# and 201, e2e_latency_bench 203, security_bench 160 and up).
+# and 201, e2e_latency_bench 203, security_bench 160 and up, view_cost.sh 23).
 set -euo pipefail
 
 source_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -55,20 +55,25 @@ body="${work}/body.md"
 : >"$body"
 
 load() { cut -d' ' -f1-3 /proc/loadavg; }
+# The highest 1-minute load average seen before or after a benchmark.
+peak_load=0
+note_load() { peak_load="$(awk -v a="$peak_load" -v b="$(cut -d' ' -f1 /proc/loadavg)" 'BEGIN { print (b > a ? b : a) }')"; }
 
 # run NAME LIMIT_S OUTPUT_FILE ARGS...: runs one benchmark under a time limit and notes in the
 # report how long it took and the load before and after; returns its exit status.
 run() {
   local name="$1" limit="$2" output="$3"; shift 3
   local exe="${bench_dir}/${name}" start status=0
+  [[ -x "$exe" ]] || exe="${source_dir}/tests/bench/${name}"  # the scripts beside this one
   if [[ ! -x "$exe" ]]; then
     printf '\n## %s\n\nNot built in this tree.\n' "$name" >>"$body"
     return 1
   fi
   echo "report.sh: running ${name} $* (at most ${limit} s)" >&2
-  local before; before="$(load)"
+  local before; before="$(load)"; note_load
   start=$SECONDS
   timeout --kill-after=10 "$limit" "$exe" "$@" >"$output" 2>"${output}.err" || status=$?
+  note_load
   printf '\n## %s\n\n`%s %s`: %d s, load average %s before, %s after' \
     "$name" "$name" "$*" $((SECONDS - start)) "$before" "$(load)" >>"$body"
   if ((status == 124 || status == 137)); then
@@ -121,6 +126,11 @@ verbatim platform_loop_bench $((loop_seconds + 60)) "$loop_seconds"
 verbatim dds_bench 600 "$dds_round_trips"
 verbatim e2e_latency_bench 900 --samples "$e2e_samples"
 verbatim security_bench 900 --samples "$security_samples" --discoveries 3
+if command -v node >/dev/null && command -v chromium >/dev/null; then
+  verbatim view_cost.sh 300 "$build_dir"
+else
+  printf '\n## view_cost.sh\n\nNot run: it needs `node` and `chromium`.\n' >>"$body"
+fi
 
 cpu="$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -n 1)"
 commit="$(git -C "$source_dir" rev-parse --short HEAD 2>/dev/null || echo unknown)"
@@ -133,7 +143,13 @@ mkdir -p "$(dirname "$out")"
   printf '| date | %s |\n' "$(date -u '+%Y-%m-%d %H:%M UTC')"
   printf '| machine | %s, %s cores, %s |\n' "${cpu:-unknown CPU}" "$(nproc)" "$(uname -srm)"
   printf '| build | `%s` (%s), commit %s |\n' "${build_dir#"${source_dir}/"}" "${build_type:-?}" "$commit"
-  printf '| load average (1, 5, 15 min) | %s at the end; each benchmark notes its own below |\n' "$(load)"
+  printf '| load average (1, 5, 15 min) | %s at the end, 1-minute peak %s; each benchmark notes its own below |\n' \
+    "$(load)" "$peak_load"
+  if awk -v l="$peak_load" -v n="$(nproc)" 'BEGIN { exit !(l >= n / 2) }'; then
+    printf '\nThe machine was busy with other work during this run (a load average of %s on %s cores):\n' \
+      "$peak_load" "$(nproc)"
+    printf 'the figures are those of a loaded host, not of a quiet one.\n'
+  fi
   printf '\nOn a machine that other work keeps busy the CPU time is the figure to read for the\n'
   printf 'computations: the wall time then also counts the waits for a core. Latencies and loop\n'
   printf 'jitter measured under load are upper bounds of what a quiet, real-time-tuned machine gives.\n'
