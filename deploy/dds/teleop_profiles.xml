@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- teleop DDS profiles: transports, participants and the QoS of every topic.
      Loaded explicitly by common/dds (Participant), never through FASTRTPS_DEFAULT_PROFILES_FILE:
-     a missing or broken file is a startup error. The QoS table in common/dds/README.md
+     a missing or broken file is a startup error. The QoS table in docs/dds.md
      mirrors this file; change both together. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

@@ -204,8 +204,8 @@ if awk -v a="$kill_unix" -v b="${fault_unix:-0}" 'BEGIN { exit !(b > 0 && b < a)
 else
 grep -qF "heartbeat lost" "$work/kill.master.out" || fail "kill: no heartbeat fault"
 # The bound: the consumer time, plus 0.5 s for the guest (the kill's delivery, the master's
-# late cycles: the heartbeat consumer is checked once per cycle); measured figures are in the
-# README.
+# late cycles: the heartbeat consumer is checked once per cycle); what is judged when:
+# docs/master.md (On CiA 402 servo drives over CANopen).
 delay=$(awk -v a="$kill_unix" -v b="$fault_unix" 'BEGIN { printf "%.3f", b - a }')
 awk -v d="$delay" -v c="$consumer_s" 'BEGIN { exit !(d > 0 && d < c + 0.5) }' ||
   fail "kill: the fault came $delay s after the kill (consumer time $consumer_s s)"
