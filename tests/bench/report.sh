@@ -154,6 +154,6 @@ mkdir -p "$(dirname "$out")"
   printf 'computations: the wall time then also counts the waits for a core. Latencies and loop\n'
   printf 'jitter measured under load are upper bounds of what a quiet, real-time-tuned machine gives.\n'
   printf 'What each benchmark measures is said in its source (`tests/bench/*.cpp`).\n'
-  cat "$body"
+  sed "s|${source_dir}/||g" "$body"  # paths relative to the source tree
 } >"$out"
 echo "report.sh: wrote ${out}" >&2
