@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <thread>
 #include <vector>
 
@@ -88,6 +89,61 @@ TEST(PeriodicLoop, StopIsIdempotentAndStartReportsWhatItGot) {
   EXPECT_FALSE(setup.memory_locked);
   loop.Stop();
   loop.Stop();
+}
+
+}  // namespace
+}  // namespace teleop
+
+namespace teleop {
+namespace {
+
+TEST(PeriodicLoopWake, APostRunsTheHandlerBetweenCyclesAndAtTheTimeItAsks) {
+  // Given a loop with a 10 s period (no cycle within the test after the first deadline is
+  // far away) and a wake handler that asks to run once more 2 ms after its first call.
+  Wakeup wakeup;
+  std::atomic<int> cycles{0};
+  std::atomic<int> wakes{0};
+  std::atomic<double> first_wake_s{0.0};
+  std::atomic<double> second_wake_s{0.0};
+  PeriodicLoop loop(std::chrono::seconds{10}, [&](double) { cycles.fetch_add(1); }, 0, false);
+  loop.SetWakeHandler(wakeup, [&](double now_s) {
+    const int n = wakes.fetch_add(1) + 1;
+    if (n == 1) {
+      first_wake_s.store(now_s);
+      return now_s + 0.002;
+    }
+    second_wake_s.store(now_s);
+    return std::numeric_limits<double>::infinity();
+  });
+  loop.Start();
+  // When another thread posts.
+  wakeup.Post();
+  // Then the handler ran on the loop's thread before any cycle, and once more at (not
+  // before) the time it asked for; nothing else wakes it.
+  ASSERT_TRUE(WaitFor([&] { return wakes.load() >= 2; }));
+  EXPECT_EQ(cycles.load(), 0);
+  EXPECT_GE(second_wake_s.load() - first_wake_s.load(), 0.002 - 1e-6);
+  wakeup.Post();
+  ASSERT_TRUE(WaitFor([&] { return wakes.load() >= 3; }));
+  loop.Stop();
+  EXPECT_EQ(loop.Statistics().wakes, 3U);
+  EXPECT_EQ(loop.Statistics().cycles, 0U);
+}
+
+TEST(Wakeup, KeepsAPostForTheNextWaitAndTimesOutWithoutOne) {
+  // Given a post with nobody waiting, twice.
+  Wakeup wakeup;
+  wakeup.Post();
+  wakeup.Post();
+  const auto now_ns = [] {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  };
+  // Then the next wait returns at once as posted, and the one after times out: the two posts
+  // were one wake-up.
+  EXPECT_TRUE(wakeup.WaitUntil(now_ns() + 5'000'000'000));
+  EXPECT_FALSE(wakeup.WaitUntil(now_ns() + 1'000'000));
 }
 
 }  // namespace

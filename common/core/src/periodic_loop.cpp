@@ -8,7 +8,10 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <cmath>
 #include <limits>
+
+#include "teleop/core/demand.hpp"
 
 namespace teleop {
 namespace {
@@ -34,6 +37,17 @@ std::int64_t MonotonicNanos() {
 
 }  // namespace
 
+std::string RequestFifoPriority(std::thread::native_handle_type thread, int priority,
+                                std::string_view who) {
+  if (priority <= 0) return {};
+  sched_param parameters{};
+  parameters.sched_priority = priority;
+  const int error = ::pthread_setschedparam(thread, SCHED_FIFO, &parameters);
+  if (error == 0) return {};
+  return std::string{"SCHED_FIFO not granted to "} + std::string{who} + " (" +
+         std::strerror(error) + "): it runs at normal priority";
+}
+
 PeriodicLoop::PeriodicLoop(std::chrono::nanoseconds period, std::function<void(double)> cycle,
                            int fifo_priority, bool lock_memory)
     : period_(period),
@@ -42,6 +56,12 @@ PeriodicLoop::PeriodicLoop(std::chrono::nanoseconds period, std::function<void(d
       lock_memory_(lock_memory) {}
 
 PeriodicLoop::~PeriodicLoop() { Stop(); }
+
+void PeriodicLoop::SetWakeHandler(Wakeup& wakeup, std::function<double(double)> on_wake) {
+  TELEOP_DEMAND(!thread_.joinable(), "PeriodicLoop::SetWakeHandler after Start()");
+  wakeup_ = &wakeup;
+  on_wake_ = std::move(on_wake);
+}
 
 LoopSetup PeriodicLoop::Start() {
   LoopSetup setup;
@@ -57,15 +77,12 @@ LoopSetup PeriodicLoop::Start() {
   cycle_min_ns_.store(std::numeric_limits<std::int64_t>::max());
   thread_ = std::thread([this] { Run(); });
   if (fifo_priority_ > 0) {
-    sched_param parameters{};
-    parameters.sched_priority = fifo_priority_;
-    const int error = ::pthread_setschedparam(thread_.native_handle(), SCHED_FIFO, &parameters);
-    if (error == 0) {
+    const std::string warning = RequestFifoPriority(thread_.native_handle(), fifo_priority_, "the loop");
+    if (warning.empty()) {
       setup.realtime_priority = true;
       priority_granted_.store(true);
     } else {
-      setup.warning += std::string{"SCHED_FIFO not granted ("} + std::strerror(error) +
-                       "): the loop runs at normal priority; ";
+      setup.warning += warning + "; ";
     }
   }
   return setup;
@@ -73,6 +90,7 @@ LoopSetup PeriodicLoop::Start() {
 
 void PeriodicLoop::Stop() {
   stop_.store(true);
+  if (wakeup_ != nullptr) wakeup_->Post();  // a waiting loop ends now, not at its deadline
   if (thread_.joinable()) {
     thread_.join();
   }
@@ -99,13 +117,37 @@ double PeriodicLoop::Quantile(const Histogram& histogram, std::uint64_t count, d
   return static_cast<double>(kBins) * 1e-6;
 }
 
+bool PeriodicLoop::WaitForDeadline(std::int64_t deadline_ns) {
+  if (wakeup_ == nullptr) {
+    const timespec wake = FromNanos(deadline_ns);
+    while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr) == EINTR) {
+    }
+    return true;
+  }
+  // Until the cycle's deadline: the handler at every post, and at the time it asked for.
+  std::int64_t retry_ns = std::numeric_limits<std::int64_t>::max();
+  while (!stop_.load(std::memory_order_relaxed)) {
+    const std::int64_t until_ns = std::min(deadline_ns, retry_ns);
+    const bool posted = wakeup_->WaitUntil(until_ns);
+    if (!posted && until_ns == deadline_ns) return true;
+    if (stop_.load(std::memory_order_relaxed)) break;  // Stop() posts
+    retry_ns = std::numeric_limits<std::int64_t>::max();
+    const std::int64_t now_ns = MonotonicNanos();
+    if (now_ns >= deadline_ns) return true;  // the cycle first; it handles what is new as well
+    const double next_s = on_wake_(static_cast<double>(now_ns) * 1e-9);
+    wakes_.fetch_add(1, std::memory_order_relaxed);
+    if (std::isfinite(next_s)) {
+      retry_ns = std::max(now_ns + 1, static_cast<std::int64_t>(std::ceil(next_s * 1e9)));
+    }
+  }
+  return false;
+}
+
 void PeriodicLoop::Run() {
   const std::int64_t period_ns = period_.count();
   std::int64_t deadline_ns = MonotonicNanos() + period_ns;
   while (!stop_.load(std::memory_order_relaxed)) {
-    const timespec wake = FromNanos(deadline_ns);
-    while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr) == EINTR) {
-    }
+    if (!WaitForDeadline(deadline_ns)) break;
     const std::int64_t start_ns = MonotonicNanos();
     cycle_(static_cast<double>(deadline_ns) * 1e-9);
     const std::int64_t end_ns = MonotonicNanos();
@@ -144,6 +186,7 @@ LoopStatistics PeriodicLoop::Statistics() const {
   statistics.cycles = cycles_.load();
   statistics.overruns = overruns_.load();
   statistics.consecutive_overruns = consecutive_overruns_.load();
+  statistics.wakes = wakes_.load();
   if (statistics.cycles == 0) {
     return statistics;
   }

@@ -7,6 +7,10 @@
 /// The cycle function runs on the loop thread and must itself be real-time safe. The loop
 /// adds nothing that allocates, locks or logs after Start(): statistics go to a fixed
 /// histogram of atomics that other threads read.
+///
+/// Events: with a wake handler, the thread waits on a Wakeup instead of sleeping, and runs the
+/// handler between two cycles whenever the Wakeup is posted (a fresh input that must not wait
+/// for the next cycle), on the same thread as the cycles, so that the two never run at once.
 
 #include <array>
 #include <atomic>
@@ -14,7 +18,10 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <thread>
+
+#include "teleop/core/wakeup.hpp"
 
 namespace teleop {
 
@@ -24,6 +31,7 @@ struct LoopStatistics {
   std::uint64_t cycles = 0;
   std::uint64_t overruns = 0;  ///< cycles that ended after the next deadline
   int consecutive_overruns = 0;
+  std::uint64_t wakes = 0;  ///< wake-handler runs between cycles
   double cycle_min_s = 0.0;
   double cycle_median_s = 0.0;
   double cycle_p99_s = 0.0;
@@ -48,6 +56,12 @@ struct LoopSetup {
   return loop_priority <= 0 ? 0 : (loop_priority > 10 ? loop_priority - 10 : 1);
 }
 
+/// Asks SCHED_FIFO `priority` (1..99) for `thread`; 0 or less leaves it alone. Returns ""
+/// when granted or not asked, else a warning naming `who`, for the caller to log. Not
+/// real-time safe.
+[[nodiscard]] std::string RequestFifoPriority(std::thread::native_handle_type thread, int priority,
+                                              std::string_view who);
+
 class PeriodicLoop {
  public:
   /// `cycle(now_s)` runs once per period; `now_s` is the cycle's deadline on CLOCK_MONOTONIC
@@ -58,6 +72,12 @@ class PeriodicLoop {
   ~PeriodicLoop();
   PeriodicLoop(const PeriodicLoop&) = delete;
   PeriodicLoop& operator=(const PeriodicLoop&) = delete;
+
+  /// Before Start(): between cycles, run `on_wake(now_s)` (`now_s`: CLOCK_MONOTONIC, s) each
+  /// time `wakeup` is posted, and again at the time it returns (s, the same clock) if that
+  /// comes before the next cycle; +infinity asks for nothing. `wakeup` must outlive the loop;
+  /// the handler must be real-time safe and short against the period.
+  void SetWakeHandler(Wakeup& wakeup, std::function<double(double now_s)> on_wake);
 
   /// Starts the thread; returns what it could get (priority, locked memory). Not real-time.
   LoopSetup Start();
@@ -73,11 +93,15 @@ class PeriodicLoop {
   using Histogram = std::array<std::atomic<std::uint32_t>, kBins>;
 
   void Run();
+  // Until the cycle is due; false when Stop() ended the wait.
+  bool WaitForDeadline(std::int64_t deadline_ns);
   static void Record(Histogram& histogram, std::int64_t duration_ns);
   static double Quantile(const Histogram& histogram, std::uint64_t count, double q);
 
   std::chrono::nanoseconds period_;
   std::function<void(double)> cycle_;
+  Wakeup* wakeup_ = nullptr;
+  std::function<double(double)> on_wake_;
   int fifo_priority_;
   bool lock_memory_;
   std::thread thread_;
@@ -86,6 +110,7 @@ class PeriodicLoop {
   std::atomic<std::uint64_t> cycles_{0};
   std::atomic<std::uint64_t> overruns_{0};
   std::atomic<int> consecutive_overruns_{0};
+  std::atomic<std::uint64_t> wakes_{0};
   std::atomic<std::int64_t> cycle_min_ns_{0};
   std::atomic<std::int64_t> cycle_max_ns_{0};
   std::atomic<std::int64_t> lateness_max_ns_{0};
