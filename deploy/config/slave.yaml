@@ -9,6 +9,7 @@ can:
   interface: vcan0          # the default for --can; a vehicle uses can0
   startup_grace_s: 1.0      # the ECUs may boot up to this long after the slave
   timeout_scale: 1.0        # protocol timeouts x this; > 1 only for slow test hosts
+  command_min_spacing_s: 0.001  # least time between two frames of one actuator command id
 
 throttle:
   rise_rate_per_s: 0.5      # 0 -> full throttle in 2 s

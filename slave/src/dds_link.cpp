@@ -3,13 +3,14 @@
 #include <chrono>
 #include <cmath>
 
+#include "teleop/core/periodic_loop.hpp"
 #include "teleop/dds/clock.hpp"
 
 namespace teleop::slave {
 namespace {
 
-constexpr auto kVehicleStatePeriod = std::chrono::milliseconds{10};
-constexpr int kRangesEvery = 5;  // 20 Hz
+// Ranges, health rejections and (without IMU frames) the vehicle state: 20 Hz.
+constexpr auto kSlowPeriod = std::chrono::milliseconds{50};
 
 dds::ReaderOptions ControlsOptionsFor(std::uint32_t vehicle_id, double max_command_age_s) {
   dds::ReaderOptions options;
@@ -37,14 +38,29 @@ dds::HealthPublisherOptions HealthOptionsFor(std::uint32_t vehicle_id) {
   return options;
 }
 
+// Posts `arrival` for every queued sample (the reader calls it after the push); none without.
+template <class Msg>
+typename dds::Reader<Msg>::Callback ArrivalCallback(Wakeup* arrival) {
+  if (arrival == nullptr) return {};
+  return [arrival](const dds::Received<Msg>&) { arrival->Post(); };
+}
+
 }  // namespace
+
+SlaveOutputs OutputsOf(const SlaveStepResult& result) noexcept {
+  return {result.vehicle_state, result.ranges, result.supervisor.mode,
+          result.supervisor.latched_faults, result.supervisor.RejectedTotal(),
+          static_cast<std::uint32_t>(result.supervisor.foreign_writer_count)};
+}
 
 DdsDriverControlsSource::DdsDriverControlsSource(dds::Participant& participant,
                                                  std::uint32_t vehicle_id,
                                                  double max_command_age_s,
-                                                 double arming_grace_s)
-    : reader_(participant, ControlsOptionsFor(vehicle_id, max_command_age_s)),
-      stop_reader_(participant, StopOptionsFor(vehicle_id)),
+                                                 double arming_grace_s, Wakeup* arrival)
+    : reader_(participant, ControlsOptionsFor(vehicle_id, max_command_age_s),
+              ArrivalCallback<messages::DriverControls>(arrival)),
+      stop_reader_(participant, StopOptionsFor(vehicle_id),
+                   ArrivalCallback<messages::EmergencyStop>(arrival)),
       arming_grace_s_(arming_grace_s) {}
 
 void DdsDriverControlsSource::Take(double now_s, DriverInputs& inputs) noexcept {
@@ -100,42 +116,56 @@ EdgeDrops DdsDriverControlsSource::Drops() const noexcept {
 }
 
 SlavePublisher::SlavePublisher(dds::Participant& participant, std::uint32_t vehicle_id,
-                               LatestValue<SlaveOutputs>& outputs,
-                               const DdsDriverControlsSource* source)
+                               const DdsDriverControlsSource* source, int priority)
     : vehicle_id_(vehicle_id),
-      outputs_(outputs),
       source_(source),
       vehicle_state_writer_(participant),
       ranges_writer_(participant),
       health_(participant, HealthOptionsFor(vehicle_id)),
-      thread_([this] { Run(); }) {}
+      thread_([this] { Run(); }) {
+  warning_ = RequestFifoPriority(thread_.native_handle(), priority, "the slave's publisher");
+}
 
 SlavePublisher::~SlavePublisher() {
   stop_.store(true);
+  wakeup_.Post();
   if (thread_.joinable()) {
     thread_.join();
   }
 }
 
+void SlavePublisher::Offer(const SlaveStepResult& result) noexcept {
+  newest_.Write(OutputsOf(result));
+  if (!result.new_imu_frame) return;
+  if (states_.TryPush(result.vehicle_state)) {
+    wakeup_.Post();
+  } else {
+    dropped_.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
 void SlavePublisher::Run() {
+  using Clock = std::chrono::steady_clock;
   SlaveOutputs outputs;
+  bool have_outputs = false;
+  messages::VehicleState state;
   SupervisorMode reported_mode = SupervisorMode::kStandby;
   std::uint32_t reported_faults = 0;
   bool reported = false;
-  int cycle = 0;
-  auto next = std::chrono::steady_clock::now();
+  auto last_state = Clock::now();
+  auto next_slow = Clock::now() + kSlowPeriod;
   while (!stop_.load()) {
-    next += kVehicleStatePeriod;
-    std::this_thread::sleep_until(next);  // a publisher's own pace, not synchronisation
-    if (!outputs_.ReadNew(outputs)) {
-      continue;  // the loop has not run since: publish nothing stale
+    // Woken by each new IMU frame; otherwise at the slow pace (a timeout, not a sync point).
+    (void)wakeup_.WaitUntil(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(next_slow.time_since_epoch())
+            .count());
+    while (states_.TryPop(state)) {
+      state.header.key = vehicle_id_;
+      (void)vehicle_state_writer_.Publish(state);
+      last_state = Clock::now();
     }
-    outputs.vehicle_state.header.key = vehicle_id_;
-    (void)vehicle_state_writer_.Publish(outputs.vehicle_state);
-    if (++cycle % kRangesEvery == 0) {
-      outputs.ranges.header.key = vehicle_id_;
-      (void)ranges_writer_.Publish(outputs.ranges);
-    }
+    if (newest_.ReadNew(outputs)) have_outputs = true;
+    if (!have_outputs) continue;  // the loop has not run yet: nothing to publish
     if (!reported || outputs.mode != reported_mode || outputs.latched_faults != reported_faults) {
       health_.Update(static_cast<std::uint16_t>(outputs.mode), ToString(outputs.mode),
                      outputs.latched_faults, outputs.latched_faults);
@@ -143,11 +173,21 @@ void SlavePublisher::Run() {
       reported_faults = outputs.latched_faults;
       reported = true;
     }
-    if (cycle % kRangesEvery == 0) {
-      const EdgeDrops drops = source_ != nullptr ? source_->Drops() : EdgeDrops{};
-      health_.UpdateRejections(outputs.rejected_commands + drops.wrong_vehicle + drops.queue_full,
-                               outputs.foreign_writers);
+    const auto now = Clock::now();
+    if (now < next_slow) continue;
+    next_slow += kSlowPeriod;
+    if (next_slow <= now) next_slow = now + kSlowPeriod;
+    if (now - last_state >= kSlowPeriod) {
+      // No IMU frame for a while: the newest state, so that the master still sees the mode.
+      outputs.vehicle_state.header.key = vehicle_id_;
+      (void)vehicle_state_writer_.Publish(outputs.vehicle_state);
+      last_state = now;
     }
+    outputs.ranges.header.key = vehicle_id_;
+    (void)ranges_writer_.Publish(outputs.ranges);
+    const EdgeDrops drops = source_ != nullptr ? source_->Drops() : EdgeDrops{};
+    health_.UpdateRejections(outputs.rejected_commands + drops.wrong_vehicle + drops.queue_full,
+                             outputs.foreign_writers);
   }
 }
 

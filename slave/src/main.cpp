@@ -32,6 +32,7 @@
 #include "teleop/core/latest_value.hpp"
 #include "teleop/core/periodic_loop.hpp"
 #include "teleop/core/wall_clock.hpp"
+#include "teleop/core/wakeup.hpp"
 #include "teleop/dds/cli_options.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/slave/run_until.hpp"
@@ -166,7 +167,8 @@ int Run(const Options& options) {
   // vehicle state, ranges and health published for it.
   std::optional<dds::Participant> participant;
   std::optional<slave::DdsDriverControlsSource> dds_driver;
-  LatestValue<slave::SlaveOutputs> outputs;
+  // Posted by the DDS readers' callbacks: a fresh sample wakes the loop between its cycles.
+  Wakeup arrival;
   std::optional<slave::SlavePublisher> publisher;
   slave::DriverControlsSource* driver_source = driver ? &*driver : nullptr;
   if (options.dds) {
@@ -176,9 +178,13 @@ int Run(const Options& options) {
     participant.emplace(participant_options);
     // The ECUs' start-up grace is the stations' too: their stop must be known before arming.
     dds_driver.emplace(*participant, options.vehicle_id, config.supervisor.max_command_age_s,
-                       config.can.startup_grace_s);
+                       config.can.startup_grace_s, &arrival);
     driver_source = &*dds_driver;
-    publisher.emplace(*participant, options.vehicle_id, outputs, &*dds_driver);
+    publisher.emplace(*participant, options.vehicle_id, &*dds_driver,
+                      FeederPriority(options.priority));
+    if (!publisher->warning().empty()) {
+      std::cerr << "teleop-slave: warning: " << publisher->warning() << '\n';
+    }
   }
   slave::SlaveController controller(config, bus_port, *driver_source);
 
@@ -204,13 +210,20 @@ int Run(const Options& options) {
         const double step_start_s = SteadySeconds();
         const slave::SlaveStepResult& result = controller.Step(now_s);
         log.Push(result, step_start_s, SteadySeconds(), UnixTimeNow());
-        if (publisher) {
-          outputs.Write({result.vehicle_state, result.ranges, result.supervisor.mode,
-                         result.supervisor.latched_faults, result.supervisor.RejectedTotal(),
-                         static_cast<std::uint32_t>(result.supervisor.foreign_writer_count)});
-        }
+        if (publisher) publisher->Offer(result);
       },
       options.priority, options.priority > 0);
+  if (dds_driver) {
+    // Between cycles, on the loop thread: a fresh command to the actuator frames at once.
+    loop.SetWakeHandler(arrival, [&](double now_s) {
+      const double step_start_s = SteadySeconds();
+      if (const slave::SlaveStepResult* result = controller.OnInput(now_s)) {
+        log.Push(*result, step_start_s, SteadySeconds(), UnixTimeNow());
+        if (publisher) publisher->Offer(*result);
+      }
+      return controller.next_wake_s();
+    });
+  }
   std::cout << "teleop-slave: " << (emulator ? "simulated vehicle (in-process bus)"
                                              : "CAN interface " + std::string(slave_port->name()))
             << (scenario ? ", scenario " + scenario->name : std::string{", no scenario"}) << ", ";
@@ -235,13 +248,15 @@ int Run(const Options& options) {
   const slave::EdgeDrops drops = dds_driver ? dds_driver->Drops() : slave::EdgeDrops{};
   const LoopStatistics stats = loop.Statistics();
   const slave::VehicleIoCounters& io = controller.io().counters();
-  char line[600];
+  char line[700];
   std::snprintf(line, sizeof line,
                 "teleop-slave: end t=%.3f s mode=%s stop_cause=%s faults=%s speed_mps=%.3f "
                 "steering_rad=%.4f cable_m=%.4f rejected=%llu foreign_writers=%zu\n"
                 "teleop-slave: can frames_received=%llu usable=%llu e2e_errors=%llu "
-                "repeated=%llu wrong_sequence=%llu sent=%llu send_failures=%llu\n"
-                "teleop-slave: loop cycles=%llu overruns=%llu cycle_max_s=%.6f log_dropped=%llu\n",
+                "repeated=%llu wrong_sequence=%llu sent=%llu send_failures=%llu "
+                "sent_at_once=%llu held_by_spacing=%llu\n"
+                "teleop-slave: loop cycles=%llu overruns=%llu cycle_max_s=%.6f wakes=%llu "
+                "log_dropped=%llu states_dropped=%llu\n",
                 last.now_s - log.origin_s(), ToString(last.supervisor.mode),
                 ToString(last.supervisor.stop_cause),
                 slave::FaultNames(last.supervisor.latched_faults).c_str(), last.speed_mps,
@@ -256,9 +271,13 @@ int Run(const Options& options) {
                 static_cast<unsigned long long>(io.e2e_wrong_sequence),
                 static_cast<unsigned long long>(io.frames_sent),
                 static_cast<unsigned long long>(io.send_failures),
+                static_cast<unsigned long long>(io.command_frames_at_once),
+                static_cast<unsigned long long>(io.command_frames_held),
                 static_cast<unsigned long long>(stats.cycles),
                 static_cast<unsigned long long>(stats.overruns), stats.cycle_max_s,
-                static_cast<unsigned long long>(log.dropped()));
+                static_cast<unsigned long long>(stats.wakes),
+                static_cast<unsigned long long>(log.dropped()),
+                static_cast<unsigned long long>(publisher ? publisher->dropped() : 0));
   std::cout << line;
   if (emulator) {
     const vehicle::VehicleState& v = emulator->state();

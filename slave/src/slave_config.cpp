@@ -78,6 +78,8 @@ SlaveConfig Read(ConfigMap root) {
         can.Number("startup_grace_s", NumberRange::Closed(0.0, bounds::kMaxStartupGrace_s));
     config.can.timeout_scale =
         can.Number("timeout_scale", NumberRange::Closed(1.0, bounds::kMaxCanTimeoutScale));
+    config.can.command_min_spacing_s = can.Number(
+        "command_min_spacing_s", NumberRange::Closed(0.0, bounds::kMaxCommandMinSpacing_s));
     can.Finish();
   }
   {

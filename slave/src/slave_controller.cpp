@@ -186,19 +186,56 @@ void SlaveController::UpdateSteering(const SupervisorOutput& out, double dt_s) n
   result_.steering_setpoint_rad = steering_setpoint_rad_;
 }
 
-const SlaveStepResult& SlaveController::Step(double now_s) noexcept {
+double SlaveController::StepTime(double now_s) noexcept {
   // After an overrun the step is longer than a period; the loops use at most a few periods
   // of it, so that a stalled loop neither jumps the steering setpoint nor counts the stall
-  // as time an actuator had to follow (a false tracking fault).
+  // as time an actuator had to follow (a false tracking fault). Between cycles (OnInput) the
+  // step is the time since the one before.
   double dt_s = period_s_;
   if (has_last_now_ && std::isfinite(now_s) && now_s > last_now_s_) {
     dt_s = std::min(now_s - last_now_s_, kMaxStepPeriods * period_s_);
   }
   has_last_now_ = true;
   last_now_s_ = now_s;
+  return dt_s;
+}
 
+const SlaveStepResult& SlaveController::Step(double now_s) noexcept {
+  const double dt_s = StepTime(now_s);
+  const SupervisorMode mode_before = result_.supervisor.mode;
   io_.Read(now_s);
   driver_.Take(now_s, inputs_);
+  Decide(now_s, dt_s);
+  result_.on_input = false;
+  io_.Write(now_s, result_.commands, Fresh(mode_before));
+  FillOutputs(now_s, dt_s);
+  ++steps_;
+  return result_;
+}
+
+const SlaveStepResult* SlaveController::OnInput(double now_s) noexcept {
+  driver_.Take(now_s, inputs_);
+  if (inputs_.count == 0 && inputs_.remote_emergency_stop == remote_stop_seen_) {
+    io_.WriteCommands(now_s, result_.commands, /*fresh=*/false);
+    return nullptr;
+  }
+  const double dt_s = StepTime(now_s);
+  const SupervisorMode mode_before = result_.supervisor.mode;
+  io_.Read(now_s);
+  Decide(now_s, dt_s);
+  result_.on_input = true;
+  io_.WriteCommands(now_s, result_.commands, Fresh(mode_before));
+  FillOutputs(now_s, dt_s);
+  return &result_;
+}
+
+bool SlaveController::Fresh(SupervisorMode mode_before) const noexcept {
+  // A command accepted or a mode changed: the ECUs hear of it now, not at their next refresh.
+  return result_.supervisor.accepted_command.has_value() || result_.supervisor.mode != mode_before;
+}
+
+void SlaveController::Decide(double now_s, double dt_s) noexcept {
+  remote_stop_seen_ = inputs_.remote_emergency_stop;
   for (std::size_t i = 0; i < inputs_.count; ++i) commands_[i] = ToCommand(inputs_.samples[i]);
 
   SupervisorInput input;
@@ -214,7 +251,7 @@ const SlaveStepResult& SlaveController::Step(double now_s) noexcept {
                              ToSupervisor(m.ultrasonic.rear_left),
                              ToSupervisor(m.ultrasonic.rear_right)};
   input.can = io_.health();
-  // The actuator loops' verdicts of the previous cycle (this cycle's come after the demand).
+  // The actuator loops' verdicts of the previous step (this step's come after the demand).
   input.can.ecus[static_cast<std::size_t>(Ecu::kSteering)].tracking_error =
       steering_tracking_.error;
   input.can.ecus[static_cast<std::size_t>(Ecu::kBrake)].tracking_error = brake_tracking_.error;
@@ -224,6 +261,8 @@ const SlaveStepResult& SlaveController::Step(double now_s) noexcept {
   result_.speed_mps = input.speed_mps;
   result_.can_health = input.can;
   result_.measured = m;
+  result_.new_imu_frame = m.imu_frames != imu_frames_seen_;
+  imu_frames_seen_ = m.imu_frames;
   const SupervisorOutput& out = result_.supervisor;
 
   UpdateThrottle(out, dt_s);
@@ -231,15 +270,10 @@ const SlaveStepResult& SlaveController::Step(double now_s) noexcept {
   UpdateSteering(out, dt_s);
   result_.commands.slave_state = HeartbeatState(out.mode);
   result_.throttle_applied_fraction = result_.commands.drive.accelerator;
-
-  io_.Write(now_s, result_.commands);
   if (out.accepted_command) {
     last_command_sequence_ = out.accepted_command->sequence_number;
     last_command_source_time_s_ = out.accepted_command->source_time_s;
   }
-  FillOutputs(now_s, dt_s);
-  ++steps_;
-  return result_;
 }
 
 void SlaveController::FillOutputs(double now_s, double dt_s) noexcept {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,10 @@ namespace id = can::message_id;
 // Frames may be stamped a little late against a cycle's deadline; this keeps "due" from
 // slipping a whole loop period on floating-point noise.
 constexpr double kDueTolerance_s = 1e-6;
+// sent_[0, kActuatorIds) are the actuator commands, then the heartbeat.
+constexpr std::size_t kActuatorIds = 3;
+// Half a 200 Hz cycle: the refresh after a fresh frame comes at most this much later.
+constexpr double kRefreshGraceAfterFresh_s = 0.0025;
 
 double Seconds(std::chrono::milliseconds value) noexcept {
   return std::chrono::duration<double>(value).count();
@@ -41,6 +46,8 @@ VehicleIo::VehicleIo(can::CanPort& port, const VehicleIoConfig& config)
                 "VehicleIoConfig::startup_grace_s must be finite and >= 0");
   TELEOP_DEMAND(std::isfinite(config.timeout_scale) && config.timeout_scale >= 1.0,
                 "VehicleIoConfig::timeout_scale must be finite and >= 1");
+  TELEOP_DEMAND(std::isfinite(config.command_min_spacing_s) && config.command_min_spacing_s >= 0.0,
+                "VehicleIoConfig::command_min_spacing_s must be finite and >= 0");
   const std::array<std::uint32_t, kReceivedCount> ids{
       id::kSteeringFeedback, id::kBrakeFeedback, id::kDriveFeedback, id::kBatteryStatus,
       id::kWheelSpeeds, id::kImuSpecificForce, id::kImuAngularRate, id::kLaserRange,
@@ -156,6 +163,7 @@ void VehicleIo::Handle(const can::CanFrame& frame, double now_s) noexcept {
       return;
     case id::kImuSpecificForce:
       Accept(*entry, frame, now_s, measured_.imu_specific_force, &measured_.has_imu);
+      if (entry->errors_in_a_row == 0) ++measured_.imu_frames;
       return;
     case id::kImuAngularRate:
       Accept(*entry, frame, now_s, measured_.imu_angular_rate, nullptr);
@@ -201,12 +209,7 @@ void VehicleIo::UpdateHealth(double now_s) noexcept {
 }
 
 template <class Message>
-void VehicleIo::SendDue(Sent& entry, double now_s, const Message& message) noexcept {
-  if (now_s + kDueTolerance_s < entry.next_due_s) return;
-  // On schedule: the next deadline follows the last; after a stall, restart from now rather
-  // than sending a burst of late frames.
-  entry.next_due_s += entry.cycle_s;
-  if (entry.next_due_s <= now_s) entry.next_due_s = now_s + entry.cycle_s;
+void VehicleIo::Send(Sent& entry, const Message& message) noexcept {
   const std::expected<can::CanFrame, can::CodecError> frame =
       can::Encode(message, entry.counter.Next());
   if (!frame) {
@@ -222,7 +225,43 @@ void VehicleIo::SendDue(Sent& entry, double now_s, const Message& message) noexc
   }
 }
 
-void VehicleIo::Write(double now_s, const ActuatorCommands& commands) noexcept {
+template <class Message>
+void VehicleIo::SendDue(Sent& entry, double now_s, const Message& message) noexcept {
+  if (now_s + kDueTolerance_s < entry.next_due_s) return;
+  // On schedule: the next deadline follows the last; after a stall, restart from now rather
+  // than sending a burst of late frames.
+  entry.next_due_s += entry.cycle_s;
+  if (entry.next_due_s <= now_s) entry.next_due_s = now_s + entry.cycle_s;
+  Send(entry, message);
+}
+
+bool VehicleIo::SpacingAllows(const Sent& entry, double now_s) const noexcept {
+  return !entry.ever_sent ||
+         now_s - entry.last_sent_s + kDueTolerance_s >= config_.command_min_spacing_s;
+}
+
+template <class Message>
+bool VehicleIo::SendCommand(Sent& entry, double now_s, const Message& message, bool due) noexcept {
+  if (!due && !entry.pending) return false;
+  if (!SpacingAllows(entry, now_s)) {
+    // A frame of this id went out within the spacing: it stands for the refresh, and a
+    // pending fresh command waits until the spacing allows it.
+    if (due) entry.next_due_s = entry.last_sent_s + entry.cycle_s;
+    return false;
+  }
+  const bool fresh = entry.pending;
+  entry.pending = false;
+  entry.ever_sent = true;
+  entry.last_sent_s = now_s;
+  // The refresh counts from the newest frame. After a fresh frame it waits a little longer
+  // than its cycle: the next fresh command, at the same rate with some jitter, then comes
+  // first instead of finding the refresh just sent and waiting for the spacing.
+  entry.next_due_s = now_s + entry.cycle_s + (fresh ? kRefreshGraceAfterFresh_s : 0.0);
+  Send(entry, message);
+  return true;
+}
+
+void VehicleIo::Write(double now_s, const ActuatorCommands& commands, bool fresh) noexcept {
   if (!started_) {
     started_ = true;
     start_s_ = now_s;
@@ -231,15 +270,45 @@ void VehicleIo::Write(double now_s, const ActuatorCommands& commands) noexcept {
     scheduled_ = true;
     for (Sent& entry : sent_) entry.next_due_s = now_s;
   }
-  SendDue(sent_[0], now_s, commands.steering);
-  SendDue(sent_[1], now_s, commands.brake);
-  SendDue(sent_[2], now_s, commands.drive);
+  for (std::size_t i = 0; fresh && i < kActuatorIds; ++i) {
+    if (!SpacingAllows(sent_[i], now_s)) ++counters_.command_frames_held;
+    sent_[i].pending = true;
+  }
+  const auto due = [now_s](const Sent& entry) {
+    return now_s + kDueTolerance_s >= entry.next_due_s;
+  };
+  (void)SendCommand(sent_[0], now_s, commands.steering, due(sent_[0]));
+  (void)SendCommand(sent_[1], now_s, commands.brake, due(sent_[1]));
+  (void)SendCommand(sent_[2], now_s, commands.drive, due(sent_[2]));
   can::Heartbeat heartbeat;
   heartbeat.ecu = can::Ecu::kSlave;
   heartbeat.state = commands.slave_state;
   heartbeat.uptime_s = std::clamp(std::floor(now_s - start_s_), 0.0, 65535.0);
   SendDue(sent_[3], now_s, heartbeat);
   last_write_s_ = now_s;
+}
+
+void VehicleIo::WriteCommands(double now_s, const ActuatorCommands& commands,
+                              bool fresh) noexcept {
+  if (!scheduled_) return;  // the first cycle sends first: it starts every id's schedule
+  for (std::size_t i = 0; fresh && i < kActuatorIds; ++i) {
+    if (!SpacingAllows(sent_[i], now_s)) ++counters_.command_frames_held;
+    sent_[i].pending = true;
+  }
+  const std::array sent{SendCommand(sent_[0], now_s, commands.steering, false),
+                        SendCommand(sent_[1], now_s, commands.brake, false),
+                        SendCommand(sent_[2], now_s, commands.drive, false)};
+  for (const bool one : sent) counters_.command_frames_at_once += one ? 1U : 0U;
+}
+
+double VehicleIo::NextPendingSend_s() const noexcept {
+  double next_s = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < kActuatorIds; ++i) {
+    if (sent_[i].pending) {
+      next_s = std::min(next_s, sent_[i].last_sent_s + config_.command_min_spacing_s);
+    }
+  }
+  return next_s;
 }
 
 }  // namespace teleop::slave

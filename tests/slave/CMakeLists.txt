@@ -17,6 +17,12 @@ teleop_add_gtest(slave_vehicle_tests
   LIBS teleop::slave_lib teleop::vehicle_sim teleop::vehicle)
 target_compile_definitions(slave_vehicle_tests PRIVATE
   TELEOP_SLAVE_YAML="${PROJECT_SOURCE_DIR}/deploy/config/slave.yaml")
+# A fresh command between cycles: at once, within the per-id spacing; the refresh; the IMU.
+teleop_add_gtest(slave_command_path_tests
+  SOURCES slave_command_path_test.cpp
+  LIBS teleop::slave_lib teleop::vehicle_sim teleop::vehicle)
+target_compile_definitions(slave_command_path_tests PRIVATE
+  TELEOP_SLAVE_YAML="${PROJECT_SOURCE_DIR}/deploy/config/slave.yaml")
 # Its own binary: the allocation counter replaces the global operator new.
 teleop_add_gtest(slave_loop_no_allocation_tests
   SOURCES slave_loop_no_allocation_test.cpp

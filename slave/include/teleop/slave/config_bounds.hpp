@@ -52,6 +52,9 @@ inline constexpr double kMaxStartupGrace_s = 5.0;
 /// on, needs 20 (a 50 ms feedback timeout becomes 1 s); beyond it a silent ECU goes unnoticed
 /// for more than twice the longest link-loss time.
 inline constexpr double kMaxCanTimeoutScale = 20.0;
+/// The actuator command frames' least spacing: at most their 10 ms cycle, or a fresh command
+/// could wait longer than the refresh.
+inline constexpr double kMaxCommandMinSpacing_s = 0.010;
 
 // ---- decelerations --------------------------------------------------------------------------
 

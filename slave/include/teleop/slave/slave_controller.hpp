@@ -11,7 +11,13 @@
 /// cable) is trimmed out, and it compares setpoint and measurement to detect an actuator that
 /// does not follow (a stalled motor) for the supervisor.
 ///
-/// Real-time safety: Step() is noexcept, allocation-free, reads no clock (time is an input)
+/// Fresh commands do not wait for the cycle: OnInput() runs between two cycles when the
+/// driver-controls source has something new (a DDS callback wakes the loop thread), lets the
+/// supervisor judge it with every rule of a cycle (sequence, age, replay, e-stop, link loss)
+/// and sends the actuator frames at once when it accepted a command or changed mode. Both run
+/// on the loop thread, never at the same time.
+///
+/// Real-time safety: Step() and OnInput() are noexcept, allocation-free, reads no clock (time is an input)
 /// and does not block. Construction is not real-time safe.
 
 #include <array>
@@ -44,6 +50,10 @@ struct SlaveStepResult {
   messages::Ranges ranges;
   CanHealth can_health;  ///< with the actuator loops' tracking errors
   MeasuredVehicle measured;  ///< the decoded CAN values this cycle saw (for the log)
+  /// This step decoded a new IMU frame (ImuSpecificForce): the vehicle state has new motion.
+  bool new_imu_frame = false;
+  /// This step was OnInput() (a fresh input between cycles), not a cycle.
+  bool on_input = false;
 };
 
 class SlaveController {
@@ -54,6 +64,15 @@ class SlaveController {
 
   /// One cycle at monotonic time `now_s` (s). Real-time safe.
   const SlaveStepResult& Step(double now_s) noexcept;
+
+  /// Between cycles, at monotonic time `now_s` (s): takes what the source has; when that is
+  /// new (a sample, an emergency-stop change), steps the supervisor and the actuator loops
+  /// and sends the actuator frames at once if a command was accepted or the mode changed.
+  /// Returns nullptr when there was nothing new (then it only sends frames the spacing held
+  /// back). next_wake_s() says when held-back frames may go. Real-time safe.
+  const SlaveStepResult* OnInput(double now_s) noexcept;
+  /// When OnInput() should run again for frames the spacing held back (s), or +infinity.
+  [[nodiscard]] double next_wake_s() const noexcept { return io_.NextPendingSend_s(); }
 
   [[nodiscard]] const SlaveStepResult& last() const noexcept { return result_; }
   [[nodiscard]] const VehicleIo& io() const noexcept { return io_; }
@@ -71,6 +90,9 @@ class SlaveController {
   void UpdateBrake(const SupervisorOutput& out, double dt_s) noexcept;
   void UpdateSteering(const SupervisorOutput& out, double dt_s) noexcept;
   void FillOutputs(double now_s, double dt_s) noexcept;
+  double StepTime(double now_s) noexcept;
+  void Decide(double now_s, double dt_s) noexcept;
+  [[nodiscard]] bool Fresh(SupervisorMode mode_before) const noexcept;
 
   SlaveConfig config_;
   VehicleIo io_;
@@ -96,6 +118,8 @@ class SlaveController {
   std::uint64_t last_command_sequence_ = 0;
   double last_command_source_time_s_ = 0.0;
   double yaw_rad_ = 0.0;
+  std::uint64_t imu_frames_seen_ = 0;
+  bool remote_stop_seen_ = false;
 };
 
 }  // namespace teleop::slave

@@ -10,6 +10,13 @@
 ///   and condenses them into the supervisor's CanHealth.
 /// - Write(now_s, commands) sends the actuator commands and the slave's heartbeat, each at its
 ///   cycle time from the protocol table, with alive counters and CRC.
+/// - WriteCommands(now_s, commands, fresh) sends the actuator commands at once, between two
+///   cycles, for a fresh driver command. Every frame of an actuator id keeps at least
+///   command_min_spacing_s from the one before it, so that a burst of commands cannot flood
+///   the bus: a frame the spacing holds back is pending and goes out as soon as the spacing
+///   allows (NextPendingSend_s says when). An actuator frame restarts its id's refresh
+///   cycle, so that the periodic frames are the refresh of the ECUs' timeouts when no fresh
+///   command comes, not extra frames beside the fresh ones.
 ///
 /// Time: `now_s` is the loop's monotonic time. Timeouts are measured against the step in
 /// which a frame was read, not the frame's kernel stamp (CLOCK_REALTIME, another time base);
@@ -54,6 +61,8 @@ struct MeasuredVehicle {
   bool has_drive = false;
   bool has_wheel_speeds = false;
   bool has_imu = false;
+  /// Usable ImuSpecificForce frames decoded so far: a change says a new IMU frame.
+  std::uint64_t imu_frames = 0;
 };
 
 /// Settings of the CAN layer (part of the slave's YAML).
@@ -64,6 +73,8 @@ struct VehicleIoConfig {
   /// Every protocol timeout is multiplied by this (>= 1): room for a slow host (user-mode
   /// Linux in the tests); 1 on the vehicle.
   double timeout_scale = 1.0;
+  /// The least time between two frames of one actuator command id (s, >= 0).
+  double command_min_spacing_s = 0.001;
 };
 
 /// Counters since construction, for the log and tests.
@@ -78,6 +89,8 @@ struct VehicleIoCounters {
   std::uint64_t frames_sent = 0;
   std::uint64_t send_failures = 0;
   std::uint64_t encode_failures = 0;  ///< a command value outside its signal's range
+  std::uint64_t command_frames_at_once = 0;  ///< actuator frames sent by WriteCommands
+  std::uint64_t command_frames_held = 0;     ///< fresh frames the spacing held back a while
 };
 
 /// The slave's CAN layer. Holds a reference to `port`, which must outlive it.
@@ -90,8 +103,16 @@ class VehicleIo {
   /// Drains the port and updates the measured values and the health. Real-time safe.
   void Read(double now_s) noexcept;
 
-  /// Sends each command whose cycle is due at `now_s`, and the heartbeat. Real-time safe.
-  void Write(double now_s, const ActuatorCommands& commands) noexcept;
+  /// Sends each command whose cycle is due at `now_s` or that is pending (all of them with
+  /// `fresh`: a fresh command), within the spacing, and the heartbeat when due. Real-time safe.
+  void Write(double now_s, const ActuatorCommands& commands, bool fresh = false) noexcept;
+  /// Between cycles: with `fresh`, sends the actuator commands now (each id within the
+  /// spacing, else pending); without, sends only the pending ones the spacing now allows.
+  /// Never the heartbeat. Real-time safe.
+  void WriteCommands(double now_s, const ActuatorCommands& commands, bool fresh) noexcept;
+  /// When the earliest pending actuator frame may go out (s, the loop's time base), or
+  /// +infinity when none is pending.
+  [[nodiscard]] double NextPendingSend_s() const noexcept;
 
   [[nodiscard]] const MeasuredVehicle& measured() const noexcept { return measured_; }
   /// The CAN health for the supervisor (tracking_error is left false: the actuator loops set
@@ -118,6 +139,9 @@ class VehicleIo {
     double cycle_s = 0.0;
     double next_due_s = 0.0;
     can::AliveCounter counter;
+    bool ever_sent = false;
+    double last_sent_s = 0.0;
+    bool pending = false;  ///< a fresh command the spacing has held back
   };
 
   void Handle(const can::CanFrame& frame, double now_s) noexcept;
@@ -127,6 +151,11 @@ class VehicleIo {
   void UpdateHealth(double now_s) noexcept;
   template <class Message>
   void SendDue(Sent& entry, double now_s, const Message& message) noexcept;
+  template <class Message>
+  void Send(Sent& entry, const Message& message) noexcept;
+  template <class Message>
+  bool SendCommand(Sent& entry, double now_s, const Message& message, bool due) noexcept;
+  [[nodiscard]] bool SpacingAllows(const Sent& entry, double now_s) const noexcept;
 
   can::CanPort& port_;
   VehicleIoConfig config_;
