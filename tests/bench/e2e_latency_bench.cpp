@@ -14,14 +14,16 @@
 //   sample), and writes it with the real teleop::dds::Writer;
 //   vehicle: the real slave::DdsDriverControlsSource, observed through the DriverControlsSource
 //   seam, feeds the real SlaveController on a 200 Hz PeriodicLoop with the VehicleEmulator on
-//   an InProcessCanBus, as teleop-slave --sim --dds runs them; an extra port on the bus sees
-//   the frames with their bus stamps (CLOCK_REALTIME). A sample is matched by its sequence
-//   number to the cycle that took it, and to the first BrakeCommand frame written by that
-//   cycle or a later one (the commands go out every 10 ms, every other cycle).
+//   an InProcessCanBus, as teleop-slave --sim --dds runs them: the reader's callback wakes the
+//   loop thread, whose SlaveController::OnInput sends the actuator frames at once (within the
+//   per-id spacing); an extra port on the bus sees the frames with their bus stamps
+//   (CLOCK_REALTIME). A sample is matched by its sequence number to the step (cycle or
+//   wake-up) that took it, and to the first BrakeCommand frame written by that step or a
+//   later one.
 //
 // Path 2, vehicle IMU frame (ImuSpecificForce) on the bus -> platform pose setpoint:
 //   vehicle: the emulator's IMU frame -> SlaveController reads and decodes it into the vehicle
-//   state -> LatestValue -> the real SlavePublisher (100 Hz thread) -> teleop::dds::Writer;
+//   state -> the real SlavePublisher (its thread woken per new IMU frame) -> teleop::dds::Writer;
 //   master: the real teleop::dds::Reader -> LatestValue (as teleop-master drive wires it) -> the real
 //   DriveLoop on a 1 kHz PeriodicLoop: age check, washout, PlatformController::Step. The
 //   pose setpoint is made at the end of the first cycle whose washout used the sample.
@@ -39,9 +41,10 @@
 // transit is.
 //
 // Each path is printed as the full latency and as its stages; "without waits" is the full
-// latency minus the sampling waits of the periodic stages (the 200 Hz cycle and the 10 ms
-// command cycle on path 1; the 100 Hz publisher and the 1 kHz loop on path 2), i.e. DDS
-// transit plus processing. The 1.5x target compares that p50 with half the bare
+// latency minus its waits (on path 1 the loop's wake-up and the frame spacing; on path 2 the
+// publisher's wake-up and the master's 1 kHz loop), i.e. DDS transit plus processing. The
+// full path has its own targets (p50 and p99, every wait included; path 2 also: each IMU
+// frame in exactly one vehicle state). The 1.3x target compares that p50 with half the bare
 // back-to-back round trip's p50 (the verdict), and beside it with the other bare figures.
 // Samples that do not match are counted and printed, never guessed at. --check makes the exit
 // status say whether the matching held (no negative stage, every cycle traced, enough
@@ -97,6 +100,7 @@
 #include "teleop/core/default_paths.hpp"
 #include "teleop/core/latest_value.hpp"
 #include "teleop/core/periodic_loop.hpp"
+#include "teleop/core/wakeup.hpp"
 #include "teleop/dds/clock.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/dds/reader.hpp"
@@ -294,6 +298,8 @@ teleop::dds::ParticipantOptions ParticipantOptionsFor(std::uint32_t domain, cons
   teleop::dds::ParticipantOptions options;  // the loopback profile of the project's file
   options.domain_id = domain;
   options.name = name;
+  // As teleop-master drive and teleop-slave run them: below their loops' SCHED_FIFO 80.
+  options.thread_priority = teleop::FeederPriority(80);
   return options;
 }
 
@@ -389,17 +395,46 @@ int RunVehicle(const VehicleOptions& options) {
   // the SlavePublisher does: the bare twin of path 2's DDS leg; the master echoes.
   BareEnd<BareVehicleState> reverse{participant.Native(), teleop::dds::TopicId::kVehicleState,
                                     /*pinger=*/true, nullptr, "/reverse"};
+  Wakeup arrival;  // posted by the readers' callbacks, as in teleop-slave --dds
   slave::DdsDriverControlsSource dds_source(participant, kVehicleId,
                                             config.supervisor.max_command_age_s,
-                                            config.can.startup_grace_s);
+                                            config.can.startup_grace_s, &arrival);
   RecordingSource source(dds_source);
-  LatestValue<slave::SlaveOutputs> outputs;
-  slave::SlavePublisher publisher(participant, kVehicleId, outputs, &dds_source);
+  slave::SlavePublisher publisher(participant, kVehicleId, &dds_source, FeederPriority(80));
   slave::SlaveController controller(config, slave_port, source);
 
   std::vector<StepRecord> steps;
-  steps.reserve(static_cast<std::size_t>(kMaxRunS * config.loop_rate_hz));
+  steps.reserve(static_cast<std::size_t>(kMaxRunS * config.loop_rate_hz * 3.0));
   std::uint64_t records_dropped = 0;
+  // One record per step (a cycle or a fresh input between cycles). Every frame the observer
+  // holds at its end crossed the bus during the step: the IMU frame from the emulator's step
+  // (read by the controller's step after it), the command from the controller's write.
+  const auto finish = [&](StepRecord& record, const slave::SlaveStepResult* result) {
+    source.Fill(record);
+    record.accepted = result != nullptr && record.taken_sequence != 0 &&
+                      result->supervisor.accepted_command &&
+                      result->supervisor.accepted_command->sequence_number ==
+                          record.taken_sequence;
+    can::CanFrame frame;
+    while (observer.Receive(frame, 0ns) == can::CanStatus::kOk) {
+      const std::int64_t stamp_ns = frame.receive_time.count();
+      if (frame.id == can::message_id::kBrakeCommand && record.brake_frame_ns == 0) {
+        record.brake_frame_ns = stamp_ns;
+      } else if (frame.id == can::message_id::kImuSpecificForce) {
+        record.imu_frame_ns = stamp_ns;
+      }
+    }
+    if (result == nullptr && record.brake_frame_ns == 0) return;  // nothing happened
+    const slave::MeasuredVehicle& measured = controller.last().measured;
+    record.imu = {measured.imu_specific_force.f_x_mps2, measured.imu_specific_force.f_y_mps2,
+                  measured.imu_specific_force.f_z_mps2, measured.imu_angular_rate.w_x_radps,
+                  measured.imu_angular_rate.w_y_radps, measured.imu_angular_rate.w_z_radps};
+    if (steps.size() < steps.capacity()) {
+      steps.push_back(record);
+    } else {
+      ++records_dropped;
+    }
+  };
   const auto period = std::chrono::nanoseconds{std::llround(1e9 / config.loop_rate_hz)};
   PeriodicLoop loop(
       period,
@@ -409,36 +444,19 @@ int RunVehicle(const VehicleOptions& options) {
         emulator.Step(now_s);
         const slave::SlaveStepResult& result = controller.Step(now_s);
         record.end_ns = RealtimeNs();
-        outputs.Write({result.vehicle_state, result.ranges, result.supervisor.mode,
-                       result.supervisor.latched_faults, result.supervisor.RejectedTotal(),
-                       static_cast<std::uint32_t>(result.supervisor.foreign_writer_count)});
-        source.Fill(record);
-        record.accepted = record.taken_sequence != 0 && result.supervisor.accepted_command &&
-                          result.supervisor.accepted_command->sequence_number ==
-                              record.taken_sequence;
-        // Every frame the observer holds now crossed the bus during this callback: the IMU
-        // frame from the emulator's step (read by the controller's step after it), the
-        // command from the controller's write.
-        can::CanFrame frame;
-        while (observer.Receive(frame, 0ns) == can::CanStatus::kOk) {
-          const std::int64_t stamp_ns = frame.receive_time.count();
-          if (frame.id == can::message_id::kBrakeCommand && record.brake_frame_ns == 0) {
-            record.brake_frame_ns = stamp_ns;
-          } else if (frame.id == can::message_id::kImuSpecificForce) {
-            record.imu_frame_ns = stamp_ns;
-          }
-        }
-        const slave::MeasuredVehicle& measured = result.measured;
-        record.imu = {measured.imu_specific_force.f_x_mps2, measured.imu_specific_force.f_y_mps2,
-                      measured.imu_specific_force.f_z_mps2, measured.imu_angular_rate.w_x_radps,
-                      measured.imu_angular_rate.w_y_radps, measured.imu_angular_rate.w_z_radps};
-        if (steps.size() < steps.capacity()) {
-          steps.push_back(record);
-        } else {
-          ++records_dropped;
-        }
+        publisher.Offer(result);
+        finish(record, &result);
       },
       80, true);  // as teleop-slave runs it
+  loop.SetWakeHandler(arrival, [&](double now_s) {
+    StepRecord record;
+    record.start_ns = RealtimeNs();
+    const slave::SlaveStepResult* result = controller.OnInput(now_s);
+    record.end_ns = RealtimeNs();
+    if (result != nullptr) publisher.Offer(*result);
+    finish(record, result);
+    return controller.next_wake_s();
+  });
   const LoopSetup setup = loop.Start();
   if (!setup.warning.empty()) std::fprintf(stderr, "vehicle: warning: %s\n", setup.warning.c_str());
   std::printf("vehicle: running\n");
@@ -491,10 +509,13 @@ int RunVehicle(const VehicleOptions& options) {
   const bool written = std::fclose(file) == 0;
   const LoopStatistics stats = loop.Statistics();
   const slave::VehicleIoCounters& io = controller.io().counters();
-  std::printf("vehicle: cycles=%" PRIu64 " overruns=%" PRIu64 " cycle_max_s=%.6f "
-              "can_e2e_errors=%" PRIu64 " records_dropped=%" PRIu64 " mode=%s\n",
-              stats.cycles, stats.overruns, stats.cycle_max_s, io.e2e_errors, records_dropped,
-              ToString(controller.last().supervisor.mode));
+  std::printf("vehicle: cycles=%" PRIu64 " overruns=%" PRIu64 " cycle_max_s=%.6f wakes=%" PRIu64
+              " frames_at_once=%" PRIu64 " held_by_spacing=%" PRIu64
+              " can_e2e_errors=%" PRIu64 " records_dropped=%" PRIu64 " states_dropped=%" PRIu64
+              " mode=%s\n",
+              stats.cycles, stats.overruns, stats.cycle_max_s, stats.wakes,
+              io.command_frames_at_once, io.command_frames_held, io.e2e_errors, records_dropped,
+              publisher.dropped(), ToString(controller.last().supervisor.mode));
   return written ? 0 : 1;
 }
 
@@ -590,6 +611,10 @@ class OperatorThread {
         if (writer_.Write(sample.controls)) published_.fetch_add(1);
       }
     });
+    // SCHED_FIFO below the loop, as teleop-master drive's driver-controls publisher runs.
+    const std::string warning = teleop::RequestFifoPriority(
+        thread_.native_handle(), teleop::FeederPriority(80), "the operator thread");
+    if (!warning.empty()) std::fprintf(stderr, "warning: %s\n", warning.c_str());
   }
   void Stop() {
     stop_.store(true);
@@ -667,7 +692,7 @@ void CheckNotNegative(Check& check, const char* path, const char* stage, const F
   }
 }
 
-// The target: the path without waits at p50 <= 1.5 x the bare one-way p50. The first
+// The target: the path without waits at p50 <= 1.3 x the bare one-way p50. The first
 // line is the verdict (half the classic back-to-back round trip); the others put it beside the
 // bare ping-pong paced as the paths are, and beside one-way times measured by stamps in the
 // path's own direction.
@@ -681,13 +706,21 @@ void PrintTarget(double path_us, const BareReference& bare) {
   const auto line = [path_us](const char* against, double bare_us, bool verdict) {
     const double ratio = path_us / bare_us;
     std::printf("  %-56s %7.1f / %7.1f = %5.2f%s\n", against, path_us, bare_us, ratio,
-                verdict ? (ratio <= 1.5 ? "  -> target met" : "  -> target NOT met") : "");
+                verdict ? (ratio <= 1.3 ? "  -> target met" : "  -> target NOT met") : "");
   };
-  std::printf("target: without-waits p50 <= 1.5 x bare one-way p50\n");
+  std::printf("target: without-waits p50 <= 1.3 x bare one-way p50\n");
   line("vs half the back-to-back round trip:", bare.back_to_back_half_us, true);
   line("vs half the paced round trip:", bare.paced_half_us, false);
   line("vs the measured one way (same direction), back to back:", bare.back_to_back_measured_us, false);
   line("vs the measured one way (same direction), paced:", bare.paced_measured_us, false);
+}
+
+// The whole path's targets (every wait included).
+void PrintFullTarget(const char* name, const Figures& full, double p50_us, double p99_us) {
+  const double p50 = full.Quantile(0.5), p99 = full.Quantile(0.99);
+  std::printf("target: %s p50 <= %.0f us, p99 <= %.0f us: p50 %.1f, p99 %.1f  -> %s\n", name,
+              p50_us, p99_us, p50, p99,
+              p50 <= p50_us && p99 <= p99_us ? "target met" : "target NOT met");
 }
 
 struct BareResult {
@@ -772,7 +805,7 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
   LatestValue<master::LoopSnapshot> snapshots;
   std::mutex rx_mutex;  // Fast DDS may call back from its UDP and SHM threads
   // Vehicle states whose IMU values differ from the previous one's: new IMU frames arriving
-  // (the 100 Hz publisher may sample one frame twice and skip the next).
+  // (a state per frame is the target; a repeat or a skip shows in the counts).
   std::atomic<std::uint64_t> new_imu_states{0};
   std::vector<VehicleRx> received;
   received.reserve(static_cast<std::size_t>(kMaxRunS * 200.0));
@@ -1000,6 +1033,7 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
   // ---- path 1 ---------------------------------------------------------------------------------
   {
     Figures full, transit, wait_cycle, wait_can, processing, no_waits;
+    std::uint64_t at_once = 0;
     std::uint64_t in_window = 0, taken = 0, rejected = 0, no_frame = 0;
     std::map<std::uint64_t, std::size_t> step_of;  // sequence -> the cycle that took it
     for (std::size_t i = 0; i < steps.size(); ++i) {
@@ -1030,6 +1064,7 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
         continue;
       }
       const StepRecord& send = steps[j];
+      if (j == it->second) ++at_once;
       full.Add(send.brake_frame_ns - accept.taken_source_ns);
       transit.Add(accept.taken_reception_ns - accept.taken_source_ns);
       wait_cycle.Add(accept.take_ns - accept.taken_reception_ns);
@@ -1043,10 +1078,13 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
     PrintHeader();
     PrintRow("full", "input sample (its source stamp) -> frame's bus stamp: all below", full);
     PrintRow("  DDS transit", "source stamp -> reception stamp (Writer, SHM/UDP, Reader)", transit);
-    PrintRow("  wait: 200 Hz cycle", "reception -> the slave's cycle takes it (sampling wait)", wait_cycle);
-    PrintRow("  wait: 10 ms CAN cycle", "that cycle -> the cycle that sends the command (0 or 5 ms)", wait_can);
-    PrintRow("  slave processing", "the sending cycle's take -> its frame on the bus", processing);
+    PrintRow("  wait: slave loop takes it", "reception -> the loop's step takes it (its wake-up, or a cycle)", wait_cycle);
+    PrintRow("  wait: frame spacing", "that step -> the step that sends the command (min spacing per id)", wait_can);
+    PrintRow("  slave processing", "the sending step's take -> its frame on the bus", processing);
     PrintRow("without waits", "DDS transit + slave processing", no_waits);
+    std::printf("frames sent by the step that took the sample: %" PRIu64 " of %zu\n", at_once,
+                full.us.size());
+    PrintFullTarget("path 1 full", full, 1000.0, 3000.0);
     std::printf("samples: published %" PRIu64 ", in the window %" PRIu64 ", taken by a cycle %" PRIu64
                 ", not taken (lost in DDS or superseded in the reader's queue) %" PRIu64
                 ", rejected by the supervisor %" PRIu64 ", no frame after %" PRIu64
@@ -1150,22 +1188,40 @@ int RunMaster(const MasterOptions& options, const std::string& self) {
       }
     }
     std::printf("\nPath 2: vehicle IMU frame (ImuSpecificForce) on the bus -> platform pose "
-                "setpoint (vehicle_state, published at 100 Hz)\n");
+                "setpoint (vehicle_state, published per decoded IMU frame)\n");
     PrintHeader();
     PrintRow("full", "frame's bus stamp -> end of the master cycle that made the setpoint: all below", full);
     PrintRow("  slave processing", "frame -> the slave's cycle has decoded it into the vehicle state", slave_processing);
-    PrintRow("  wait: 100 Hz publisher", "-> the publisher thread writes it (source stamp; sampling wait)", wait_publisher);
+    PrintRow("  wait: publisher", "-> the woken publisher thread writes it (source stamp)", wait_publisher);
     PrintRow("  DDS transit", "source stamp -> reception stamp (Writer, SHM/UDP, Reader)", transit);
     PrintRow("  wait: 1 kHz loop", "reception -> the master's cycle starts (sampling wait)", wait_loop);
     PrintRow("  master processing", "the cycle: age check, washout, PlatformController::Step, plant", master_processing);
     PrintRow("without waits", "slave processing + DDS transit + master processing", no_waits);
     std::printf("IMU frames: in the window %" PRIu64 ", matched %zu, not reaching a setpoint "
-                "(skipped by the 100 Hz publisher, lost in DDS or superseded) %" PRIu64
+                "(skipped by the publisher, lost in DDS or superseded) %" PRIu64
                 "; vehicle states received %zu, writer-sequence gaps (lost) %" PRIu64
                 ", states without a frame %" PRIu64 ", cycles unmatched %" PRIu64
                 ", repeated IMU values %" PRIu64 "\n",
                 frames_in_window, full.us.size(), frames_not_reaching, rx.size(), writer_gaps, samples_without_frame,
                 cycles_unmatched, duplicate_values);
+    PrintFullTarget("path 2 full", full, 1500.0, 3000.0);
+    // Each IMU frame of the window on its way to the master: the vehicle states that carry
+    // its values (exactly one is the target).
+    std::map<std::array<double, 6>, int> states_of;
+    for (const VehicleRx& v : rx) ++states_of[v.imu];
+    std::uint64_t frames_once = 0, frames_never = 0, frames_twice = 0;
+    for (const StepRecord& s : steps) {
+      if (s.imu_frame_ns < window_start_ns || s.imu_frame_ns > window_end_ns) continue;
+      const auto it = states_of.find(s.imu);
+      const int n = it == states_of.end() ? 0 : it->second;
+      if (n == 0) ++frames_never;
+      else if (n == 1) ++frames_once;
+      else ++frames_twice;
+    }
+    std::printf("IMU frames reaching the master in a vehicle state: once %" PRIu64 ", never (skipped "
+                "or lost) %" PRIu64 ", more than once %" PRIu64 "  -> %s\n",
+                frames_once, frames_never, frames_twice,
+                frames_never == 0 && frames_twice == 0 ? "target met" : "target NOT met");
     PrintTarget(no_waits.Quantile(0.5), path2_bare);
     const std::array<std::pair<const char*, const Figures*>, 6> stages{
         {{"full", &full}, {"slave processing", &slave_processing},
