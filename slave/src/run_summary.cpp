@@ -88,9 +88,10 @@ void RunSummary::Add(const StepRecord& record) {
   ever_latched_ |= s.latched_faults;
 
   // The operator -> vehicle latency of each accepted command: from its source stamp (on the
-  // loop's clock; on loopback the master's and the slave's clocks are one) to the cycle that
-  // took it, and to the end of that cycle's step, when its CAN command frames have been sent
-  // (every 5 ms command frame goes out in the cycle that computed it).
+  // loop's clock; on loopback the master's and the slave's clocks are one) to the step that
+  // took it (a wake-up between cycles, or a cycle), and to the end of that step, when its CAN
+  // command frames have been sent (a fresh command's frames go out in the step that took it,
+  // unless the per-id spacing holds them back a moment).
   if (s.accepted_command) {
     ++commands_accepted_;
     const double applied_s = r.vehicle_state.last_command_age_s;

@@ -221,7 +221,9 @@ const SlaveStepResult* SlaveController::OnInput(double now_s) noexcept {
   }
   const double dt_s = StepTime(now_s);
   const SupervisorMode mode_before = result_.supervisor.mode;
-  io_.Read(now_s);
+  // The bus is read by the cycles only: between them the CAN values and their timeouts are
+  // the last cycle's, so that a loop resumed after a stall judges the stall (the supervisor's
+  // loop-stall rule) before it judges the ECUs' frames, which the next cycle reads.
   Decide(now_s, dt_s);
   result_.on_input = true;
   io_.WriteCommands(now_s, result_.commands, Fresh(mode_before));

@@ -67,7 +67,8 @@ class SlaveController {
 
   /// Between cycles, at monotonic time `now_s` (s): takes what the source has; when that is
   /// new (a sample, an emergency-stop change), steps the supervisor and the actuator loops
-  /// and sends the actuator frames at once if a command was accepted or the mode changed.
+  /// on the last cycle's CAN values (the bus is read by the cycles) and sends the actuator
+  /// frames at once if a command was accepted or the mode changed.
   /// Returns nullptr when there was nothing new (then it only sends frames the spacing held
   /// back). next_wake_s() says when held-back frames may go. Real-time safe.
   const SlaveStepResult* OnInput(double now_s) noexcept;
