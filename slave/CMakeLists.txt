@@ -6,8 +6,7 @@ add_library(teleop_slave_lib
   src/safety_supervisor.cpp
   src/vehicle_io.cpp
   src/slave_config.cpp
-  src/slave_controller.cpp
-  src/run_until.cpp)
+  src/slave_controller.cpp)
 add_library(teleop::slave_lib ALIAS teleop_slave_lib)
 target_include_directories(teleop_slave_lib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -9,11 +9,11 @@ add_library(teleop_spy_lib STATIC
 target_include_directories(teleop_spy_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(teleop_spy_lib
   PUBLIC teleop::dds teleop::messages teleop::mcap nlohmann_json::nlohmann_json
-  PRIVATE teleop::idl fastrtps fastcdr)
+  PRIVATE teleop::core teleop::idl fastrtps fastcdr)
 teleop_set_warnings(teleop_spy_lib)
 
 add_executable(teleop-spy src/main.cpp)
-target_link_libraries(teleop-spy PRIVATE teleop_spy_lib teleop::dds_cli fastrtps
+target_link_libraries(teleop-spy PRIVATE teleop_spy_lib teleop::core teleop::dds_cli fastrtps
   Threads::Threads)
 teleop_set_warnings(teleop-spy)
 install(TARGETS teleop-spy RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

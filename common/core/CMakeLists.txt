@@ -4,7 +4,9 @@ add_library(teleop_core
   src/fresh_path.cpp
   src/wall_clock.cpp
   src/demand.cpp
-  src/periodic_loop.cpp)
+  src/periodic_loop.cpp
+  src/realtime_priority.cpp
+  src/run_until.cpp)
 add_library(teleop::core ALIAS teleop_core)
 target_include_directories(teleop_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

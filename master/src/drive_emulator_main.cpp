@@ -7,8 +7,6 @@
 // (its --duration, or SIGINT / SIGTERM), 2 for a bad setup, CLI11's for a bad command line.
 
 #include <pthread.h>
-#include <sched.h>
-#include <signal.h>
 #include <time.h>
 
 #include <algorithm>
@@ -37,6 +35,8 @@
 #include "teleop/canopen/cia402.hpp"
 #include "teleop/canopen/cob_id.hpp"
 #include "teleop/core/default_paths.hpp"
+#include "teleop/core/realtime_priority.hpp"
+#include "teleop/core/run_until.hpp"
 #include "teleop/master/hw/can_adc_potentiometers.hpp"
 #include "teleop/master/hw/canopen_platform_emulator.hpp"
 #include "teleop/master/platform_config.hpp"
@@ -249,31 +249,15 @@ int Run(const Options& options) {
       emulator.drive(fault.leg).FailSdoWrite(fault.object, canopen::sdo_abort::kCannotStore);
     }
   }
-  if (options.priority > 0) {
-    sched_param param{};
-    param.sched_priority = options.priority;
-    if (const int error = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param); error != 0) {
-      std::cerr << "teleop-drive-emulator: warning: SCHED_FIFO " << options.priority
-                << " refused (" << std::strerror(error) << "); running at normal priority\n";
-    }
+  if (const std::string refusal = SetFifoPriority(pthread_self(), options.priority);
+      !refusal.empty()) {
+    std::cerr << "teleop-drive-emulator: warning: SCHED_FIFO " << options.priority
+              << " refused (" << refusal << "); running at normal priority\n";
   }
 
   // SIGINT / SIGTERM (blocked in every thread) end the run through this flag.
-  std::atomic<bool> stop{false};
-  bool signalled = false;
-  std::thread signal_thread([&] {
-    sigset_t signals;
-    sigemptyset(&signals);
-    sigaddset(&signals, SIGINT);
-    sigaddset(&signals, SIGTERM);
-    while (!stop.load()) {
-      timespec wait{0, 100'000'000};
-      if (sigtimedwait(&signals, nullptr, &wait) > 0) {
-        signalled = true;
-        stop.store(true);
-      }
-    }
-  });
+  const TerminationSignalWatch signals;
+  const std::atomic<bool>& stop = signals.stop_requested();
 
   std::cout << "teleop-drive-emulator: on";
   for (const std::string& name : hardware.can_interfaces) std::cout << ' ' << name;
@@ -365,8 +349,7 @@ int Run(const Options& options) {
                 << " at " << since_enabled_s << " s after the drives were enabled" << std::endl;
     }
   }
-  stop.store(true);
-  signal_thread.join();
+  const bool signalled = stop.load();
 
   const kinematics::PoseVector& pose = platform.true_pose();
   char line[400];
@@ -415,12 +398,8 @@ int main(int argc, char** argv) {
   app.footer("Exit status: 0 after a run, 2 bad setup (configuration, CAN interface, a fault "
              "option), 100 and up a bad command line.");
   CLI11_PARSE(app, argc, argv);
-  // Before any thread starts, so that every thread leaves SIGINT / SIGTERM to this one.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  // Before any thread starts, so that every thread leaves SIGINT / SIGTERM to the watch.
+  BlockTerminationSignals();
   try {
     return Run(options);
   } catch (const std::exception& error) {

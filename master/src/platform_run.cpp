@@ -8,7 +8,6 @@
 #include <stdexcept>
 
 #include <pthread.h>
-#include <sched.h>
 #include <sys/mman.h>
 #include <time.h>
 
@@ -21,6 +20,7 @@
 
 #include "gnuplot.hpp"
 #include "teleop/core/fresh_path.hpp"
+#include "teleop/core/realtime_priority.hpp"
 #include "teleop/core/units.hpp"
 #include "teleop/master/hw/can_adc_potentiometers.hpp"
 #include "teleop/master/hw/canopen_leg_drives.hpp"
@@ -308,11 +308,8 @@ class RealTime final : public ExperimentRig {
 std::string RequestRealtime(int priority) {
   std::string warning;
   if (priority > 0) {
-    sched_param param{};
-    param.sched_priority = priority;
-    if (const int error = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param); error != 0) {
-      warning += "SCHED_FIFO " + std::to_string(priority) + " refused (" + std::strerror(error) +
-                 "); ";
+    if (const std::string refusal = SetFifoPriority(pthread_self(), priority); !refusal.empty()) {
+      warning += "SCHED_FIFO " + std::to_string(priority) + " refused (" + refusal + "); ";
     }
     if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
       warning += std::string("mlockall refused (") + std::strerror(errno) + "); ";

@@ -19,7 +19,7 @@
 #include "teleop/core/default_paths.hpp"
 #include "teleop/core/periodic_loop.hpp"
 #include "teleop/slave/config_bounds.hpp"
-#include "teleop/slave/run_until.hpp"
+#include "teleop/core/run_until.hpp"
 #include "teleop/slave/sim/vehicle_emulator.hpp"
 #include "teleop/vehicle/scenario.hpp"
 #include "teleop/vehicle/vehicle_config.hpp"
@@ -60,7 +60,7 @@ int Run(const Options& options) {
             << duration_s << " s" << std::endl;
   const LoopSetup setup = loop.Start();
   if (!setup.warning.empty()) std::cerr << "teleop-vehicle-sim: warning: " << setup.warning << '\n';
-  if (teleop::slave::WaitForEndOfRun(duration_s)) {
+  if (teleop::WaitForEndOfRun(duration_s)) {
     std::cout << "teleop-vehicle-sim: stopped by a signal" << std::endl;
   }
   loop.Stop();
@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 99));
   CLI11_PARSE(app, argc, argv);
   // Before any thread starts, so that every thread leaves SIGINT / SIGTERM to the main one.
-  teleop::slave::BlockTerminationSignals();
+  teleop::BlockTerminationSignals();
   try {
     return Run(options);
   } catch (const std::exception& error) {

@@ -34,7 +34,7 @@
 #include "teleop/core/wall_clock.hpp"
 #include "teleop/dds/cli_options.hpp"
 #include "teleop/dds/participant.hpp"
-#include "teleop/slave/run_until.hpp"
+#include "teleop/core/run_until.hpp"
 #include "teleop/slave/sim/scripted_driver.hpp"
 #include "teleop/slave/sim/vehicle_emulator.hpp"
 #include "teleop/slave/slave_config.hpp"
@@ -224,7 +224,7 @@ int Run(const Options& options) {
   if (!setup.warning.empty()) std::cerr << "teleop-slave: warning: " << setup.warning << '\n';
   // The main thread only waits for the end of the run (or a signal); the loop keeps its own
   // deadlines.
-  if (teleop::slave::WaitForEndOfRun(duration_s)) {
+  if (teleop::WaitForEndOfRun(duration_s)) {
     std::cout << "teleop-slave: stopped by a signal" << std::endl;
   }
   loop.Stop();
@@ -335,7 +335,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   // Before any thread starts, so that every thread leaves SIGINT / SIGTERM to the main one.
-  teleop::slave::BlockTerminationSignals();
+  teleop::BlockTerminationSignals();
   if (can->count() > 0 && !options.can_interface) options.can_interface = std::string{};
   if (const std::string missing = MissingScenario(options); !missing.empty()) {
     return app.exit(CLI::RequiredError(missing, CLI::ExitCodes::RequiredError));

@@ -12,7 +12,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -25,6 +24,7 @@
 #include "message_json.hpp"
 #include "recorder.hpp"
 #include "stream_stats.hpp"
+#include "teleop/core/run_until.hpp"
 #include "teleop/dds/cli_options.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/dds/reader.hpp"
@@ -35,9 +35,6 @@ namespace {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 namespace tdds = teleop::dds;
-
-std::atomic<bool> g_stop{false};
-extern "C" void OnSignal(int) { g_stop.store(true); }
 
 struct CommonOptions {
   tdds::CliOptions dds;
@@ -78,19 +75,20 @@ std::string SecurityHint(const CommonOptions& common, tdds::Participant& partici
 }
 
 // Sleeps up to `duration`, returning early on Ctrl-C. Not synchronisation: the tool's pace.
-void Pause(std::chrono::duration<double> duration) {
+void Pause(std::chrono::duration<double> duration, const std::atomic<bool>& stop) {
   const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(duration);
-  while (!g_stop.load() && Clock::now() < until) {
+  while (!stop.load() && Clock::now() < until) {
     std::this_thread::sleep_for(std::min<Clock::duration>(until - Clock::now(), 20ms));
   }
 }
 
-int RunDiscovery(const CommonOptions& common, bool topics, bool json) {
+int RunDiscovery(const CommonOptions& common, bool topics, bool json,
+                 const std::atomic<bool>& stop) {
   teleop::spy::DiscoveryTable table;
   auto options = MakeParticipantOptions(common);
   options.listener = table.Listener();
   tdds::Participant participant{options};
-  Pause(std::chrono::duration<double>{common.wait_s});
+  Pause(std::chrono::duration<double>{common.wait_s}, stop);
   const auto result = topics ? table.TopicsJson() : table.ParticipantsJson();
   if (result.empty()) {
     std::cerr << "teleop-spy: no " << (topics ? "topics" : "participants") << " found on "
@@ -143,7 +141,8 @@ int WithMessageType(tdds::TopicId id, Fn&& fn) {
 enum class StreamMode { kEcho, kHz, kLatency };
 
 template <class Msg>
-int RunStream(const CommonOptions& common, const StreamOptions& stream, StreamMode mode) {
+int RunStream(const CommonOptions& common, const StreamOptions& stream, StreamMode mode,
+              const std::atomic<bool>& stop) {
   const tdds::TopicId id = tdds::TopicOf<Msg>::kId;
   const tdds::TopicInfo& info = tdds::Info(id);
   tdds::Participant participant{MakeParticipantOptions(common)};
@@ -163,7 +162,7 @@ int RunStream(const CommonOptions& common, const StreamOptions& stream, StreamMo
   std::uint64_t count = 0;
   teleop::spy::StreamStats stats;
   tdds::Received<Msg> received;
-  while (!g_stop.load()) {
+  while (!stop.load()) {
     const auto now = Clock::now();
     bool any = false;
     while (reader.TryTake(received)) {
@@ -325,21 +324,22 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 99));
   CLI11_PARSE(app, argc, argv);
 
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
+  // SIGINT / SIGTERM end every subcommand through this flag (blocked before any thread).
+  const teleop::TerminationSignalWatch signals;
+  const std::atomic<bool>& stop = signals.stop_requested();
   try {
-    if (participants->parsed()) return RunDiscovery(common, false, json);
-    if (topics->parsed()) return RunDiscovery(common, true, json);
+    if (participants->parsed()) return RunDiscovery(common, false, json, stop);
+    if (topics->parsed()) return RunDiscovery(common, true, json, stop);
     if (record->parsed()) {
       if (!record_topics.empty()) record_options.topics = teleop::spy::ParseTopicList(record_topics);
       record_options.compression = *teleop::mcap::ParseCompression(compression);
       record_options.split_size_bytes = static_cast<std::uint64_t>(split_size_mb * 1e6);
-      return teleop::spy::RunRecord(MakeParticipantOptions(common), record_options, g_stop);
+      return teleop::spy::RunRecord(MakeParticipantOptions(common), record_options, stop);
     }
     if (replay->parsed()) {
       if (!replay_topics.empty()) replay_options.topics = teleop::spy::ParseTopicList(replay_topics);
       replay_options.wait_s = common.wait_s;
-      return teleop::spy::RunReplay(MakeParticipantOptions(common), replay_options, g_stop);
+      return teleop::spy::RunReplay(MakeParticipantOptions(common), replay_options, stop);
     }
     const auto id = tdds::FindTopic(stream.topic);
     if (!id) {
@@ -350,7 +350,7 @@ int main(int argc, char** argv) {
                             : hz->parsed() ? StreamMode::kHz
                                            : StreamMode::kLatency;
     return WithMessageType(*id, [&]<class Msg>(std::type_identity<Msg>) {
-      return RunStream<Msg>(common, stream, mode);
+      return RunStream<Msg>(common, stream, mode, stop);
     });
   } catch (const std::exception& error) {
     std::cerr << "teleop-spy: " << error.what() << '\n';

@@ -1,7 +1,6 @@
 #include "recorder.hpp"
 
 #include <pthread.h>
-#include <sched.h>
 
 #include <algorithm>
 #include <chrono>
@@ -15,6 +14,7 @@
 #include <system_error>
 #include <thread>
 
+#include "teleop/core/realtime_priority.hpp"
 #include "teleop/dds/clock.hpp"
 #include "teleop/idl/idl_text.hpp"
 
@@ -43,13 +43,10 @@ bool Splitting(const RecordOptions& options) {
 }  // namespace
 
 void RequestFifoPriority(int priority) {
-  if (priority <= 0) return;
-  sched_param parameters{};
-  parameters.sched_priority = priority;
-  const int error = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &parameters);
-  if (error != 0) {
-    std::cerr << "teleop-spy: warning: SCHED_FIFO " << priority << " not granted ("
-              << std::strerror(error) << "): timing at normal priority\n";
+  if (const std::string refusal = SetFifoPriority(::pthread_self(), priority);
+      !refusal.empty()) {
+    std::cerr << "teleop-spy: warning: SCHED_FIFO " << priority << " not granted (" << refusal
+              << "): timing at normal priority\n";
   }
 }
 

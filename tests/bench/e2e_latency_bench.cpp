@@ -105,7 +105,7 @@
 #include "teleop/master/hw/driver_controls_generator.hpp"
 #include "teleop/master/hw/operator_input.hpp"
 #include "teleop/master/platform_config.hpp"
-#include "teleop/slave/run_until.hpp"
+#include "teleop/core/run_until.hpp"
 #include "teleop/slave/sim/vehicle_emulator.hpp"
 #include "teleop/slave/slave_config.hpp"
 #include "teleop/slave/slave_controller.hpp"
@@ -463,7 +463,7 @@ int RunVehicle(const VehicleOptions& options) {
       if (reverse_pings.size() < reverse_pings.capacity()) reverse_pings.push_back(ping);
     }
   });
-  (void)slave::WaitForEndOfRun(kMaxRunS);
+  (void)WaitForEndOfRun(kMaxRunS);
   reverse_stop.store(true);
   reverse_thread.join();
   loop.Stop();
@@ -1220,7 +1220,7 @@ int main(int argc, char** argv) {
                                        "[--bare-round-trips N] [--domain D] [--check])"};
     }
     if (role == "vehicle") {
-      teleop::slave::BlockTerminationSignals();  // before any thread starts
+      teleop::BlockTerminationSignals();  // before any thread starts
       return RunVehicle(vehicle);
     }
     if (role != "master") throw std::invalid_argument{"--role is master or vehicle"};

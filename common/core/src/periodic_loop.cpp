@@ -1,7 +1,5 @@
 #include "teleop/core/periodic_loop.hpp"
 
-#include <pthread.h>
-#include <sched.h>
 #include <sys/mman.h>
 #include <time.h>
 
@@ -9,6 +7,8 @@
 #include <cerrno>
 #include <cstring>
 #include <limits>
+
+#include "teleop/core/realtime_priority.hpp"
 
 namespace teleop {
 namespace {
@@ -35,11 +35,12 @@ std::int64_t MonotonicNanos() {
 }  // namespace
 
 PeriodicLoop::PeriodicLoop(std::chrono::nanoseconds period, std::function<void(double)> cycle,
-                           int fifo_priority, bool lock_memory)
+                           int fifo_priority, bool lock_memory, std::string name)
     : period_(period),
       cycle_(std::move(cycle)),
       fifo_priority_(fifo_priority),
-      lock_memory_(lock_memory) {}
+      lock_memory_(lock_memory),
+      name_(std::move(name)) {}
 
 PeriodicLoop::~PeriodicLoop() { Stop(); }
 
@@ -57,15 +58,13 @@ LoopSetup PeriodicLoop::Start() {
   cycle_min_ns_.store(std::numeric_limits<std::int64_t>::max());
   thread_ = std::thread([this] { Run(); });
   if (fifo_priority_ > 0) {
-    sched_param parameters{};
-    parameters.sched_priority = fifo_priority_;
-    const int error = ::pthread_setschedparam(thread_.native_handle(), SCHED_FIFO, &parameters);
-    if (error == 0) {
+    if (const std::string refusal = SetFifoPriority(thread_.native_handle(), fifo_priority_);
+        refusal.empty()) {
       setup.realtime_priority = true;
       priority_granted_.store(true);
     } else {
-      setup.warning += std::string{"SCHED_FIFO not granted ("} + std::strerror(error) +
-                       "): the loop runs at normal priority; ";
+      setup.warning += "SCHED_FIFO not granted (" + refusal + "): " + name_ +
+                       " runs at normal priority; ";
     }
   }
   return setup;

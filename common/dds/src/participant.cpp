@@ -8,8 +8,6 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include <arpa/inet.h>
-#include <pthread.h>
-#include <sched.h>
 #include <ifaddrs.h>
 #include <net/if.h>
 #include <netinet/in.h>
@@ -26,6 +24,7 @@
 
 #include "participant_impl.hpp"
 #include "security.hpp"
+#include "teleop/core/realtime_priority.hpp"
 
 namespace teleop::dds {
 
@@ -209,34 +208,18 @@ void RefuseAnUnsupportedSecuredDiscoveryServer(const ParticipantOptions& options
 // Fast DDS 2.9 has no thread settings of its own (they came with 2.13): its threads start in
 // create_participant and inherit the creating thread's scheduling (PTHREAD_INHERIT_SCHED, the
 // default of std::thread). So the creating thread takes the priority for that call.
-class ScopedFifoPriority {
- public:
-  explicit ScopedFifoPriority(int priority) {
-    if (priority <= 0) return;
-    if (priority > 99) throw SetupError{"DDS thread priority " + std::to_string(priority) +
-                                        " is not a SCHED_FIFO priority (1..99)"};
-    saved_ok_ = ::pthread_getschedparam(::pthread_self(), &saved_policy_, &saved_param_) == 0;
-    sched_param param{};
-    param.sched_priority = priority;
-    const int error = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &param);
-    if (error != 0) {
-      std::cerr << "teleop: the DDS participant's threads run without SCHED_FIFO priority "
-                << priority << ": " << std::strerror(error)
-                << " (grant LimitRTPRIO, or run with CAP_SYS_NICE)\n";
-      saved_ok_ = false;
-    }
-  }
-  ~ScopedFifoPriority() {
-    if (saved_ok_) ::pthread_setschedparam(::pthread_self(), saved_policy_, &saved_param_);
-  }
-  ScopedFifoPriority(const ScopedFifoPriority&) = delete;
-  ScopedFifoPriority& operator=(const ScopedFifoPriority&) = delete;
+// A priority out of range is a bad setup here; one the host refuses is only a warning.
+int CheckedThreadPriority(int priority) {
+  if (priority > 99) throw SetupError{"DDS thread priority " + std::to_string(priority) +
+                                      " is not a SCHED_FIFO priority (1..99)"};
+  return priority;
+}
 
- private:
-  bool saved_ok_ = false;
-  int saved_policy_ = SCHED_OTHER;
-  sched_param saved_param_{};
-};
+void WarnIfRefused(const ScopedFifoPriority& priority, int asked) {
+  if (priority.refusal().empty()) return;
+  std::cerr << "teleop: the DDS participant's threads run without SCHED_FIFO priority " << asked
+            << ": " << priority.refusal() << " (grant LimitRTPRIO, or run with CAP_SYS_NICE)\n";
+}
 
 }  // namespace
 
@@ -286,7 +269,8 @@ Participant::Impl::Impl(const ParticipantOptions& options) : options_{options} {
   // every reader's data (the readers' own listeners would never run).
   fdds::StatusMask mask = fdds::StatusMask::none();
   {
-    const ScopedFifoPriority priority{options_.thread_priority};
+    const ScopedFifoPriority priority{CheckedThreadPriority(options_.thread_priority)};
+    WarnIfRefused(priority, options_.thread_priority);
     participant_ = factory->create_participant(
         static_cast<fdds::DomainId_t>(options_.domain_id), qos, options_.listener, mask);
   }

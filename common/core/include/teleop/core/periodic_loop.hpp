@@ -52,9 +52,11 @@ class PeriodicLoop {
  public:
   /// `cycle(now_s)` runs once per period; `now_s` is the cycle's deadline on CLOCK_MONOTONIC
   /// (s). `fifo_priority` is tried for SCHED_FIFO (1..99); 0 leaves the scheduler alone.
-  /// `lock_memory` tries mlockall(MCL_CURRENT | MCL_FUTURE) for the whole process.
+  /// `lock_memory` tries mlockall(MCL_CURRENT | MCL_FUTURE) for the whole process. `name`
+  /// says which thread a warning is about ("SCHED_FIFO not granted (...): NAME runs at
+  /// normal priority").
   PeriodicLoop(std::chrono::nanoseconds period, std::function<void(double now_s)> cycle,
-               int fifo_priority = 80, bool lock_memory = true);
+               int fifo_priority = 80, bool lock_memory = true, std::string name = "the loop");
   ~PeriodicLoop();
   PeriodicLoop(const PeriodicLoop&) = delete;
   PeriodicLoop& operator=(const PeriodicLoop&) = delete;
@@ -80,6 +82,7 @@ class PeriodicLoop {
   std::function<void(double)> cycle_;
   int fifo_priority_;
   bool lock_memory_;
+  std::string name_;
   std::thread thread_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> priority_granted_{false};

@@ -1,4 +1,4 @@
-#include "teleop/slave/run_until.hpp"
+#include "teleop/core/run_until.hpp"
 
 #include <pthread.h>
 #include <signal.h>
@@ -7,7 +7,7 @@
 #include <cerrno>
 #include <cmath>
 
-namespace teleop::slave {
+namespace teleop {
 namespace {
 
 sigset_t TerminationSignals() noexcept {
@@ -52,4 +52,29 @@ bool WaitForEndOfRun(double duration_s) noexcept {
   }
 }
 
-}  // namespace teleop::slave
+TerminationSignalWatch::TerminationSignalWatch() {
+  const sigset_t signals = TerminationSignals();
+  pthread_sigmask(SIG_BLOCK, &signals, &old_mask_);
+  waiter_ = std::thread([this, signals] {
+    for (;;) {
+      const int signal = sigwaitinfo(&signals, nullptr);
+      if (ending_.load()) return;  // the destructor's wake-up, not the operator's
+      if (signal > 0) {
+        signalled_.store(true);
+      } else if (errno != EINTR) {
+        return;
+      }
+    }
+  });
+}
+
+TerminationSignalWatch::~TerminationSignalWatch() {
+  ending_.store(true);
+  // Directed at the waiter, which has the signal blocked: it stays pending for that thread
+  // alone and ends its sigwaitinfo.
+  pthread_kill(waiter_.native_handle(), SIGTERM);
+  waiter_.join();
+  pthread_sigmask(SIG_SETMASK, &old_mask_, nullptr);
+}
+
+}  // namespace teleop
