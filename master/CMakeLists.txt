@@ -4,15 +4,19 @@ add_subdirectory(hw)
 add_library(teleop_master_lib
   src/analyze_command.cpp
   src/control_channel.cpp
+  src/dds_link.cpp
   src/drive_command.cpp
   src/drive_loop.cpp
   src/drive_record.cpp
+  src/drive_summary.cpp
+  src/drive_supervisor.cpp
   src/dynamics_command.cpp
   src/dynamics_model.cpp
   src/estop_publisher.cpp
   src/gnuplot.cpp
   src/json_lines.cpp
   src/kinematics_commands.cpp
+  src/operator_publisher.cpp
   src/operator_stop.cpp
   src/platform_config.cpp
   src/platform_hardware.cpp
@@ -20,6 +24,7 @@ add_library(teleop_master_lib
   src/platform_rig.cpp
   src/platform_run.cpp
   src/platform_setup.cpp
+  src/platform_word.cpp
   src/vehicle_watch.cpp)
 add_library(teleop::master_lib ALIAS teleop_master_lib)
 target_include_directories(teleop_master_lib PUBLIC

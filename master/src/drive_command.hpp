@@ -126,40 +126,16 @@ enum class DriveEndReason {
   kHomingFailed,  ///< "homing_failed": it never engaged (a fault or the settle timeout)
 };
 [[nodiscard]] const char* EndReasonName(DriveEndReason reason) noexcept;
+/// How the summary's first line says it ("duration over", "stopped by signal", ...).
+[[nodiscard]] const char* EndReasonPhrase(DriveEndReason reason) noexcept;
 /// The platform mode as the log and platform.csv name it ("engaged", ...).
 [[nodiscard]] const char* PlatformModeName(PlatformMode mode) noexcept;
+/// Latched fault bits by name, comma-separated ("none" for kFaultNone).
+[[nodiscard]] std::string FaultList(std::uint32_t faults);
 
 /// Homing and parking each end well within this (s, from the start and from the park
 /// request), or the drive gives up on them.
 inline constexpr double kDriveSettleTimeout_s = 30.0;
-
-/// What the supervisor knows at one tick, for DriveEndDue.
-struct DriveTick {
-  bool driving = false;  ///< engaged since homing (false: still homing)
-  double elapsed_s = 0.0;  ///< since the drive started (s)
-  bool stop_requested = false;  ///< SIGINT, SIGTERM or the caller
-  std::uint32_t faults = kFaultNone;  ///< latched in the controller
-  std::uint64_t vehicle_samples = 0;  ///< vehicle states the loop has taken
-  double vehicle_stale_s = 0.0;  ///< LoopSnapshot::vehicle_stale_s
-  double cue_engagement = 0.0;  ///< LoopSnapshot::cue_engagement (0: washed out to home)
-  /// Since the operator's last word to home or engage, while it is not done yet (s);
-  /// negative when no such word waits.
-  double pending_word_s = -1.0;
-  /// A latched fault ends the drive (with --engage); false: it waits parked for the operator.
-  bool ends_on_fault = true;
-};
-
-/// The supervisor's rule for ending a drive, checked at every tick; nullopt: go on. The first
-/// that holds wins. Before the first engage: a stop request -> kSignal, the duration ->
-/// kDuration, a latched fault (when `ends_on_fault`) or a word to home or engage still not
-/// done after kDriveSettleTimeout_s -> kHomingFailed. Once engaged: a latched fault (when
-/// `ends_on_fault`) -> kFault; a vehicle seen once and not fresh for longer than
-/// `options.park_after_vehicle_loss_s`, once the washout has faded the cue out to home (or,
-/// should it not, kDriveSettleTimeout_s later) -> kVehicleLost (never before the first vehicle
-/// state: the platform waits engaged at home); a stop request -> kSignal; the duration ->
-/// kDuration.
-[[nodiscard]] std::optional<DriveEndReason> DriveEndDue(const DriveOptions& options,
-                                                        const DriveTick& tick) noexcept;
 
 /// Within this time (s) after the master's emergency stop was released, a vehicle that
 /// reports an emergency stop still reports the operator's (the release reaches it later).

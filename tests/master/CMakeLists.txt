@@ -45,7 +45,7 @@ target_compile_definitions(master_drive_tests PRIVATE
   TELEOP_MASTER_BINARY="$<TARGET_FILE:teleop-master>")
 add_dependencies(master_drive_tests teleop-master teleop_dds_test_publisher)
 teleop_add_gtest(master_drive_loop_tests
-  SOURCES drive_loop_test.cpp drive_record_test.cpp drive_end_test.cpp
+  SOURCES drive_loop_test.cpp drive_record_test.cpp drive_end_test.cpp drive_supervisor_test.cpp
   LIBS teleop::master_lib teleop::cueing teleop::test_allocation_counter
        nlohmann_json::nlohmann_json)
 target_include_directories(master_drive_loop_tests PRIVATE ${PROJECT_SOURCE_DIR}/master/src)

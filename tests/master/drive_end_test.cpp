@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "drive_command.hpp"
+#include "drive_supervisor.hpp"
 
 namespace teleop::master {
 namespace {

@@ -29,6 +29,7 @@
 #include "fake_input_device.hpp"
 #include "sample_messages.hpp"
 #include "subprocess.hpp"
+#include "teleop/core/realtime_priority.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/dds/reader.hpp"
 #include "teleop/dds/writer.hpp"
@@ -276,9 +277,7 @@ std::string DemoScenario() {
 bool FifoPermitted(int priority) {
   std::promise<void> done;
   std::thread probe([future = done.get_future()]() mutable { future.wait(); });
-  sched_param parameters{};
-  parameters.sched_priority = priority;
-  const bool granted = ::pthread_setschedparam(probe.native_handle(), SCHED_FIFO, &parameters) == 0;
+  const bool granted = SetFifoPriority(probe.native_handle(), priority).empty();
   done.set_value();
   probe.join();
   return granted;
@@ -338,7 +337,7 @@ TEST(DriveProcess, ParksAndExitsThreeWhenTheVehicleIsLost) {
   if (FifoPermitted(70)) {
     EXPECT_NE(drive.Out().find("(SCHED_FIFO yes)"), std::string::npos) << drive.Out();
   } else {
-    EXPECT_NE(drive.Out().find("SCHED_FIFO not granted to the driver-controls publisher"),
+    EXPECT_NE(drive.Out().find("the driver-controls publisher runs at normal priority"),
               std::string::npos)
         << drive.Out();
     EXPECT_NE(drive.Out().find("(SCHED_FIFO no)"), std::string::npos) << drive.Out();
