@@ -18,9 +18,10 @@
 // - Fast DDS's threads: the vehicle-state reader's callback writes each valid sample, with
 //   its arrival time, into the loop's LatestValue (serialised by a mutex among themselves,
 //   never against the loop).
-// - with a driver scenario, a 100 Hz thread plays its timeline (hw::ScriptedDriver through
-//   hw::DriverControlsGenerator) and writes the stamped driver controls; it asks for
-//   SCHED_FIFO ten below the loop's priority (a warning where not granted).
+// - with an operator (a driver scenario's hw::ScriptedDriver, or the evdev wheel and pedals),
+//   a second PeriodicLoop at 100 Hz (operator_publisher.hpp) samples the input through
+//   hw::DriverControlsGenerator right before it writes the stamped driver controls; it asks
+//   for SCHED_FIFO ten below the loop's priority (a warning where not granted).
 // - the master's emergency stop (estop_publisher.hpp): its own thread writes station
 //   "master" on teleop/emergency_stop on every change and every 0.5 s; the operator's thread
 //   and the control channel's thread (control_channel.hpp: `teleop-master estop|reset`) decide
@@ -29,9 +30,9 @@
 //   (vehicle_watch.hpp), which the supervisor logs; it never logs on the DDS thread.
 // - the control channel's thread answers `home|engage|park|status` from the supervisor's last
 //   snapshot and asks the controller (its requests are atomic) under one lock with that word.
-// - the calling thread, the supervisor: carries out the operator's word, publishes platform
-//   state (50 Hz) and
-//   the health heartbeat (on change, and every 0.5 s by its own thread) from the loop's
+// - the calling thread, the supervisor (its decisions: DriveSupervisor, drive_supervisor.hpp;
+//   its DDS: dds_link.hpp): carries out the operator's word, publishes platform state (50 Hz)
+//   and the health heartbeat (on change, and every 0.5 s by its own thread) from the loop's
 //   snapshots and PeriodicLoop::Statistics, writes the run folder (drive_record.hpp) at the
 //   same ticks, stops after the duration, on request, on a platform fault or when the vehicle
 //   is lost (no fresh vehicle state for park_after_vehicle_loss_s once one was seen), parks,
