@@ -15,7 +15,6 @@
 // codes (100 and up) for a bad command line.
 
 #include <poll.h>
-#include <signal.h>
 #include <unistd.h>
 
 #include <array>
@@ -35,14 +34,12 @@
 
 #include "estop_publisher.hpp"
 #include "station_button.hpp"
+#include "teleop/core/run_until.hpp"
 #include "teleop/dds/cli_options.hpp"
 #include "teleop/dds/participant.hpp"
 
 namespace {
 
-std::atomic<bool> g_stop{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
-extern "C" void OnStopSignal(int) { g_stop.store(true); }
 
 std::string DefaultStation() {
   std::array<char, 64> host{};
@@ -91,13 +88,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& error) {
     return app.exit(error);
   }
-  // Before the participant comes up: a signal during its start still ends the station with
-  // its last word published, not by the default action.
-  struct sigaction action{};
-  action.sa_handler = OnStopSignal;
-  sigemptyset(&action.sa_mask);
-  ::sigaction(SIGINT, &action, nullptr);
-  ::sigaction(SIGTERM, &action, nullptr);
+  // Before the participant comes up (and starts its threads): a signal during its start
+  // still ends the station with its last word published, not by the default action.
+  const teleop::TerminationSignalWatch signals;
+  const std::atomic<bool>& stop = signals.stop_requested();
 
   try {
     if (station.empty() || station.size() > 32) {
@@ -199,7 +193,7 @@ int main(int argc, char** argv) {
     std::string pending;
     std::array<char, 256> buffer{};
     bool quit = false;
-    while (!g_stop.load() && !quit) {
+    while (!stop.load() && !quit) {
       std::vector<pollfd> waits;
       if (stdin_open) waits.push_back({STDIN_FILENO, POLLIN, 0});
       for (const auto& input : inputs) {

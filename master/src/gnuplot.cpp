@@ -1,5 +1,6 @@
 #include "gnuplot.hpp"
 
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -48,9 +49,18 @@ std::string RunGnuplot(const std::string& gnuplot, const std::filesystem::path& 
   std::string program = gnuplot;
   std::string argument = script_path;
   std::array<char*, 3> argv{program.data(), argument.data(), nullptr};
+  // gnuplot gets the default signal mask: the drive blocks SIGINT and SIGTERM for its
+  // TerminationSignalWatch, and a blocked mask would outlive the exec.
+  posix_spawnattr_t attributes;
+  ::posix_spawnattr_init(&attributes);
+  sigset_t none;
+  sigemptyset(&none);
+  ::posix_spawnattr_setsigmask(&attributes, &none);
+  ::posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK);
   pid_t pid = 0;
   const int spawn_error =
-      ::posix_spawnp(&pid, gnuplot.c_str(), nullptr, nullptr, argv.data(), environ);
+      ::posix_spawnp(&pid, gnuplot.c_str(), nullptr, &attributes, argv.data(), environ);
+  ::posix_spawnattr_destroy(&attributes);
   if (spawn_error == ENOENT) {
     return "\"" + gnuplot + "\" was not found (install the Debian package gnuplot-nox)";
   }
