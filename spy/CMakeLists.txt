@@ -9,7 +9,7 @@ add_library(teleop_spy_lib STATIC
 target_include_directories(teleop_spy_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(teleop_spy_lib
   PUBLIC teleop::dds teleop::messages teleop::mcap nlohmann_json::nlohmann_json
-  PRIVATE teleop::idl fastrtps fastcdr)
+  PRIVATE teleop::core teleop::idl fastrtps fastcdr)
 teleop_set_warnings(teleop_spy_lib)
 
 add_executable(teleop-spy src/main.cpp)

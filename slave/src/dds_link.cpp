@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "teleop/core/periodic_loop.hpp"
+#include "teleop/core/realtime_priority.hpp"
 #include "teleop/dds/clock.hpp"
 
 namespace teleop::slave {
@@ -123,7 +124,11 @@ SlavePublisher::SlavePublisher(dds::Participant& participant, std::uint32_t vehi
       ranges_writer_(participant),
       health_(participant, HealthOptionsFor(vehicle_id)),
       thread_([this] { Run(); }) {
-  warning_ = RequestFifoPriority(thread_.native_handle(), priority, "the slave's publisher");
+  if (const std::string refusal = SetFifoPriority(thread_.native_handle(), priority);
+      !refusal.empty()) {
+    warning_ = "SCHED_FIFO not granted to the slave's publisher (" + refusal +
+               "): it runs at normal priority";
+  }
 }
 
 SlavePublisher::~SlavePublisher() {

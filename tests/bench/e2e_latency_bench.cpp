@@ -100,6 +100,7 @@
 #include "teleop/core/default_paths.hpp"
 #include "teleop/core/latest_value.hpp"
 #include "teleop/core/periodic_loop.hpp"
+#include "teleop/core/realtime_priority.hpp"
 #include "teleop/core/wakeup.hpp"
 #include "teleop/dds/clock.hpp"
 #include "teleop/dds/participant.hpp"
@@ -109,7 +110,7 @@
 #include "teleop/master/hw/driver_controls_generator.hpp"
 #include "teleop/master/hw/operator_input.hpp"
 #include "teleop/master/platform_config.hpp"
-#include "teleop/slave/run_until.hpp"
+#include "teleop/core/run_until.hpp"
 #include "teleop/slave/sim/vehicle_emulator.hpp"
 #include "teleop/slave/slave_config.hpp"
 #include "teleop/slave/slave_controller.hpp"
@@ -481,7 +482,7 @@ int RunVehicle(const VehicleOptions& options) {
       if (reverse_pings.size() < reverse_pings.capacity()) reverse_pings.push_back(ping);
     }
   });
-  (void)slave::WaitForEndOfRun(kMaxRunS);
+  (void)WaitForEndOfRun(kMaxRunS);
   reverse_stop.store(true);
   reverse_thread.join();
   loop.Stop();
@@ -612,9 +613,12 @@ class OperatorThread {
       }
     });
     // SCHED_FIFO below the loop, as teleop-master drive's driver-controls publisher runs.
-    const std::string warning = teleop::RequestFifoPriority(
-        thread_.native_handle(), teleop::FeederPriority(80), "the operator thread");
-    if (!warning.empty()) std::fprintf(stderr, "warning: %s\n", warning.c_str());
+    if (const std::string refusal =
+            teleop::SetFifoPriority(thread_.native_handle(), teleop::FeederPriority(80));
+        !refusal.empty()) {
+      std::fprintf(stderr, "warning: SCHED_FIFO not granted to the operator thread (%s)\n",
+                   refusal.c_str());
+    }
   }
   void Stop() {
     stop_.store(true);
@@ -1276,7 +1280,7 @@ int main(int argc, char** argv) {
                                        "[--bare-round-trips N] [--domain D] [--check])"};
     }
     if (role == "vehicle") {
-      teleop::slave::BlockTerminationSignals();  // before any thread starts
+      teleop::BlockTerminationSignals();  // before any thread starts
       return RunVehicle(vehicle);
     }
     if (role != "master") throw std::invalid_argument{"--role is master or vehicle"};

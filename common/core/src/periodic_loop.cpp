@@ -1,7 +1,5 @@
 #include "teleop/core/periodic_loop.hpp"
 
-#include <pthread.h>
-#include <sched.h>
 #include <sys/mman.h>
 #include <time.h>
 
@@ -12,6 +10,7 @@
 #include <limits>
 
 #include "teleop/core/demand.hpp"
+#include "teleop/core/realtime_priority.hpp"
 
 namespace teleop {
 namespace {
@@ -37,23 +36,13 @@ std::int64_t MonotonicNanos() {
 
 }  // namespace
 
-std::string RequestFifoPriority(std::thread::native_handle_type thread, int priority,
-                                std::string_view who) {
-  if (priority <= 0) return {};
-  sched_param parameters{};
-  parameters.sched_priority = priority;
-  const int error = ::pthread_setschedparam(thread, SCHED_FIFO, &parameters);
-  if (error == 0) return {};
-  return std::string{"SCHED_FIFO not granted to "} + std::string{who} + " (" +
-         std::strerror(error) + "): it runs at normal priority";
-}
-
 PeriodicLoop::PeriodicLoop(std::chrono::nanoseconds period, std::function<void(double)> cycle,
-                           int fifo_priority, bool lock_memory)
+                           int fifo_priority, bool lock_memory, std::string name)
     : period_(period),
       cycle_(std::move(cycle)),
       fifo_priority_(fifo_priority),
-      lock_memory_(lock_memory) {}
+      lock_memory_(lock_memory),
+      name_(std::move(name)) {}
 
 PeriodicLoop::~PeriodicLoop() { Stop(); }
 
@@ -77,12 +66,13 @@ LoopSetup PeriodicLoop::Start() {
   cycle_min_ns_.store(std::numeric_limits<std::int64_t>::max());
   thread_ = std::thread([this] { Run(); });
   if (fifo_priority_ > 0) {
-    const std::string warning = RequestFifoPriority(thread_.native_handle(), fifo_priority_, "the loop");
-    if (warning.empty()) {
+    if (const std::string refusal = SetFifoPriority(thread_.native_handle(), fifo_priority_);
+        refusal.empty()) {
       setup.realtime_priority = true;
       priority_granted_.store(true);
     } else {
-      setup.warning += warning + "; ";
+      setup.warning += "SCHED_FIFO not granted (" + refusal + "): " + name_ +
+                       " runs at normal priority; ";
     }
   }
   return setup;

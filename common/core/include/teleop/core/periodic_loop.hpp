@@ -56,19 +56,15 @@ struct LoopSetup {
   return loop_priority <= 0 ? 0 : (loop_priority > 10 ? loop_priority - 10 : 1);
 }
 
-/// Asks SCHED_FIFO `priority` (1..99) for `thread`; 0 or less leaves it alone. Returns ""
-/// when granted or not asked, else a warning naming `who`, for the caller to log. Not
-/// real-time safe.
-[[nodiscard]] std::string RequestFifoPriority(std::thread::native_handle_type thread, int priority,
-                                              std::string_view who);
-
 class PeriodicLoop {
  public:
   /// `cycle(now_s)` runs once per period; `now_s` is the cycle's deadline on CLOCK_MONOTONIC
   /// (s). `fifo_priority` is tried for SCHED_FIFO (1..99); 0 leaves the scheduler alone.
-  /// `lock_memory` tries mlockall(MCL_CURRENT | MCL_FUTURE) for the whole process.
+  /// `lock_memory` tries mlockall(MCL_CURRENT | MCL_FUTURE) for the whole process. `name`
+  /// says which thread a warning is about ("SCHED_FIFO not granted (...): NAME runs at
+  /// normal priority").
   PeriodicLoop(std::chrono::nanoseconds period, std::function<void(double now_s)> cycle,
-               int fifo_priority = 80, bool lock_memory = true);
+               int fifo_priority = 80, bool lock_memory = true, std::string name = "the loop");
   ~PeriodicLoop();
   PeriodicLoop(const PeriodicLoop&) = delete;
   PeriodicLoop& operator=(const PeriodicLoop&) = delete;
@@ -104,6 +100,7 @@ class PeriodicLoop {
   std::function<double(double)> on_wake_;
   int fifo_priority_;
   bool lock_memory_;
+  std::string name_;
   std::thread thread_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> priority_granted_{false};
