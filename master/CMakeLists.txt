@@ -17,6 +17,7 @@ add_library(teleop_master_lib
   src/platform_config.cpp
   src/platform_hardware.cpp
   src/platform_controller.cpp
+  src/platform_safety.cpp
   src/platform_rig.cpp
   src/platform_run.cpp
   src/platform_setup.cpp

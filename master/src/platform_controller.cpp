@@ -11,33 +11,53 @@ namespace {
 using kinematics::kLegCount;
 using kinematics::PoseVector;
 
-bool PosesAgree(const PoseVector& a, const PoseVector& b, double tolerance_m,
-                double tolerance_rad) noexcept {
-  return (a.head<3>() - b.head<3>()).norm() <= tolerance_m &&
-         (a.tail<3>() - b.tail<3>()).cwiseAbs().maxCoeff() <= tolerance_rad;
+PlatformSafetyConfig MakeSafetyConfig(const PlatformControllerConfig& config) noexcept {
+  PlatformSafetyConfig safety;
+  safety.min_length_m = config.actuators.min_length_m;
+  safety.max_length_m = config.actuators.max_length_m;
+  safety.soft_limit_margin_m = config.soft_limit_margin_m;
+  safety.max_following_error_m = config.max_following_error_m;
+  safety.max_disagreement_m = config.max_disagreement_m;
+  safety.max_disagreement_rad = config.max_disagreement_rad;
+  safety.fault_debounce_cycles = config.fault_debounce_cycles;
+  safety.setpoint_timeout_s = config.setpoint_timeout_s;
+  safety.enable_grace_cycles = config.enable_grace_cycles;
+  return safety;
+}
+
+// The tracked solve (extrapolated start, then the last pose), and should both fail for a
+// reason that depends on the start, one more from home. The tracker restarts at a pose found
+// from home; otherwise its failure stands, with the status of its last attempt.
+kinematics::FkResult SolveTracked(kinematics::ForwardKinematicsTracker& tracker,
+                                  const kinematics::Hexapod& hexapod,
+                                  const kinematics::LegLengths& lengths_m,
+                                  const PoseVector& home) noexcept {
+  const kinematics::FkResult tracked = tracker.Solve(hexapod, lengths_m);
+  const bool start_dependent = tracked.status == kinematics::FkStatus::kIterationLimit ||
+                               tracked.status == kinematics::FkStatus::kSingularJacobian ||
+                               tracked.status == kinematics::FkStatus::kInconsistentLengths;
+  if (tracked.converged() || !start_dependent || tracker.last_pose() == home) {
+    return tracked;
+  }
+  kinematics::FkResult from_home = kinematics::SolveForwardKinematics(hexapod, lengths_m, home);
+  from_home.iterations += tracked.iterations;
+  if (from_home.converged()) {
+    tracker.Restart(from_home.pose);
+    return from_home;
+  }
+  return tracked;
 }
 
 }  // namespace
 
-const char* FaultName(std::uint32_t fault_bit) noexcept {
-  switch (fault_bit) {
-    case kFaultDrive: return "drive";
-    case kFaultLimitSwitch: return "limit switch";
-    case kFaultSoftLimit: return "soft limit";
-    case kFaultFollowing: return "following error";
-    case kFaultMeasurementDisagree: return "encoder/potentiometer disagreement";
-    case kFaultEncoderKinematics: return "encoder forward kinematics";
-    case kFaultPotentiometer: return "potentiometer";
-    case kFaultStaleSetpoint: return "stale setpoint";
-    case kFaultOverrun: return "overrun streak";
-    case kFaultHoming: return "homing";
-    default: return "";
-  }
-}
-
 PlatformController::PlatformController(const PlatformControllerConfig& config,
                                        hw::LegDrives& drives, hw::Potentiometers& potentiometers)
-    : config_(config), drives_(drives), potentiometers_(potentiometers) {
+    : config_(config),
+      drives_(drives),
+      potentiometers_(potentiometers),
+      encoder_tracker_(config.home),
+      pot_tracker_(config.home),
+      safety_(MakeSafetyConfig(config)) {
   status_.feedback = config_.feedback;
   status_.encoder_pose = config_.home;
   status_.potentiometer_pose = config_.home;
@@ -62,29 +82,26 @@ void PlatformController::ReportOverrunStreak(int consecutive_overruns, int limit
   }
 }
 
-bool PlatformController::Debounced(int& counter, bool failing) const noexcept {
-  counter = failing ? counter + 1 : 0;
-  return counter >= config_.fault_debounce_cycles;
-}
-
-void PlatformController::Measure() noexcept {
+void PlatformController::MeasureEncoders() noexcept {
   for (int i = 0; i < kLegCount; ++i) {
     status_.encoder_legs_m[i] =
         feedback_[static_cast<std::size_t>(i)].encoder_travel_m + encoder_offset_m_[i];
   }
-  const kinematics::FkResult encoder_fk = kinematics::SolveForwardKinematics(
-      config_.actuators, status_.encoder_legs_m, status_.encoder_pose);
+  const kinematics::FkResult encoder_fk =
+      SolveTracked(encoder_tracker_, config_.actuators, status_.encoder_legs_m, config_.home);
   encoder_fk_ok_ = encoder_fk.converged();
   if (encoder_fk_ok_) {
     status_.encoder_pose = encoder_fk.pose;
   }
+}
 
+void PlatformController::MeasurePotentiometers() noexcept {
   pots_valid_ = std::all_of(pot_reading_.valid.begin(), pot_reading_.valid.end(),
                             [](bool valid) { return valid; });
   pot_fk_ok_ = false;
   if (pots_valid_) {
-    const kinematics::FkResult pot_fk = kinematics::SolveForwardKinematics(
-        config_.potentiometers, pot_reading_.lengths_m, status_.potentiometer_pose);
+    const kinematics::FkResult pot_fk =
+        SolveTracked(pot_tracker_, config_.potentiometers, pot_reading_.lengths_m, config_.home);
     status_.potentiometer_fk_iterations = pot_fk.iterations;
     status_.potentiometer_fk_residual_m2 = pot_fk.residual_m2;
     pot_fk_ok_ = pot_fk.converged();
@@ -96,10 +113,16 @@ void PlatformController::Measure() noexcept {
   }
 }
 
+void PlatformController::RestartTrackers() noexcept {
+  encoder_tracker_.Restart(status_.encoder_pose);
+  pot_tracker_.Restart(status_.potentiometer_pose);
+}
+
 void PlatformController::HoldDrives() noexcept {
   if (!quick_stopped_) {
-    drives_.Enable(false);
+    drive_power_ = DrivePower::kOff;
   }
+  commands_.fill(hw::LegDriveCommand{});
   for (control::PidState& pid : pids_) {
     control::PidDisable(pid);
   }
@@ -109,8 +132,10 @@ void PlatformController::HoldDrives() noexcept {
 
 void PlatformController::EnableDrives() noexcept {
   quick_stopped_ = false;
-  drives_.Enable(true);
+  drive_power_ = DrivePower::kOn;
   cycles_since_enable_ = 0;
+  // The platform starts from rest under the drives: the motion before says nothing of it.
+  RestartTrackers();
 }
 
 void PlatformController::StartLimiterAt(const PoseVector& pose) noexcept {
@@ -141,9 +166,11 @@ void PlatformController::Latch(std::uint32_t faults, bool hold_in_place) noexcep
   // A drive that tripped or went silent: the others stop on their own ramps rather than drop
   // onto their brakes at speed, and stay there (HoldDrives leaves them so).
   if ((faults & kFaultDrive) != 0 && !quick_stopped_) {
-    drives_.QuickStop();
+    drive_power_ = DrivePower::kQuickStop;
     quick_stopped_ = true;
   }
+  // The drives stop or brake: the motion the trackers extrapolate ends here.
+  RestartTrackers();
   if (hold_in_place) {
     HoldDrives();
     status_.mode = PlatformMode::kParked;
@@ -167,7 +194,10 @@ void PlatformController::RunHoming() noexcept {
     return;
   }
   encoder_offset_m_ = (homing_sum_m_ - homing_travel_sum_m_) / homing_count_;
-  Measure();  // the encoder pose with the offsets just found
+  // The encoder pose with the offsets just found, solved from the potentiometer pose: the
+  // encoder lengths have just jumped from bare travel to leg lengths.
+  encoder_tracker_.Restart(status_.potentiometer_pose);
+  MeasureEncoders();
   if (!encoder_fk_ok_) {
     Latch(kFaultHoming | kFaultEncoderKinematics, true);
     return;
@@ -217,63 +247,59 @@ void PlatformController::Track(const PoseVector& request,
     status_.velocity_commands_mps[i] = pid.output;
   }
   previous_leg_setpoints_m_ = setpoint_legs_.lengths_m;
-  drives_.Write(commands_);
 }
 
 void PlatformController::CheckSafety(double now_s) noexcept {
-  bool drive_fault = false;
-  bool limit_switch = false;
-  bool soft_limit = false;
-  bool not_following = false;
-  for (int i = 0; i < kLegCount; ++i) {
-    const hw::LegDriveFeedback& feedback = feedback_[static_cast<std::size_t>(i)];
-    drive_fault = drive_fault || feedback.fault ||
-                  (cycles_since_enable_ > config_.enable_grace_cycles && !feedback.enabled);
-    limit_switch = limit_switch || feedback.at_min_switch || feedback.at_max_switch;
-    const double length_m = status_.encoder_legs_m[i];
-    soft_limit = soft_limit ||
-                 length_m < config_.actuators.min_length_m + config_.soft_limit_margin_m ||
-                 length_m > config_.actuators.max_length_m - config_.soft_limit_margin_m;
-    const double measured_m = status_.feedback == FeedbackSource::kEncoder
-                                  ? length_m
-                                  : status_.potentiometer_legs_m[i];
-    not_following = not_following || std::abs(setpoint_legs_.lengths_m[i] - measured_m) >
-                                         config_.max_following_error_m;
-  }
-  std::uint32_t hold = kFaultNone;
-  hold |= drive_fault ? kFaultDrive : kFaultNone;
-  hold |= limit_switch ? kFaultLimitSwitch : kFaultNone;
-  hold |= soft_limit ? kFaultSoftLimit : kFaultNone;
-  hold |= Debounced(following_count_, not_following) ? kFaultFollowing : kFaultNone;
-  hold |= Debounced(encoder_fk_count_, !encoder_fk_ok_) ? kFaultEncoderKinematics : kFaultNone;
-  const bool pots_ok = pots_valid_ && pot_fk_ok_;
-  const bool disagree = pots_ok && !PosesAgree(status_.encoder_pose, status_.potentiometer_pose,
-                                               config_.max_disagreement_m,
-                                               config_.max_disagreement_rad);
-  hold |= Debounced(disagree_count_, disagree) ? kFaultMeasurementDisagree : kFaultNone;
-  if (hold != kFaultNone) {
-    Latch(hold, true);
+  PlatformSafetyTick tick;
+  tick.drives = feedback_;
+  tick.cycles_since_enable = cycles_since_enable_;
+  tick.encoder_legs_m = status_.encoder_legs_m;
+  tick.feedback_legs_m = status_.feedback == FeedbackSource::kEncoder
+                             ? status_.encoder_legs_m
+                             : status_.potentiometer_legs_m;
+  tick.setpoint_legs_m = setpoint_legs_.lengths_m;
+  tick.encoder_pose = status_.encoder_pose;
+  tick.potentiometer_pose = status_.potentiometer_pose;
+  tick.encoder_fk_ok = encoder_fk_ok_;
+  tick.potentiometers_ok = pots_valid_ && pot_fk_ok_;
+  tick.engaged = status_.mode == PlatformMode::kEngaged;
+  tick.have_setpoint = have_request_;
+  tick.setpoint_age_s = now_s - request_time_s_;
+  tick.overrun_streak = overrun_latched_request_;
+  const PlatformSafetyVerdict verdict = safety_.Check(tick);
+  if (verdict.hold != kFaultNone) {
+    Latch(verdict.hold, true);
     return;
   }
-
-  std::uint32_t park = kFaultNone;
-  if (Debounced(pot_count_, !pots_ok)) {
-    park |= kFaultPotentiometer;
+  if ((verdict.park & kFaultPotentiometer) != 0) {
     // Whichever measurement is still trusted: the encoders.
     status_.feedback = FeedbackSource::kEncoder;
     EnableLegPids();
   }
-  if (status_.mode == PlatformMode::kEngaged &&
-      (!have_request_ || now_s - request_time_s_ > config_.setpoint_timeout_s)) {
-    park |= kFaultStaleSetpoint;
-  }
-  if (overrun_latched_request_) {
-    park |= kFaultOverrun;
+  if ((verdict.park & kFaultOverrun) != 0) {
     overrun_latched_request_ = false;
   }
-  if (park != kFaultNone) {
-    Latch(park, false);
+  if (verdict.park != kFaultNone) {
+    Latch(verdict.park, false);
   }
+}
+
+void PlatformController::WriteDrives() noexcept {
+  switch (drive_power_) {
+    case DrivePower::kKeep:
+      break;
+    case DrivePower::kOn:
+      drives_.Enable(true);
+      break;
+    case DrivePower::kOff:
+      drives_.Enable(false);
+      break;
+    case DrivePower::kQuickStop:
+      drives_.QuickStop();
+      break;
+  }
+  drive_power_ = DrivePower::kKeep;
+  drives_.Write(commands_);
 }
 
 void PlatformController::Step(double now_s) noexcept {
@@ -293,19 +319,21 @@ void PlatformController::Step(double now_s) noexcept {
     potentiometers_.SetCommandedLengths(pot_reading_.lengths_m);
   }
   potentiometers_.Read(pot_reading_);
-  Measure();
+  MeasureEncoders();
+  MeasurePotentiometers();
 
   if (start_requested_.exchange(false) && status_.mode == PlatformMode::kOff) {
     status_.mode = PlatformMode::kHoming;
     homing_count_ = 0;
     homing_sum_m_.setZero();
     homing_travel_sum_m_.setZero();
+    RestartTrackers();
   }
   if (reset_requested_.exchange(false) && status_.mode == PlatformMode::kParked &&
       status_.faults != kFaultNone) {
     status_.faults = kFaultNone;
     status_.feedback = config_.feedback;
-    following_count_ = disagree_count_ = encoder_fk_count_ = pot_count_ = 0;
+    safety_.Reset();
     // A homing that failed leaves the leg lengths unknown: back to off, to home again.
     if (!homed_) {
       status_.mode = PlatformMode::kOff;
@@ -334,6 +362,10 @@ void PlatformController::Step(double now_s) noexcept {
     status_.mode = PlatformMode::kParking;
   }
 
+  if (status_.mode == PlatformMode::kEngaged || status_.mode == PlatformMode::kParking) {
+    CheckSafety(now_s);
+  }
+
   switch (status_.mode) {
     case PlatformMode::kOff:
     case PlatformMode::kParked:
@@ -345,18 +377,16 @@ void PlatformController::Step(double now_s) noexcept {
       break;
     case PlatformMode::kEngaged:
       Track(request_, config_.limits);
-      CheckSafety(now_s);
       break;
     case PlatformMode::kParking:
       Track(config_.home, config_.parking_limits);
-      CheckSafety(now_s);
-      if (status_.mode == PlatformMode::kParking && limiter_.pose == config_.home &&
-          limiter_.velocity.isZero() && AtHome()) {
+      if (limiter_.pose == config_.home && limiter_.velocity.isZero() && AtHome()) {
         HoldDrives();
         status_.mode = PlatformMode::kParked;
       }
       break;
   }
+  WriteDrives();
 }
 
 }  // namespace teleop::master

@@ -4,18 +4,26 @@
 /// read -> forward kinematics -> setpoint -> inverse kinematics -> PID -> write, and the
 /// state machine that homes, engages, parks and latches faults.
 ///
-/// Per cycle (Step):
+/// Per cycle (Step), in this order:
 /// 1. Read the six drives and the six potentiometers.
-/// 2. Encoder leg lengths (travel + the offset found by homing) -> forward kinematics on the
-///    actuator hexapod -> encoder pose; potentiometer lengths -> forward kinematics on the
-///    measurement hexapod -> potentiometer pose. Both warm-started from the last cycle.
-/// 3. The pose request (the setpoint source while engaged, home while parking) -> motion
-///    limits (Table 2; reduced limits while parking) -> pose setpoint -> inverse kinematics ->
-///    leg setpoints, their rates as velocity feed-forward, and optionally the inverse-dynamics
-///    forces as force feed-forward.
-/// 4. Per leg a position PID around the leg length, on the selected feedback: the encoder leg
-///    lengths, or the potentiometer pose through inverse kinematics (thesis 5.1 (a) and (b)).
-/// 5. Safety checks; a fault latches until Reset() and parks the platform.
+/// 2. Estimate: encoder leg lengths (travel + the offset found by homing) -> forward kinematics
+///    on the actuator hexapod -> encoder pose; potentiometer lengths -> forward kinematics on
+///    the measurement hexapod -> potentiometer pose. Each solve is tracked
+///    (kinematics::ForwardKinematicsTracker: started from the pose extrapolated from the last
+///    three); a failed solve is repeated from the last pose, then from home. The trackers
+///    restart from the measured pose whenever the motion is interrupted (homing, a latched
+///    fault, the drives switched on), so that no stale extrapolation carries over.
+/// 3. Requests (start, reset, engage, park) change the mode.
+/// 4. Safety checks (PlatformSafety: this cycle's readings and estimates against the setpoints
+///    last sent); a fault latches until Reset() and holds or parks the platform.
+/// 5. Compute: the pose request (the setpoint source while engaged, home while parking) ->
+///    motion limits (Table 2; reduced limits while parking) -> pose setpoint -> inverse
+///    kinematics -> leg setpoints, their rates as velocity feed-forward, and optionally the
+///    inverse-dynamics forces as force feed-forward; per leg a position PID around the leg
+///    length, on the selected feedback: the encoder leg lengths, or the potentiometer pose
+///    through inverse kinematics (thesis 5.1 (a) and (b)).
+/// 6. Write, once, at the end: the drives' power (on, off, quick stop) when it changes this
+///    cycle, then the six commands (zero while the platform is held).
 /// Nothing here allocates, blocks, logs or throws after construction: Step() is real-time safe.
 ///
 /// Faults and their reaction:
@@ -41,6 +49,7 @@
 #include "teleop/kinematics/inverse_kinematics.hpp"
 #include "teleop/master/hw/leg_drives.hpp"
 #include "teleop/master/hw/potentiometers.hpp"
+#include "teleop/master/platform_safety.hpp"
 
 namespace teleop::master {
 
@@ -51,24 +60,6 @@ enum class PlatformMode : std::uint8_t {
   kEngaged,   ///< following the setpoint source
   kParking,   ///< moving to home under the reduced limits
 };
-
-/// Latched fault bits.
-enum PlatformFault : std::uint32_t {
-  kFaultNone = 0,
-  kFaultDrive = 1u << 0,                 ///< a drive tripped
-  kFaultLimitSwitch = 1u << 1,           ///< a leg reached a hard-limit switch
-  kFaultSoftLimit = 1u << 2,             ///< a leg outside its soft limits
-  kFaultFollowing = 1u << 3,             ///< a leg not following its setpoint
-  kFaultMeasurementDisagree = 1u << 4,   ///< encoder and potentiometer poses disagree
-  kFaultEncoderKinematics = 1u << 5,     ///< forward kinematics of the encoder lengths failed
-  kFaultPotentiometer = 1u << 6,         ///< a potentiometer invalid, or its FK failed
-  kFaultStaleSetpoint = 1u << 7,         ///< the setpoint source went quiet while engaged
-  kFaultOverrun = 1u << 8,               ///< the loop overran its period too often in a row
-  kFaultHoming = 1u << 9,                ///< homing could not establish the leg lengths
-};
-
-/// A short name of one fault bit ("drive", "limit switch", ...), "" for none.
-[[nodiscard]] const char* FaultName(std::uint32_t fault_bit) noexcept;
 
 enum class FeedbackSource : std::uint8_t { kEncoder, kPotentiometer };
 
@@ -154,9 +145,15 @@ class PlatformController {
   [[nodiscard]] const PlatformStatus& status() const noexcept { return status_; }
 
  private:
-  void Measure() noexcept;
+  /// What the drives are told about their power stages at the end of a cycle.
+  enum class DrivePower : std::uint8_t { kKeep, kOn, kOff, kQuickStop };
+
+  void MeasureEncoders() noexcept;
+  void MeasurePotentiometers() noexcept;
+  void RestartTrackers() noexcept;
   void RunHoming() noexcept;
   void CheckSafety(double now_s) noexcept;
+  void WriteDrives() noexcept;
   void Latch(std::uint32_t faults, bool hold_in_place) noexcept;
   void Track(const kinematics::PoseVector& request, const control::MotionLimiterConfig& limits) noexcept;
   void HoldDrives() noexcept;
@@ -164,7 +161,6 @@ class PlatformController {
   void EnableLegPids() noexcept;
   void EnableDrives() noexcept;
   [[nodiscard]] bool AtHome() const noexcept;
-  bool Debounced(int& counter, bool failing) const noexcept;
 
   PlatformControllerConfig config_;
   hw::LegDrives& drives_;
@@ -178,6 +174,10 @@ class PlatformController {
 
   hw::LegDriveFeedbacks feedback_{};
   hw::LegDriveCommands commands_{};
+  DrivePower drive_power_ = DrivePower::kKeep;
+  kinematics::ForwardKinematicsTracker encoder_tracker_;
+  kinematics::ForwardKinematicsTracker pot_tracker_;
+  PlatformSafety safety_;
   hw::PotentiometerReading pot_reading_;
   kinematics::LegLengths encoder_offset_m_ = kinematics::LegLengths::Zero();
   bool encoder_fk_ok_ = true;
@@ -202,10 +202,6 @@ class PlatformController {
   kinematics::LegLengths homing_sum_m_ = kinematics::LegLengths::Zero();
   kinematics::Vector6d homing_travel_sum_m_ = kinematics::Vector6d::Zero();
 
-  int following_count_ = 0;
-  int disagree_count_ = 0;
-  int encoder_fk_count_ = 0;
-  int pot_count_ = 0;
   bool overrun_latched_request_ = false;
   bool homed_ = false;
   // The drives were quick-stopped and hold on their ramp: not switched off under it.
