@@ -1,5 +1,6 @@
 add_library(teleop_kinematics
   src/hexapod.cpp
+  src/home_pose.cpp
   src/inverse_kinematics.cpp
   src/forward_kinematics.cpp
   src/workspace.cpp)

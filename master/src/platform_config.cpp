@@ -8,6 +8,7 @@
 
 #include "teleop/core/config_reader.hpp"
 #include "teleop/core/units.hpp"
+#include "teleop/kinematics/home_pose.hpp"
 #include "teleop/kinematics/inverse_kinematics.hpp"
 #include "teleop/master/platform_bounds.hpp"
 
@@ -52,23 +53,15 @@ Eigen::Vector3d ReadVector3(ConfigMap& map, std::string_view key, NumberRange ra
   return {values[0], values[1], values[2]};
 }
 
-// The level, centred pose at which the legs are at mid-stroke. With the usual symmetric layout
-// every leg has the same horizontal span, so all six are at mid-stroke exactly; otherwise the
-// height is the one that puts their mean squared length at mid-stroke.
+// The level, centred pose at which the legs are at mid-stroke (kinematics::MidStrokeHeight).
 double MidStrokeHeight(ConfigMap& actuators_map, const kinematics::Hexapod& hexapod) {
-  const double mid_length_m = 0.5 * (hexapod.min_length_m + hexapod.max_length_m);
-  double mean_span_squared = 0.0;
-  for (std::size_t i = 0; i < kLegCount; ++i) {
-    mean_span_squared += (hexapod.p_BoBi_B[i] - hexapod.p_AoAi_A[i]).head<2>().squaredNorm();
-  }
-  mean_span_squared /= kLegCount;
-  const double height_squared = mid_length_m * mid_length_m - mean_span_squared;
-  if (!(height_squared > 0.0)) {
+  const double height_m = kinematics::MidStrokeHeight(hexapod);
+  if (!std::isfinite(height_m)) {
     actuators_map.Fail("max_length_m",
                        "the legs at mid-stroke are shorter than the joint circles are apart: "
                        "no level home pose exists");
   }
-  return std::sqrt(height_squared);
+  return height_m;
 }
 
 void CheckHomeWithinRange(ConfigMap& map, const kinematics::Hexapod& hexapod,

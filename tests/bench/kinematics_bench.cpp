@@ -1,4 +1,4 @@
-// Benchmarks of the kinematics on the loop path, on the default platform configuration:
+// Benchmarks of the kinematics on the loop path, on the thesis platform (tests/support):
 // inverse kinematics of one pose, forward kinematics warm-started from the pose 1 ms earlier
 // along a Table 2 motion (the 1 kHz measurement loop), and forward kinematics from home to
 // random Table 2 poses (start-up, or recovery after a lost pose).
@@ -19,11 +19,10 @@
 #include <benchmark/benchmark.h>
 
 #include "allocation_counter.hpp"
+#include "thesis_platform.hpp"
 
-#include "teleop/core/default_paths.hpp"
 #include "teleop/kinematics/forward_kinematics.hpp"
 #include "teleop/kinematics/inverse_kinematics.hpp"
-#include "teleop/master/platform_config.hpp"
 
 // Every allocation of the process goes through these, so the benchmarks can count the ones
 // made inside the timed loop. The count is process-wide state by nature.
@@ -33,11 +32,7 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-const master::PlatformConfig& Config() {
-  static const master::PlatformConfig config =
-      master::LoadPlatformConfig(DefaultConfigPath("platform.yaml"));
-  return config;
-}
+const testing::ThesisPlatform& Config() { return testing::Thesis(); }
 
 void SetCounters(benchmark::State& state, long newton_iterations, long allocations) {
   const auto solves = static_cast<double>(state.iterations());

@@ -14,7 +14,7 @@
 namespace teleop::kinematics {
 namespace {
 
-using testing::DefaultConfig;
+using testing::Thesis;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -29,18 +29,18 @@ void ExpectFailedCleanly(const FkResult& fk, FkStatus expected) {
 // The thesis geometry with a stroke so long that the range check lets anything through, so
 // that only the geometry can rule a leg set out.
 Hexapod LongStrokeActuators() {
-  Hexapod hexapod = DefaultConfig().actuators;
+  Hexapod hexapod = Thesis().actuators;
   hexapod.min_length_m = 0.05;
   hexapod.max_length_m = 5.0;
   return hexapod;
 }
 
 LegLengths HomeLengths() {
-  return LegLengthsAt(DefaultConfig().actuators, DefaultConfig().home);
+  return LegLengthsAt(Thesis().actuators, Thesis().home);
 }
 
 TEST(ForwardKinematicsFailure, NonFiniteZeroOrNegativeLengthsAreInvalidInput) {
-  const auto& config = DefaultConfig();
+  const auto& config = Thesis();
   for (const double bad : {kNaN, kInf, -kInf, 0.0, -0.823}) {
     for (int leg = 0; leg < kLegCount; ++leg) {
       LegLengths lengths = HomeLengths();
@@ -52,7 +52,7 @@ TEST(ForwardKinematicsFailure, NonFiniteZeroOrNegativeLengthsAreInvalidInput) {
 }
 
 TEST(ForwardKinematicsFailure, NonFiniteGuessIsInvalidInput) {
-  const auto& config = DefaultConfig();
+  const auto& config = Thesis();
   for (const double bad : {kNaN, kInf, -kInf}) {
     for (int axis = 0; axis < 6; ++axis) {
       PoseVector guess = config.home;
@@ -65,7 +65,7 @@ TEST(ForwardKinematicsFailure, NonFiniteGuessIsInvalidInput) {
 }
 
 TEST(ForwardKinematicsFailure, LengthsOutsideTheStrokeAreOutOfRange) {
-  const auto& config = DefaultConfig();
+  const auto& config = Thesis();
   const Hexapod& hexapod = config.actuators;
   for (int leg = 0; leg < kLegCount; ++leg) {
     for (const double bad : {hexapod.min_length_m - 2e-6, hexapod.max_length_m + 2e-6, 0.3, 1.5}) {
@@ -80,7 +80,7 @@ TEST(ForwardKinematicsFailure, LengthsOutsideTheStrokeAreOutOfRange) {
 TEST(ForwardKinematicsFailure, LengthsJustInsideTheRangeToleranceAreAccepted) {
   // The whole platform lifted until every leg is at max + 0.5 um: outside the stroke by less
   // than range_tolerance_m, so solved (the pose is real, the legs are just past the limit).
-  const auto& config = DefaultConfig();
+  const auto& config = Thesis();
   const Hexapod& hexapod = config.actuators;
   LegLengths lengths = LegLengths::Constant(hexapod.max_length_m + 0.5e-6);
   const FkResult fk = SolveForwardKinematics(hexapod, lengths, config.home);
@@ -95,14 +95,14 @@ TEST(ForwardKinematicsFailure, OneLegMuchLongerThanItsNeighboursAllowIsInconsist
   for (const double leg1 : {1.5, 2.0, 0.3}) {
     LegLengths lengths = HomeLengths();
     lengths[0] = leg1;
-    ExpectFailedCleanly(SolveForwardKinematics(hexapod, lengths, DefaultConfig().home),
+    ExpectFailedCleanly(SolveForwardKinematics(hexapod, lengths, Thesis().home),
                         FkStatus::kInconsistentLengths);
   }
 }
 
 TEST(ForwardKinematicsFailure, RandomInconsistentLegSetsAreNeverReportedAsConverged) {
   // A reachable pose's lengths with one leg pushed 0.4 to 1 m past what its neighbour allows.
-  const auto& config = DefaultConfig();
+  const auto& config = Thesis();
   const Hexapod hexapod = LongStrokeActuators();
   std::mt19937_64 rng(31337);
   std::uniform_int_distribution<int> pick_leg(0, kLegCount - 1);
@@ -132,14 +132,14 @@ TEST(ForwardKinematicsFailure, DegenerateHexapodIsSingular) {
     degenerate.p_BoBi_B[i] = Eigen::Vector3d::Zero();
   }
   const LegLengths lengths = LegLengths::Constant(0.9);
-  ExpectFailedCleanly(SolveForwardKinematics(degenerate, lengths, DefaultConfig().home),
+  ExpectFailedCleanly(SolveForwardKinematics(degenerate, lengths, Thesis().home),
                       FkStatus::kSingularJacobian);
 }
 
 TEST(ForwardKinematicsFailure, LengthsOfASingularPoseAreNeverReportedAsAPose) {
   // Yaw 90 deg at home height is a singularity of the thesis layout (see jacobian_test): the
   // lengths do not pin the pose down, so no guess nearby may come back "converged".
-  const auto& config = DefaultConfig();
+  const auto& config = Thesis();
   const Hexapod hexapod = LongStrokeActuators();
   PoseVector X_AB = config.home;
   X_AB[5] = std::numbers::pi / 2;
@@ -167,7 +167,7 @@ TEST(ForwardKinematicsFailure, LengthsOfASingularPoseAreNeverReportedAsAPose) {
 
 TEST(ForwardKinematicsFailure, AGuessAtAGimbalLockIsSingular) {
   // Pitch 90 deg: roll and yaw turn about the same axis, so two columns of A coincide.
-  const auto& config = DefaultConfig();
+  const auto& config = Thesis();
   PoseVector guess = config.home;
   guess[4] = std::numbers::pi / 2;
   PoseVector X_AB = config.home;

@@ -14,7 +14,7 @@
 namespace teleop::kinematics {
 namespace {
 
-using testing::DefaultConfig;
+using testing::Thesis;
 
 constexpr int kRoundTrips = 10000;
 
@@ -32,7 +32,7 @@ PoseError ErrorBetween(const PoseVector& a, const PoseVector& b) {
 // from a guess 5 mm and 1 deg per axis away (several cycles of the 1 kHz loop at Table 2
 // speeds).
 void ExpectRoundTrips(const Hexapod& hexapod, const std::string& name) {
-  const PoseVector& home = DefaultConfig().home;
+  const PoseVector& home = Thesis().home;
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   int solved = 0;
@@ -73,15 +73,15 @@ void ExpectRoundTrips(const Hexapod& hexapod, const std::string& name) {
 }
 
 TEST(ForwardKinematics, RoundTripsTheActuatorLegsOverTable2) {
-  ExpectRoundTrips(DefaultConfig().actuators, "actuators");
+  ExpectRoundTrips(Thesis().actuators, "actuators");
 }
 
 TEST(ForwardKinematics, RoundTripsThePotentiometersOverTable2) {
-  ExpectRoundTrips(DefaultConfig().potentiometers, "potentiometers");
+  ExpectRoundTrips(Thesis().potentiometers, "potentiometers");
 }
 
 TEST(ForwardKinematics, AtTheSolutionItStopsAtOnce) {
-  const auto& config = DefaultConfig();
+  const auto& config = Thesis();
   const FkResult fk = SolveForwardKinematics(
       config.actuators, LegLengthsAt(config.actuators, config.home), config.home);
   EXPECT_EQ(fk.status, FkStatus::kConverged);
@@ -90,7 +90,7 @@ TEST(ForwardKinematics, AtTheSolutionItStopsAtOnce) {
 }
 
 TEST(ForwardKinematics, ConvergesFromHomeForEveryReachableTable2Pose) {
-  const auto& config = DefaultConfig();
+  const auto& config = Thesis();
   const Hexapod& hexapod = config.actuators;
   std::mt19937_64 rng(1234);
   int solved = 0;
@@ -139,7 +139,7 @@ TEST(ForwardKinematics, ConvergesFromHomeForEveryReachableTable2Pose) {
 }
 
 TEST(ForwardKinematics, ConvergesFromHomeForThePotentiometersToo) {
-  const auto& config = DefaultConfig();
+  const auto& config = Thesis();
   const Hexapod& hexapod = config.potentiometers;
   std::mt19937_64 rng(99);
   int solved = 0;
@@ -163,7 +163,7 @@ TEST(ForwardKinematics, ConvergesFromHomeForThePotentiometersToo) {
 }
 
 TEST(ForwardKinematics, ReportsTheIterationLimit) {
-  const auto& config = DefaultConfig();
+  const auto& config = Thesis();
   PoseVector X_AB = config.home;
   X_AB << 0.1, -0.1, config.home[2] + 0.05, 0.2, -0.2, 0.3;
   FkOptions options;
@@ -193,7 +193,7 @@ PoseVector Table2MotionAt(const PoseVector& home, int sample) {
 // Along the motion, the extrapolated start converges in one Newton step on (nearly) every
 // sample, where the last pose needs two, to the same accuracy.
 TEST(ForwardKinematicsTracker, ConvergesInOneStepAlongATable2Motion) {
-  const auto& config = DefaultConfig();
+  const auto& config = Thesis();
   ForwardKinematicsTracker tracker{Table2MotionAt(config.home, 0)};
   int one_step = 0;
   int last_pose_iterations = 0;
@@ -230,7 +230,7 @@ TEST(ForwardKinematicsTracker, ConvergesInOneStepAlongATable2Motion) {
 // last pose when the extrapolated start fails. A failure keeps the last pose, and lengths
 // that no start can solve fail with the solver's own reason.
 TEST(ForwardKinematicsTracker, AJumpOrAFailureFallsBackToTheLastPose) {
-  const auto& config = DefaultConfig();
+  const auto& config = Thesis();
   ForwardKinematicsTracker tracker{config.home};
   for (int k = 1; k <= 3; ++k) {
     ASSERT_TRUE(tracker.Solve(config.actuators,

@@ -9,11 +9,11 @@
 namespace teleop::kinematics {
 namespace {
 
-using testing::DefaultConfig;
+using testing::Thesis;
 using testing::kReferenceHomeHeight_m;
 
-TEST(InverseKinematics, EveryActuatorLegIsAtMidStrokeAtTheConfiguredHome) {
-  const auto& config = DefaultConfig();
+TEST(InverseKinematics, EveryActuatorLegIsAtMidStrokeAtTheThesisHome) {
+  const auto& config = Thesis();
   EXPECT_NEAR(config.home[2], kReferenceHomeHeight_m, 1e-6);
   LegSolution legs;
   SolveInverseKinematics(config.actuators, config.home, legs);
@@ -60,7 +60,7 @@ TEST(InverseKinematics, YawOfNinetyDegreesMovesEachPlatformJointAQuarterTurn) {
 }
 
 TEST(InverseKinematics, LegsOutsideTheirStrokeAreFlagged) {
-  const auto& config = DefaultConfig();
+  const auto& config = Thesis();
   PoseVector X_AB = config.home;
   X_AB[2] += 0.2;  // 200 mm up: every leg past 0.948 m.
   LegSolution legs;

@@ -11,7 +11,7 @@
 namespace teleop::kinematics {
 namespace {
 
-using testing::DefaultConfig;
+using testing::Thesis;
 
 // Leg lengths for a position and rotation given directly (not as Euler angles).
 LegLengths LengthsAt(const Hexapod& hexapod, const Eigen::Vector3d& p_AoBo_A,
@@ -68,15 +68,15 @@ void ExpectJacobianMatchesFiniteDifferences(const Hexapod& hexapod, const PoseVe
 }
 
 TEST(LegJacobian, MatchesCentralFiniteDifferencesOfTheActuatorLegs) {
-  ExpectJacobianMatchesFiniteDifferences(DefaultConfig().actuators, DefaultConfig().home);
+  ExpectJacobianMatchesFiniteDifferences(Thesis().actuators, Thesis().home);
 }
 
 TEST(LegJacobian, MatchesCentralFiniteDifferencesOfThePotentiometers) {
-  ExpectJacobianMatchesFiniteDifferences(DefaultConfig().potentiometers, DefaultConfig().home);
+  ExpectJacobianMatchesFiniteDifferences(Thesis().potentiometers, Thesis().home);
 }
 
 TEST(LegJacobian, ConditionNumberAtHomeIsFiniteAndSmall) {
-  const auto& config = DefaultConfig();
+  const auto& config = Thesis();
   for (const Hexapod* hexapod : {&config.actuators, &config.potentiometers}) {
     LegSolution legs;
     SolveInverseKinematics(*hexapod, config.home, legs);
@@ -93,7 +93,7 @@ TEST(LegJacobian, ConditionNumberAtHomeIsFiniteAndSmall) {
 
 TEST(LegJacobian, ConditionNumberStaysNearFiftyInsideTable2) {
   // The figure inverse_kinematics.hpp states for the thesis platform (about 50).
-  const auto& config = DefaultConfig();
+  const auto& config = Thesis();
   std::mt19937_64 rng(7);
   double worst = 0.0;
   for (int n = 0; n < 2000; ++n) {
@@ -113,13 +113,13 @@ TEST(LegJacobian, ConditionNumberStaysNearFiftyInsideTable2) {
 }
 
 TEST(LegJacobian, DegenerateHexapodWithAllJointsAtOnePointIsSingular) {
-  Hexapod degenerate = DefaultConfig().actuators;
+  Hexapod degenerate = Thesis().actuators;
   for (std::size_t i = 0; i < kLegCount; ++i) {
     degenerate.p_AoAi_A[i] = Eigen::Vector3d::Zero();
     degenerate.p_BoBi_B[i] = Eigen::Vector3d::Zero();
   }
   LegSolution legs;
-  SolveInverseKinematics(degenerate, DefaultConfig().home, legs);
+  SolveInverseKinematics(degenerate, Thesis().home, legs);
   Matrix6d J;
   LegJacobian(legs, J);
   EXPECT_TRUE(IsSingular(J));
@@ -130,7 +130,7 @@ TEST(LegJacobian, PlatformTurnedUntilLegsAlignIsSingular) {
   // Turning the platform about z at home height the condition number climbs to a peak
   // (the classic rotational singularity of this 6-6 layout); find it by golden-section search on
   // 1/condition over yaw in [0, 180] deg and check it is flagged.
-  const auto& config = DefaultConfig();
+  const auto& config = Thesis();
   auto inverse_condition = [&](double yaw_rad) {
     PoseVector X_AB = config.home;
     X_AB[5] = yaw_rad;

@@ -15,17 +15,17 @@
 namespace teleop::kinematics {
 namespace {
 
-using testing::DefaultConfig;
+using testing::Thesis;
 
 constexpr std::array<const char*, 6> kAxisNames{"x", "y", "z", "roll", "pitch", "yaw"};
 
 std::array<NamedHexapod, 2> ThesisHexapods() {
-  return {NamedHexapod{"actuators", &DefaultConfig().actuators},
-          NamedHexapod{"potentiometers", &DefaultConfig().potentiometers}};
+  return {NamedHexapod{"actuators", &Thesis().actuators},
+          NamedHexapod{"potentiometers", &Thesis().potentiometers}};
 }
 
 PoseVector Along(const AxisExcursion& e, double excursion) {
-  PoseVector X_AB = DefaultConfig().home;
+  PoseVector X_AB = Thesis().home;
   X_AB[e.axis] += e.direction * excursion;
   return X_AB;
 }
@@ -33,7 +33,7 @@ PoseVector Along(const AxisExcursion& e, double excursion) {
 const std::array<AxisExcursion, 12>& ThesisWorkspace() {
   static const std::array<AxisExcursion, 12> excursions = [] {
     const auto hexapods = ThesisHexapods();
-    return AnalyzeWorkspace(hexapods, DefaultConfig().home);
+    return AnalyzeWorkspace(hexapods, Thesis().home);
   }();
   return excursions;
 }
@@ -50,7 +50,7 @@ bool SingularOrDeterminantFlipped(const Hexapod& hexapod, const PoseVector& X_AB
   Matrix6d J_home;
   Matrix6d J;
   LegSolution legs;
-  SolveInverseKinematics(hexapod, DefaultConfig().home, legs);
+  SolveInverseKinematics(hexapod, Thesis().home, legs);
   LegJacobian(legs, J_home);
   SolveInverseKinematics(hexapod, X_AB, legs);
   LegJacobian(legs, J);
@@ -120,7 +120,7 @@ TEST(Workspace, YawEndsAtTheRotationalSingularityGivenRoomToReachIt) {
   WorkspaceOptions options;
   options.max_rotation_rad = 2.5;
   const auto hexapods = ThesisHexapods();
-  const auto excursions = AnalyzeWorkspace(hexapods, DefaultConfig().home, options);
+  const auto excursions = AnalyzeWorkspace(hexapods, Thesis().home, options);
   ExpectEveryExcursionEndsAtItsLimit(excursions, options);
   for (const std::size_t k : {std::size_t{10}, std::size_t{11}}) {
     std::printf("yaw %s: %.6f deg, %s%s\n", k == 10 ? "+" : "-",
@@ -132,7 +132,7 @@ TEST(Workspace, YawEndsAtTheRotationalSingularityGivenRoomToReachIt) {
 }
 
 TEST(Workspace, CoversTable3AndIsComparedWithTable2) {
-  const auto& envelope = DefaultConfig().envelope;
+  const auto& envelope = Thesis().envelope;
   std::printf("%-6s %-4s %12s %10s %-15s %-4s %-4s %s\n", "axis", "dir", "excursion", "Table 2",
               "limited by", "leg", "end", "meets Table 2");
   int meets_table2 = 0;
@@ -166,7 +166,7 @@ TEST(Workspace, SearchBoundIsReportedWhenNoLimitIsMet) {
   options.max_translation_m = 0.01;
   options.max_rotation_rad = 0.01;
   const auto hexapods = ThesisHexapods();
-  for (const AxisExcursion& e : AnalyzeWorkspace(hexapods, DefaultConfig().home, options)) {
+  for (const AxisExcursion& e : AnalyzeWorkspace(hexapods, Thesis().home, options)) {
     EXPECT_EQ(e.limit.leg, -1);
     EXPECT_TRUE(e.limit.hexapod_name.empty());
     EXPECT_DOUBLE_EQ(e.excursion, 0.01);
@@ -175,8 +175,8 @@ TEST(Workspace, SearchBoundIsReportedWhenNoLimitIsMet) {
 
 TEST(Workspace, ASecondHexapodCanOnlyShrinkTheWorkspace) {
   const std::array<NamedHexapod, 1> actuators_only{
-      NamedHexapod{"actuators", &DefaultConfig().actuators}};
-  const auto alone = AnalyzeWorkspace(actuators_only, DefaultConfig().home);
+      NamedHexapod{"actuators", &Thesis().actuators}};
+  const auto alone = AnalyzeWorkspace(actuators_only, Thesis().home);
   const auto& both = ThesisWorkspace();
   for (std::size_t k = 0; k < both.size(); ++k) {
     EXPECT_LE(both[k].excursion, alone[k].excursion + 1e-9) << k;

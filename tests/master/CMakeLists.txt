@@ -1,5 +1,5 @@
 teleop_add_gtest(master_config_tests SOURCES platform_config_test.cpp platform_hardware_test.cpp
-  LIBS teleop::master_lib)
+  LIBS teleop::master_lib teleop::test_thesis_platform)
 target_compile_definitions(master_config_tests PRIVATE
   TELEOP_DEFAULT_PLATFORM_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml"
   TELEOP_DEFAULT_HARDWARE_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/hardware.yaml")
@@ -23,7 +23,9 @@ teleop_add_gtest(master_platform_tests SOURCES platform_acceptance_test.cpp
 target_compile_definitions(master_platform_tests PRIVATE
   TELEOP_DEFAULT_PLATFORM_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml")
 
-teleop_add_gtest(master_controller_tests SOURCES platform_controller_test.cpp platform_safety_test.cpp
+teleop_add_gtest(master_controller_tests
+  SOURCES platform_controller_test.cpp platform_controller_kinematics_test.cpp
+          platform_safety_test.cpp
   LIBS teleop::master_lib teleop::test_allocation_counter)
 target_compile_definitions(master_controller_tests PRIVATE
   TELEOP_DEFAULT_PLATFORM_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml"

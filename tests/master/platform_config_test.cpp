@@ -13,6 +13,7 @@
 #include "teleop/core/config_reader.hpp"
 #include "teleop/core/units.hpp"
 #include "teleop/kinematics/inverse_kinematics.hpp"
+#include "thesis_platform.hpp"
 
 namespace teleop::master {
 namespace {
@@ -283,6 +284,34 @@ TEST(PlatformConfigBounds, TheFaultDebounceIsBoundedInTime) {
 
 TEST(PlatformConfig, MissingFileIsAnError) {
   EXPECT_THROW((void)LoadPlatformConfig("/nonexistent/platform.yaml"), ConfigError);
+}
+
+// The kinematics tests run on the thesis platform typed in from its reference numbers; the
+// default configuration file must describe the same platform.
+TEST(PlatformConfig, TheDefaultFileIsTheThesisPlatformOfTheKinematicsTests) {
+  const PlatformConfig config = LoadPlatformConfig(kDefaultConfig);
+  const kinematics::testing::ThesisPlatform& thesis = kinematics::testing::Thesis();
+  const auto expect_same = [](const kinematics::Hexapod& file, const kinematics::Hexapod& typed,
+                              const char* name) {
+    for (std::size_t i = 0; i < kinematics::kLegCount; ++i) {
+      EXPECT_LT((file.p_AoAi_A[i] - typed.p_AoAi_A[i]).norm(), 1e-12) << name << " leg " << i;
+      EXPECT_LT((file.p_BoBi_B[i] - typed.p_BoBi_B[i]).norm(), 1e-12) << name << " leg " << i;
+    }
+    EXPECT_DOUBLE_EQ(file.min_length_m, typed.min_length_m) << name;
+    EXPECT_DOUBLE_EQ(file.max_length_m, typed.max_length_m) << name;
+  };
+  expect_same(config.actuators, thesis.actuators, "actuators");
+  expect_same(config.potentiometers, thesis.potentiometers, "potentiometers");
+  EXPECT_LT((config.home - thesis.home).cwiseAbs().maxCoeff(), 1e-12);
+  for (std::size_t axis = 0; axis < 6; ++axis) {
+    EXPECT_NEAR(config.envelope.axes[axis].displacement, thesis.envelope.axes[axis].displacement,
+                1e-12)
+        << axis;
+  }
+  EXPECT_NEAR(config.envelope.continuous_translation_m, thesis.envelope.continuous_translation_m,
+              1e-12);
+  EXPECT_NEAR(config.envelope.continuous_rotation_rad, thesis.envelope.continuous_rotation_rad,
+              1e-12);
 }
 
 }  // namespace

@@ -10,3 +10,9 @@ teleop_set_warnings(teleop_test_allocation_counter)
 add_library(teleop_test_scratch_dir INTERFACE)
 add_library(teleop::test_scratch_dir ALIAS teleop_test_scratch_dir)
 target_include_directories(teleop_test_scratch_dir INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# The thesis platform from its reference numbers, for tests of the math alone (header-only).
+add_library(teleop_test_thesis_platform INTERFACE)
+add_library(teleop::test_thesis_platform ALIAS teleop_test_thesis_platform)
+target_include_directories(teleop_test_thesis_platform INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(teleop_test_thesis_platform INTERFACE teleop::kinematics)

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "rotation.hpp"
+
 namespace teleop::kinematics {
 
 Hexapod MakeCircularHexapod(double base_radius_m,
@@ -22,19 +24,6 @@ Hexapod MakeCircularHexapod(double base_radius_m,
   return hexapod;
 }
 
-Eigen::Matrix3d RotationAB(const PoseVector& X_AB) noexcept {
-  const double cr = std::cos(X_AB[3]);
-  const double sr = std::sin(X_AB[3]);
-  const double cp = std::cos(X_AB[4]);
-  const double sp = std::sin(X_AB[4]);
-  const double cy = std::cos(X_AB[5]);
-  const double sy = std::sin(X_AB[5]);
-  Eigen::Matrix3d R_AB;
-  // Rz(yaw) * Ry(pitch) * Rx(roll), written out (thesis eq. 3.3.2-(1)).
-  R_AB << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
-      sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,      //
-      -sp, cp * sr, cp * cr;
-  return R_AB;
-}
+Eigen::Matrix3d RotationAB(const PoseVector& X_AB) noexcept { return detail::Rotation(X_AB); }
 
 }  // namespace teleop::kinematics

@@ -6,11 +6,13 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
+#include "rotation.hpp"
+
 namespace teleop::kinematics {
 
 void SolveInverseKinematics(const Hexapod& hexapod, const PoseVector& X_AB,
                             LegSolution& out) noexcept {
-  const Eigen::Matrix3d R_AB = RotationAB(X_AB);
+  const Eigen::Matrix3d R_AB = detail::Rotation(X_AB);
   const Eigen::Vector3d p_AoBo_A = X_AB.head<3>();
   out.reachable = true;
   for (int i = 0; i < kLegCount; ++i) {
@@ -29,7 +31,7 @@ void SolveInverseKinematics(const Hexapod& hexapod, const PoseVector& X_AB,
 }
 
 LegLengths LegLengthsAt(const Hexapod& hexapod, const PoseVector& X_AB) noexcept {
-  const Eigen::Matrix3d R_AB = RotationAB(X_AB);
+  const Eigen::Matrix3d R_AB = detail::Rotation(X_AB);
   const Eigen::Vector3d p_AoBo_A = X_AB.head<3>();
   LegLengths lengths;
   for (int i = 0; i < kLegCount; ++i) {

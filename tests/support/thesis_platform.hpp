@@ -1,6 +1,8 @@
 #pragma once
-// Test helpers: the thesis platform, from the default configuration file and from the
-// reference numbers directly, and seeded random poses of the Table 2 envelope.
+// Test helpers: the thesis platform from its reference numbers (Table 1, Table 2, Table 3 and
+// the layout assumptions of platform-and-vehicle.md), typed in here independently of
+// deploy/config/platform.yaml (master_config_tests checks that the file says the same), and
+// seeded random poses of the Table 2 envelope. Needs only teleop::kinematics.
 
 #include <array>
 #include <numbers>
@@ -9,18 +11,11 @@
 #include <Eigen/Core>
 
 #include "teleop/kinematics/hexapod.hpp"
-#include "teleop/master/platform_config.hpp"
+#include "teleop/kinematics/home_pose.hpp"
 
 namespace teleop::kinematics::testing {
 
 inline constexpr double kDeg = std::numbers::pi / 180.0;
-
-// deploy/config/platform.yaml, the project's default configuration (path set by CMake).
-inline const master::PlatformConfig& DefaultConfig() {
-  static const master::PlatformConfig config =
-      master::LoadPlatformConfig(TELEOP_TEST_PLATFORM_YAML);
-  return config;
-}
 
 inline std::array<double, kLegCount> Radians(const std::array<double, kLegCount>& degrees) {
   std::array<double, kLegCount> radians{};
@@ -30,8 +25,7 @@ inline std::array<double, kLegCount> Radians(const std::array<double, kLegCount>
   return radians;
 }
 
-// The actuated legs of Table 1 and the layout assumptions of platform-and-vehicle.md, typed in
-// here independently of the configuration file.
+// The actuated legs of Table 1 and the layout assumptions of platform-and-vehicle.md.
 inline Hexapod ReferenceActuators() {
   return MakeCircularHexapod(0.2125, Radians({10, 110, 130, 230, 250, 350}), 0.1625,
                              Radians({50, 70, 170, 190, 290, 310}), 0.698, 0.948);
@@ -48,6 +42,43 @@ inline constexpr double kReferenceHomeHeight_m = 0.811586;
 // Table 2: +-125 mm per translation, +-25 deg per rotation.
 inline constexpr double kTable2Translation_m = 0.125;
 inline constexpr double kTable2Rotation_rad = 25.0 * kDeg;
+
+// The motion envelope: Table 2's displacement per axis [x, y, z, roll, pitch, yaw] (m, rad)
+// and Table 3's minimum working space for continuous motion.
+struct ThesisEnvelope {
+  struct Axis {
+    double displacement = 0.0;
+  };
+  std::array<Axis, 6> axes{};
+  double continuous_translation_m = 0.0;
+  double continuous_rotation_rad = 0.0;
+};
+
+// The platform the kinematics tests run on: both hexapods, the home pose with every actuated
+// leg at mid-stroke, and the envelope.
+struct ThesisPlatform {
+  Hexapod actuators;
+  Hexapod potentiometers;
+  PoseVector home = PoseVector::Zero();
+  ThesisEnvelope envelope;
+};
+
+inline const ThesisPlatform& Thesis() {
+  static const ThesisPlatform platform = [] {
+    ThesisPlatform p;
+    p.actuators = ReferenceActuators();
+    p.potentiometers = ReferencePotentiometers();
+    p.home = MidStrokeHome(p.actuators);
+    for (int axis = 0; axis < 6; ++axis) {
+      p.envelope.axes[static_cast<std::size_t>(axis)].displacement =
+          axis < 3 ? kTable2Translation_m : kTable2Rotation_rad;
+    }
+    p.envelope.continuous_translation_m = 0.00225;
+    p.envelope.continuous_rotation_rad = 4.0 * kDeg;
+    return p;
+  }();
+  return platform;
+}
 
 // A pose drawn uniformly from the Table 2 envelope about `home`, all axes at once.
 inline PoseVector RandomTable2Pose(std::mt19937_64& rng, const PoseVector& home) {
