@@ -7,6 +7,8 @@
 
 #include <Eigen/Geometry>
 
+#include "rotation.hpp"
+
 namespace teleop::kinematics {
 namespace {
 
@@ -45,20 +47,12 @@ struct Evaluation {
 
 void Evaluate(const Hexapod& hexapod, const LegLengths& lengths_m, const PoseVector& a,
               Evaluation& out) noexcept {
-  const double cr = std::cos(a[3]);
-  const double sr = std::sin(a[3]);
-  const double cp = std::cos(a[4]);
-  const double sp = std::sin(a[4]);
-  const double cy = std::cos(a[5]);
-  const double sy = std::sin(a[5]);
-  Eigen::Matrix3d R_AB;
-  // Rz(yaw) * Ry(pitch) * Rx(roll), as RotationAB, reusing the sines and cosines.
-  R_AB << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
-      sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,      //
-      -sp, cp * sr, cp * cr;
+  // R_AB as RotationAB, keeping the sines and cosines for the pitch axis.
+  const detail::EulerSines t = detail::SinesOf(a);
+  const Eigen::Matrix3d R_AB = detail::Rotation(t);
   // Roll turns about B's x axis (R's first column), pitch about Rz(yaw) y, yaw about A's z.
   out.roll_axis_A = R_AB.col(0);
-  out.pitch_axis_A = {-sy, cy, 0.0};
+  out.pitch_axis_A = {-t.sy, t.cy, 0.0};
   const Eigen::Vector3d p_AoBo_A = a.head<3>();
   out.sum_abs_m2 = 0.0;
   out.sum_squares_m4 = 0.0;
