@@ -169,9 +169,10 @@ void PlatformController::Latch(std::uint32_t faults, bool hold_in_place) noexcep
     drive_power_ = DrivePower::kQuickStop;
     quick_stopped_ = true;
   }
-  // The drives stop or brake: the motion the trackers extrapolate ends here.
-  RestartTrackers();
   if (hold_in_place) {
+    // The drives brake: the motion the trackers extrapolate ends here. (Parking keeps the
+    // platform moving smoothly, so the trackers keep their history then.)
+    RestartTrackers();
     HoldDrives();
     status_.mode = PlatformMode::kParked;
   } else if (status_.mode == PlatformMode::kEngaged) {
@@ -271,8 +272,9 @@ void PlatformController::CheckSafety(double now_s) noexcept {
     Latch(verdict.hold, true);
     return;
   }
-  if ((verdict.park & kFaultPotentiometer) != 0) {
-    // Whichever measurement is still trusted: the encoders.
+  if ((verdict.park & kFaultPotentiometer) != 0 && status_.feedback != FeedbackSource::kEncoder) {
+    // Whichever measurement is still trusted: the encoders, switched to once (re-enabling the
+    // PIDs every cycle would reset them every cycle).
     status_.feedback = FeedbackSource::kEncoder;
     EnableLegPids();
   }
