@@ -2,6 +2,7 @@ add_library(teleop_core
   src/config_reader.cpp
   src/default_paths.cpp
   src/fresh_path.cpp
+  src/output_file.cpp
   src/wall_clock.cpp
   src/demand.cpp
   src/periodic_loop.cpp)

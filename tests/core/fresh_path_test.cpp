@@ -52,5 +52,10 @@ TEST_F(FreshPathTest, ADanglingSymlinkCountsAsTaken) {
   EXPECT_EQ(FreshPath(dir_ / "link.log", now_), dir_ / "link-20261218T171650Z.log");
 }
 
+TEST_F(FreshPathTest, ADeviceIsWrittenAsItIs) {
+  EXPECT_EQ(FreshPath("/dev/null", now_), fs::path{"/dev/null"});
+  EXPECT_EQ(FreshPath("/dev/full", now_), fs::path{"/dev/full"});
+}
+
 }  // namespace
 }  // namespace teleop

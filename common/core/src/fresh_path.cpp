@@ -11,6 +11,13 @@ std::filesystem::path FreshPath(const std::filesystem::path& requested,
   if (!std::filesystem::exists(std::filesystem::symlink_status(requested, error))) {
     return requested;
   }
+  // A device or a FIFO (/dev/null, a named pipe, /dev/stdout) is written as it is: writing
+  // it overwrites no earlier run.
+  const std::filesystem::file_status target = std::filesystem::status(requested, error);
+  if (std::filesystem::is_character_file(target) || std::filesystem::is_block_file(target) ||
+      std::filesystem::is_fifo(target)) {
+    return requested;
+  }
   const std::time_t seconds = std::chrono::system_clock::to_time_t(now);
   std::tm utc{};
   gmtime_r(&seconds, &utc);

@@ -10,7 +10,8 @@ namespace teleop {
 
 /// `requested` when nothing exists there; otherwise the same name with the UTC time inserted
 /// before the extension ("drive.csv" -> "drive-20261218T171650Z.csv", a folder "run" ->
-/// "run-20261218T171650Z"), and "-2", "-3", ... after it while that exists too. Checks the
+/// "run-20261218T171650Z"), and "-2", "-3", ... after it while that exists too. A device or a
+/// FIFO (or a link to one) is `requested` itself: writing it overwrites nothing. Checks the
 /// file system only (another process may still create the name before the caller does).
 [[nodiscard]] std::filesystem::path FreshPath(const std::filesystem::path& requested,
                                               std::chrono::system_clock::time_point now);
