@@ -203,8 +203,9 @@ int main(int argc, char** argv) {
   run->footer(
       "Exit status: 0 homed, engaged and parked (without --fault: with no fault latched); 1 it "
       "did not; 2 bad setup (configuration, a CAN interface, a drive that does not boot or "
-      "refuses its configuration, a bus plan over its load limit); 100 and up a bad command "
-      "line.");
+      "refuses its configuration, a bus plan over its load limit, --out not writable); 6 the run "
+      "folder could not be written in full (a full disk: the run goes on to park); 100 and up a "
+      "bad command line.");
   run->callback([&] {
     const teleop::master::PlatformConfig config = load_config();
     status = teleop::master::RunRunCommand(config, load_hardware(), run_options, std::cout);

@@ -3,15 +3,16 @@
 // emulator in-process on the in-process bus (--sim, the default). The driver controls come from
 // the scenario's timeline (a scripted driver) or, with --dds, from the master. Ends after
 // --duration (default: the scenario's) or on SIGINT/SIGTERM; a real vehicle (--can with --dds)
-// needs no scenario and then runs until a signal. Exit status: 0 after a run, 2 for a bad setup (configuration, scenario,
-// interface) and CLI11's for a bad command line.
+// needs no scenario and then runs until a signal. Exit status: 0 after a run, 2 for a bad setup
+// (configuration, scenario, interface, an output that cannot be created), 6 when an output
+// failed during the run (--log, --can-log, --summary: a full disk; the vehicle runs on and
+// the lost rows are counted) and CLI11's for a bad command line (docs/exit-statuses.md).
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -30,6 +31,7 @@
 #include "teleop/core/default_paths.hpp"
 #include "teleop/core/fresh_path.hpp"
 #include "teleop/core/latest_value.hpp"
+#include "teleop/core/output_file.hpp"
 #include "teleop/core/periodic_loop.hpp"
 #include "teleop/core/wall_clock.hpp"
 #include "teleop/dds/cli_options.hpp"
@@ -152,7 +154,8 @@ int Run(const Options& options) {
   std::optional<can::LoggingCanPort> logging_port;
   if (!options.can_log.empty()) {
     can_log.emplace(OutputPath(options.can_log, "--can-log"),
-                    emulator ? std::string{"sim"} : std::string(slave_port->name()));
+                    emulator ? std::string{"sim"} : std::string(slave_port->name()), 16384,
+                    &can::SystemWallClock, &std::cerr);
     logging_port.emplace(*slave_port, *can_log, !emulator);
   }
   can::CanPort& bus_port = logging_port ? static_cast<can::CanPort&>(*logging_port) : *slave_port;
@@ -182,16 +185,13 @@ int Run(const Options& options) {
   }
   slave::SlaveController controller(config, bus_port, *driver_source);
 
-  // Every output's name is settled before the run, so that one run's files share a timestamp.
-  const std::filesystem::path summary_path =
-      options.summary.empty() ? std::filesystem::path{} : OutputPath(options.summary, "--summary");
-  std::ofstream csv;
-  if (!options.log.empty()) {
-    const std::filesystem::path path = OutputPath(options.log, "--log");
-    csv.open(path);
-    if (!csv) throw std::runtime_error("cannot write the log file " + path.string() + " (--log)");
-  }
-  slave::StepLog log(options.log.empty() ? nullptr : &csv, std::cout);
+  // Every output is created before the run (a path that cannot be written is a bad setup
+  // found now, not after the run), so that one run's files also share a timestamp.
+  std::optional<OutputFile> summary;
+  if (!options.summary.empty()) summary.emplace(OutputPath(options.summary, "--summary"), "--summary");
+  std::optional<OutputFile> csv;
+  if (!options.log.empty()) csv.emplace(OutputPath(options.log, "--log"), "--log");
+  slave::StepLog log(csv ? &*csv : nullptr, std::cout, std::cerr);
 
   const auto period = std::chrono::nanoseconds{
       static_cast<std::int64_t>(std::llround(1e9 / config.loop_rate_hz))};
@@ -266,21 +266,33 @@ int Run(const Options& options) {
                   v.x_W_m, v.y_W_m, v.yaw_WV_rad, v.speed_mps);
     std::cout << line;
   }
+  int status = 0;
+  if (csv && csv->failed()) {
+    std::cerr << "teleop-slave: error: " << csv->error() << ": " << csv->lost_rows()
+              << " rows lost\n";
+    status = kExitOutputFailed;
+  }
   if (can_log) {
     std::cout << "teleop-slave: can log " << can_log->path().string()
-              << " frames=" << can_log->written() << " dropped=" << can_log->dropped()
-              << (can_log->ok() ? "" : " (writing failed: the file is incomplete)") << '\n';
-  }
-  if (!options.summary.empty()) {
-    std::ofstream summary(summary_path);
-    summary << log.summary().ToJson(log.dropped(), drops);
-    if (!summary.flush()) {
-      throw std::runtime_error("cannot write the summary " + summary_path.string());
+              << " frames=" << can_log->written() << " dropped=" << can_log->dropped() << '\n';
+    if (!can_log->ok()) {
+      std::cerr << "teleop-slave: error: " << can_log->error() << ": " << can_log->lost()
+                << " frames lost\n";
+      status = kExitOutputFailed;
     }
-    std::cout << "teleop-slave: summary in " << summary_path.string() << '\n';
+  }
+  if (summary) {
+    try {
+      summary->Write(log.summary().ToJson(log.dropped(), drops));
+      summary->Close();
+      std::cout << "teleop-slave: summary in " << summary->path().string() << '\n';
+    } catch (const OutputError& error) {
+      std::cerr << "teleop-slave: error: " << error.what() << '\n';
+      status = kExitOutputFailed;
+    }
   }
   std::cout.flush();
-  return 0;
+  return status;
 }
 
 }  // namespace

@@ -43,14 +43,15 @@ std::string FaultNames(std::uint32_t faults) {
   return out.empty() ? "none" : out;
 }
 
-StepLog::StepLog(std::ostream* csv, std::ostream& events, std::size_t capacity)
-    : csv_(csv), events_(events), ring_(capacity) {
+StepLog::StepLog(OutputFile* csv, std::ostream& events, std::ostream& warnings,
+                 std::size_t capacity)
+    : csv_(csv), events_(events), warnings_(warnings), ring_(capacity) {
   if (csv_ != nullptr) {
     // The decoded signal values carry the DBC's signal names (for the cross-check with
     // candump's log decoded by independent tools), prefixed by their message.
     // unix_time_s (the wall clock, s since the epoch, to the microsecond) lines this log up
     // with the master's platform.csv in PlotJuggler.
-    *csv_ << "t_s,unix_time_s,mode,stop_cause,latched_faults,throttle_applied,steering_setpoint_rad,"
+    WriteCsv("t_s,unix_time_s,mode,stop_cause,latched_faults,throttle_applied,steering_setpoint_rad,"
              "SteeringCommand.road_wheel_angle_rad,brake_fraction,brake_cable_setpoint_m,"
              "BrakeCommand.cable_position_m,BrakeCommand.emergency_brake,DriveCommand.accelerator,"
              "speed_mps,deceleration_mps2,"
@@ -64,7 +65,7 @@ StepLog::StepLog(std::ostream* csv, std::ostream& events, std::size_t capacity)
              "ImuAngularRate.w_x_radps,ImuAngularRate.w_y_radps,ImuAngularRate.w_z_radps,"
              "LaserRange.forward_valid,LaserRange.forward_range_m,"
              "UltrasonicRanges.front_left_range_m,UltrasonicRanges.front_right_range_m,"
-             "UltrasonicRanges.rear_left_range_m,UltrasonicRanges.rear_right_range_m\n";
+             "UltrasonicRanges.rear_left_range_m,UltrasonicRanges.rear_right_range_m\n");
   }
   thread_ = std::thread([this] { Run(); });
 }
@@ -74,8 +75,16 @@ StepLog::~StepLog() { Stop(); }
 void StepLog::Stop() {
   stop_.store(true);
   if (thread_.joinable()) thread_.join();
-  if (csv_ != nullptr) csv_->flush();
+  if (csv_ != nullptr && !csv_->TryClose()) WriteCsv({});
   events_.flush();
+}
+
+void StepLog::WriteCsv(std::string_view row) {
+  if (csv_->WriteRow(row) || csv_failure_reported_) return;
+  // Once, at the failure: the run goes on (the log must not stop the vehicle).
+  warnings_ << "teleop-slave: warning: " << csv_->error()
+            << "; the vehicle runs on, later rows are counted as lost" << std::endl;
+  csv_failure_reported_ = true;
 }
 
 void StepLog::Run() {
@@ -87,6 +96,8 @@ void StepLog::Run() {
       Write(r);
     }
     if (!any) {
+      // Rows reach the file while the run goes on, and a full disk is noticed within a tick.
+      if (csv_ != nullptr && !csv_->TryFlush()) WriteCsv({});
       if (stop_.load()) return;
       // The log thread may wait: it is not the loop.
       std::this_thread::sleep_for(std::chrono::milliseconds{10});
@@ -172,7 +183,7 @@ void StepLog::Write(const StepRecord& record) {
       m.imu_angular_rate.w_z_radps, m.laser.forward.valid ? 1 : 0, range(m.laser.forward),
       range(m.ultrasonic.front_left), range(m.ultrasonic.front_right),
       range(m.ultrasonic.rear_left), range(m.ultrasonic.rear_right));
-  *csv_ << row;
+  WriteCsv(row);
 }
 
 }  // namespace teleop::slave

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "run_summary.hpp"
+#include "teleop/core/output_file.hpp"
 #include "teleop/core/spsc_queue.hpp"
 #include "teleop/slave/slave_controller.hpp"
 
@@ -22,10 +23,13 @@ namespace teleop::slave {
 /// Names of the latched fault bits, e.g. "feedback_timeout:brake,e2e:steering".
 [[nodiscard]] std::string FaultNames(std::uint32_t faults);
 
-/// The log thread: CSV rows to `csv` (if any), mode changes to `events`.
+/// The log thread: CSV rows to `csv` (if any), mode changes to `events`. A CSV that fails (a
+/// full disk) never stops the vehicle: the log says so once on `warnings`, writes no more rows
+/// and counts them (csv->lost_rows()).
 class StepLog {
  public:
-  StepLog(std::ostream* csv, std::ostream& events, std::size_t capacity = 8192);
+  StepLog(OutputFile* csv, std::ostream& events, std::ostream& warnings,
+          std::size_t capacity = 8192);
   ~StepLog();
   StepLog(const StepLog&) = delete;
   StepLog& operator=(const StepLog&) = delete;
@@ -38,7 +42,8 @@ class StepLog {
       dropped_.fetch_add(1, std::memory_order_relaxed);
     }
   }
-  /// Writes what is left and joins the thread.
+  /// Writes what is left, joins the thread and closes the CSV (csv->failed() says whether
+  /// all of it was written).
   void Stop();
   [[nodiscard]] std::uint64_t dropped() const noexcept { return dropped_.load(); }
   /// The loop time of the first record (times in the log count from it); read after Stop().
@@ -51,8 +56,12 @@ class StepLog {
   void Write(const StepRecord& record);
   void ReportCommandPath(const SupervisorOutput& s, double t_s);
 
-  std::ostream* csv_;
+  void WriteCsv(std::string_view row);
+
+  OutputFile* csv_;
   std::ostream& events_;
+  std::ostream& warnings_;
+  bool csv_failure_reported_ = false;
   SpscQueue<StepRecord> ring_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> dropped_{0};

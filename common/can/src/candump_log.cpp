@@ -3,10 +3,10 @@
 #include <array>
 #include <atomic>
 #include <cstdio>
-#include <fstream>
 #include <optional>
 #include <thread>
 
+#include "teleop/core/output_file.hpp"
 #include "teleop/core/spsc_queue.hpp"
 #include "teleop/core/wall_clock.hpp"
 
@@ -53,29 +53,39 @@ struct Stamped {
 // two threads and each queue has one producer; the writer merges them in time order.
 struct CandumpLog::Impl {
   Impl(const std::filesystem::path& file_path, std::string interface, std::size_t capacity,
-       WallClock wall_clock)
+       WallClock wall_clock, std::ostream* warnings_stream)
       : path(file_path),
         interface_name(std::move(interface)),
         clock(wall_clock),
+        warnings(warnings_stream),
         sent(capacity),
         received(capacity) {}
 
   std::filesystem::path path;
   std::string interface_name;
   WallClock clock;
+  std::ostream* warnings;
   SpscQueue<Stamped> sent;
   SpscQueue<Stamped> received;
-  std::ofstream file;
+  std::optional<OutputFile> file;
   std::atomic<bool> stop{false};
   std::atomic<std::uint64_t> dropped{0};
-  std::atomic<std::uint64_t> written{0};
+  std::atomic<std::uint64_t> given{0};  // lines handed to the file
   std::atomic<bool> ok{true};
   std::thread thread;
 
   void Write(const Stamped& item) {
-    file << CandumpLogLine(item.frame, interface_name, item.unix_time) << '\n';
-    if (!file.good()) ok.store(false);
-    written.fetch_add(1, std::memory_order_relaxed);
+    given.fetch_add(1, std::memory_order_relaxed);
+    if (!file->WriteRow(CandumpLogLine(item.frame, interface_name, item.unix_time) + '\n')) {
+      Failed();
+    }
+  }
+
+  // Once, at the failure: the bus runs on without its log.
+  void Failed() {
+    if (!ok.exchange(false) || warnings == nullptr) return;
+    *warnings << "warning: " << file->error() << "; the CAN log stops, later frames are "
+              << "counted as lost" << std::endl;
   }
 
   // A frame is queued just after its Send or Receive returns, so once a held frame is this old
@@ -110,21 +120,21 @@ struct CandumpLog::Impl {
         continue;
       }
       if (stopping) break;
-      file.flush();
+      if (!file->TryFlush()) Failed();
       // The writer may wait: it is not the loop.
       std::this_thread::sleep_for(std::chrono::milliseconds{10});
     }
-    file.flush();
-    if (!file.good()) ok.store(false);
+    if (!file->TryClose()) Failed();
   }
 };
 
 CandumpLog::CandumpLog(const std::filesystem::path& path, std::string interface_name,
-                       std::size_t capacity, WallClock clock)
-    : impl_(std::make_unique<Impl>(path, std::move(interface_name), capacity, clock)) {
-  impl_->file.open(path, std::ios::out | std::ios::trunc);
-  if (!impl_->file) {
-    throw CanSetupError("cannot create the CAN log " + path.string());
+                       std::size_t capacity, WallClock clock, std::ostream* warnings)
+    : impl_(std::make_unique<Impl>(path, std::move(interface_name), capacity, clock, warnings)) {
+  try {
+    impl_->file.emplace(path, "the CAN log");
+  } catch (const std::runtime_error& error) {
+    throw CanSetupError(error.what());
   }
   impl_->thread = std::thread([this] { impl_->Run(); });
 }
@@ -146,9 +156,13 @@ void CandumpLog::Stop() {
   if (impl_->thread.joinable()) impl_->thread.join();
 }
 
-std::uint64_t CandumpLog::written() const noexcept { return impl_->written.load(); }
+std::uint64_t CandumpLog::written() const noexcept {
+  return impl_->given.load() - (impl_->ok.load() ? 0 : impl_->file->lost_rows());
+}
 std::uint64_t CandumpLog::dropped() const noexcept { return impl_->dropped.load(); }
 bool CandumpLog::ok() const noexcept { return impl_->ok.load(); }
+std::uint64_t CandumpLog::lost() const noexcept { return impl_->file->lost_rows(); }
+std::string CandumpLog::error() const { return impl_->file->error(); }
 const std::filesystem::path& CandumpLog::path() const noexcept { return impl_->path; }
 
 LoggingCanPort::LoggingCanPort(CanPort& inner, CandumpLog& log,

@@ -66,6 +66,9 @@ struct RunSummary {
   double max_leg_length_m = 0.0;
   std::uint64_t cycles = 0;
   std::string plot_error;  ///< why plots are missing, empty when they were made
+  /// What of the run folder could not be written (a full disk: the CSV, plots.gp), with its
+  /// path and the reason; empty when everything was written.
+  std::string output_error;
   /// What the tracking figures compare with the command: the simulation's true pose, or, on
   /// the CANopen drives, the encoder pose (the truth is in another process).
   std::string tracking_reference = "true pose";
@@ -97,7 +100,8 @@ struct RunSummary {
                                                const PlatformHardwareConfig& hardware,
                                                const RunOptions& options, std::ostream& log);
 
-/// The command: runs, writes the run folder, prints the summary. Returns the exit status.
+/// The command: runs, writes the run folder, prints the summary. Returns the exit status (6,
+/// kExitOutputFailed, when the run folder could not be written in full).
 int RunRunCommand(const PlatformConfig& config, const PlatformHardwareConfig& hardware,
                   const RunOptions& options, std::ostream& out);
 

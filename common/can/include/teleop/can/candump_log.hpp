@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <ostream>
 #include <string>
 #include <string_view>
 
@@ -37,10 +38,13 @@ using WallClock = std::chrono::nanoseconds (*)() noexcept;
 /// Writes the frames it is given to a file in candump's log format.
 class CandumpLog {
  public:
-  /// Creates `path` (which must not exist: the caller picks a fresh name) and starts the
-  /// writer thread. Throws CanSetupError naming the file when it cannot be created.
+  /// Creates `path` (the caller picks a fresh name) and starts the writer thread. Throws
+  /// CanSetupError naming the file and the reason when it cannot be created. A write that
+  /// fails later (a full disk) stops the writing, is said once on `warnings` (when given) and
+  /// the frames after it are counted in lost().
   CandumpLog(const std::filesystem::path& path, std::string interface_name,
-             std::size_t capacity = 16384, WallClock clock = &SystemWallClock);
+             std::size_t capacity = 16384, WallClock clock = &SystemWallClock,
+             std::ostream* warnings = nullptr);
   ~CandumpLog();
   CandumpLog(const CandumpLog&) = delete;
   CandumpLog& operator=(const CandumpLog&) = delete;
@@ -55,11 +59,16 @@ class CandumpLog {
   /// Writes what is queued, flushes and joins the writer. Idempotent.
   void Stop();
 
+  /// Frames in the file (while it runs: handed to it); exact after Stop().
   [[nodiscard]] std::uint64_t written() const noexcept;
   /// Frames lost to a full queue.
   [[nodiscard]] std::uint64_t dropped() const noexcept;
   /// False once a write to the file failed (a full disk): the lines after it are lost.
   [[nodiscard]] bool ok() const noexcept;
+  /// Frames lost to a failed write; read after Stop().
+  [[nodiscard]] std::uint64_t lost() const noexcept;
+  /// The failure's sentence (path and reason), or ""; read after Stop().
+  [[nodiscard]] std::string error() const;
   [[nodiscard]] const std::filesystem::path& path() const noexcept;
 
  private:
