@@ -926,7 +926,10 @@ DriveSummary RunDrive(const PlatformConfig& base_config, const DriveOptions& opt
     summary.run_folder = record->dir();
     summary.plots_skipped = record->plots_skipped();
     summary.plot_error = record->Finish(summary);
-    if (!summary.plot_error.empty()) {
+    if (record->output_failed()) {
+      summary.verdict = {kExitOutputFailed,
+                         "the run folder could not be written in full: " + summary.plot_error};
+    } else if (!summary.plot_error.empty()) {
       summary.verdict = {kDriveExitFailed, "the run folder's plots failed"};
     }
   }

@@ -87,40 +87,35 @@ DriveRecord::DriveRecord(std::filesystem::path dir, std::string gnuplot,
     throw std::runtime_error("cannot create the run folder " + dir_.string() + " (--out): " +
                              (error ? error.message() : std::string{"not a directory"}));
   }
-  const std::filesystem::path csv_path = dir_ / "platform.csv";
-  csv_.open(csv_path);
-  if (!csv_) {
-    throw std::runtime_error("cannot write " + csv_path.string() + " (--out): the run folder " +
-                             "is not writable");
-  }
+  csv_file_.emplace(dir_ / "platform.csv", "--out");
   if (!plots_skipped_.empty()) {
     log_ << "teleop-master drive: plots skipped: " << plots_skipped_
          << " (--gnuplot); the CSV and the summary are written" << std::endl;
   }
-  csv_.precision(10);
-  csv_ << "t_s,unix_time_s,mode,latched_faults,cue_fresh,cue_engagement,vehicle_age_ms";
+  std::ostream& csv = csv_file_->stream();
+  csv.precision(10);
+  csv << "t_s,unix_time_s,mode,latched_faults,cue_fresh,cue_engagement,vehicle_age_ms";
   for (const char* axis : {"x", "y", "z"}) {
-    csv_ << ",specific_force_" << axis << "_mps2";
+    csv << ",specific_force_" << axis << "_mps2";
   }
   for (const char* axis : {"x", "y", "z"}) {
-    csv_ << ",angular_rate_" << axis << "_radps";
+    csv << ",angular_rate_" << axis << "_radps";
   }
   for (const char* group : {"cmd", "enc", "pot"}) {
     for (const char* axis : {"x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"}) {
-      csv_ << ',' << group << '_' << axis;
+      csv << ',' << group << '_' << axis;
     }
   }
   for (const char* group : {"leg_cmd", "leg_enc"}) {
     for (int leg = 1; leg <= 6; ++leg) {
-      csv_ << ',' << group << leg << "_m";
+      csv << ',' << group << leg << "_m";
     }
   }
-  csv_ << ",requested_throttle_fraction,requested_brake_fraction,requested_steering_angle_rad,"
-          "requested_gear,requested_enable,requested_emergency_stop\n";
-  csv_.flush();
-  if (!csv_) {
-    throw std::runtime_error("cannot write " + csv_path.string() + " (--out)");
-  }
+  csv << ",requested_throttle_fraction,requested_brake_fraction,requested_steering_angle_rad,"
+         "requested_gear,requested_enable,requested_emergency_stop\n";
+  // A file system that takes nothing (full already) fails now, before anything moves: a bad
+  // setup like a folder that cannot be written.
+  if (!csv_file_->TryFlush()) throw std::runtime_error(csv_file_->error());
 }
 
 void DriveRecord::SetDriveStart(std::chrono::steady_clock::time_point start) noexcept {
@@ -147,31 +142,37 @@ void DriveRecord::Append(const LoopSnapshot& snapshot,
   FormatUnixTime(std::chrono::duration_cast<std::chrono::nanoseconds>(
                      std::chrono::duration<double>(snapshot.now_s + unix_offset_s)),
                  unix_time);
-  csv_ << snapshot.now_s - start_s_ << ',' << unix_time << ',' << PlatformModeName(snapshot.mode)
+  std::ostream& csv = csv_file_->stream();
+  csv << snapshot.now_s - start_s_ << ',' << unix_time << ',' << PlatformModeName(snapshot.mode)
        << ',' << snapshot.faults << ',' << (snapshot.cue_fresh ? 1 : 0) << ',' << snapshot.cue_engagement
        << ',';
   if (std::isfinite(snapshot.vehicle_age_s)) {
-    csv_ << snapshot.vehicle_age_s * 1e3;
+    csv << snapshot.vehicle_age_s * 1e3;
   }
   if (snapshot.vehicle_samples > 0) {
-    WriteArray(csv_, snapshot.cue_specific_force_V_mps2);
-    WriteArray(csv_, snapshot.cue_angular_rate_V_radps);
+    WriteArray(csv, snapshot.cue_specific_force_V_mps2);
+    WriteArray(csv, snapshot.cue_angular_rate_V_radps);
   } else {
-    csv_ << ",,,,,,";  // no vehicle state yet: no cue input, rather than a made-up zero
+    csv << ",,,,,,";  // no vehicle state yet: no cue input, rather than a made-up zero
   }
-  WriteArray(csv_, snapshot.commanded_pose);
-  WriteArray(csv_, snapshot.encoder_pose);
-  WriteArray(csv_, snapshot.potentiometer_pose);
-  WriteArray(csv_, snapshot.commanded_legs_m);
-  WriteArray(csv_, snapshot.encoder_legs_m);
+  WriteArray(csv, snapshot.commanded_pose);
+  WriteArray(csv, snapshot.encoder_pose);
+  WriteArray(csv, snapshot.potentiometer_pose);
+  WriteArray(csv, snapshot.commanded_legs_m);
+  WriteArray(csv, snapshot.encoder_legs_m);
   if (requested) {
-    csv_ << ',' << requested->throttle_fraction << ',' << requested->brake_fraction << ','
+    csv << ',' << requested->throttle_fraction << ',' << requested->brake_fraction << ','
          << requested->steering_angle_rad << ',' << static_cast<int>(requested->gear) << ','
          << (requested->enable ? 1 : 0) << ',' << (requested->emergency_stop ? 1 : 0);
   } else {
-    csv_ << ",,,,,,";
+    csv << ",,,,,,";
   }
-  csv_ << '\n';
+  csv << '\n';
+  if (csv_file_->failed() && !csv_failure_reported_) {
+    log_ << "teleop-master drive: warning: " << csv_file_->error()
+         << "; the drive goes on, later rows are counted as lost" << std::endl;
+    csv_failure_reported_ = true;
+  }
 }
 
 std::string MasterSummaryJson(const DriveSummary& summary) {
@@ -224,28 +225,33 @@ std::string MasterSummaryJson(const DriveSummary& summary) {
 }
 
 std::string DriveRecord::Finish(const DriveSummary& summary) {
-  csv_.flush();
-  const bool csv_written = static_cast<bool>(csv_);
-  csv_.close();
-  {
-    std::ofstream json(dir_ / "master_summary.json");
-    json << MasterSummaryJson(summary);
-    if (!json) {
-      return "cannot write " + (dir_ / "master_summary.json").string();
-    }
+  std::string csv_failure;
+  if (!csv_file_->TryClose()) {
+    csv_failure =
+        csv_file_->error() + ": " + std::to_string(csv_file_->lost_rows()) + " rows lost";
   }
-  if (!csv_written) {
-    return "writing " + (dir_ / "platform.csv").string() + " failed (the disk full?)";
+  // One file of the folder, created, written and closed; a failure's sentence, or "".
+  const auto write = [](const std::filesystem::path& path, const std::string& text) {
+    try {
+      OutputFile file(path, path.filename().string());
+      file.Write(text);
+      file.Close();
+      return std::string{};
+    } catch (const std::exception& error) {
+      return std::string{error.what()};
+    }
+  };
+  const std::string summary_failure = write(dir_ / "master_summary.json", MasterSummaryJson(summary));
+  if (!csv_failure.empty() || !summary_failure.empty()) {
+    output_failed_ = true;
+    return csv_failure.empty() ? summary_failure : csv_failure;
   }
   // The script is written either way: with gnuplot installed later, `gnuplot plots.gp` in the
   // folder makes the plots.
   const std::filesystem::path script_path = dir_ / "plots.gp";
-  {
-    std::ofstream script(script_path);
-    script << WritePlotScript(summary);
-    if (!script) {
-      return "cannot write " + script_path.string();
-    }
+  if (std::string failure = write(script_path, WritePlotScript(summary)); !failure.empty()) {
+    output_failed_ = true;
+    return failure;
   }
   if (!plots_skipped_.empty()) {
     log_ << "teleop-master drive: plots skipped (" << plots_skipped_ << "): "

@@ -19,13 +19,13 @@
 
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <ostream>
 #include <string>
 
 #include "drive_command.hpp"
 #include "drive_loop.hpp"
+#include "teleop/core/output_file.hpp"
 #include "teleop/master/platform_config.hpp"
 #include "teleop/messages/driver_controls.hpp"
 
@@ -57,9 +57,13 @@ class DriveRecord {
               const std::optional<messages::DriverControls>& requested = std::nullopt);
 
   /// Closes platform.csv, writes master_summary.json and the plots (skipped without gnuplot).
-  /// Returns an empty string, or what failed: writing the CSV or the summary, or gnuplot (the
-  /// summary is written whenever it can be).
+  /// Returns an empty string, or what failed: writing the CSV, the summary or plots.gp (with
+  /// the path and the reason; output_failed() is then true), or gnuplot (the summary is
+  /// written whenever it can be).
   [[nodiscard]] std::string Finish(const DriveSummary& summary);
+  /// Whether a file of the folder could not be written in full (a full disk), as opposed to
+  /// gnuplot failing.
+  [[nodiscard]] bool output_failed() const noexcept { return output_failed_; }
 
   [[nodiscard]] const std::filesystem::path& dir() const noexcept { return dir_; }
   /// Why the plots are skipped (gnuplot missing), or empty.
@@ -75,7 +79,9 @@ class DriveRecord {
   double leg_min_m_;
   double leg_max_m_;
   std::ostream& log_;
-  std::ofstream csv_;
+  std::optional<OutputFile> csv_file_;
+  bool csv_failure_reported_ = false;
+  bool output_failed_ = false;
   bool have_start_ = false;
   double start_s_ = 0.0;
   double last_now_s_ = 0.0;

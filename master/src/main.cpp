@@ -284,6 +284,8 @@ int main(int argc, char** argv) {
       "    --out not writable, --control-socket taken)\n"
       "  3 the vehicle was lost (--park-after-vehicle-loss) and the platform parked\n"
       "  5 with an operator: no vehicle state ever arrived\n"
+      "  6 the run folder (--out) could not be written in full (a full disk; the drive went\n"
+      "    on and parked, the error line names the file)\n"
       "  4 with an operator: the vehicle stopped for something the operator did not command\n"
       "    (link_loss, loop_stall, fault, an emergency stop the master did not engage)\n"
       "  100 and up a bad command line");

@@ -75,7 +75,9 @@ TEST_F(DriveRecordTest, ACsvThatCannotBeWrittenIsAClearError) {
   std::filesystem::create_directories(dir);
   std::filesystem::create_symlink("/dev/full", dir / "platform.csv");
   const std::string error = ErrorOf([&] { DriveRecord record(dir, "gnuplot", config_, log_); });
-  EXPECT_NE(error.find("cannot write " + (dir / "platform.csv").string()), std::string::npos)
+  EXPECT_NE(error.find("writing " + (dir / "platform.csv").string() +
+                       " (--out) failed: No space left on device"),
+            std::string::npos)
       << error;
 }
 
@@ -109,6 +111,19 @@ LoopSnapshot SnapshotAt(const PlatformConfig& config, double now_s, PlatformMode
   return snapshot;
 }
 
+TEST_F(DriveRecordTest, ASummaryThatCannotBeWrittenIsAnOutputFailureNamingIt) {
+  const std::filesystem::path dir = root_ / "run";
+  std::filesystem::create_directories(dir);
+  std::filesystem::create_symlink("/dev/full", dir / "master_summary.json");
+  DriveRecord record(dir, (root_ / "no-such-gnuplot").string(), config_, log_);
+  record.Append(SnapshotAt(config_, 10.0, PlatformMode::kEngaged, 0.8));
+  const std::string error = record.Finish(DriveSummary{});
+  EXPECT_TRUE(record.output_failed());
+  EXPECT_NE(error.find("writing " + (dir / "master_summary.json").string()), std::string::npos)
+      << error;
+  EXPECT_NE(error.find("No space left on device"), std::string::npos) << error;
+}
+
 TEST_F(DriveRecordTest, WithoutGnuplotTheCsvAndTheSummaryAreWrittenAndThePlotsSkipped) {
   const std::filesystem::path dir = root_ / "run";
   DriveRecord record(dir, (root_ / "no-such-gnuplot").string(), config_, log_);
@@ -120,6 +135,7 @@ TEST_F(DriveRecordTest, WithoutGnuplotTheCsvAndTheSummaryAreWrittenAndThePlotsSk
     record.Append(SnapshotAt(config_, 10.0 + 0.02 * row, PlatformMode::kEngaged, 0.8));
   }
   EXPECT_EQ(record.Finish(DriveSummary{}), "") << "a missing gnuplot is not a failed run";
+  EXPECT_FALSE(record.output_failed());
   EXPECT_TRUE(std::filesystem::exists(dir / "platform.csv"));
   EXPECT_TRUE(std::filesystem::exists(dir / "master_summary.json"));
   EXPECT_TRUE(std::filesystem::exists(dir / "plots.gp")) << "for gnuplot later";
