@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <numbers>
@@ -15,6 +14,7 @@
 #include <vector>
 
 #include "gnuplot.hpp"
+#include "teleop/core/output_file.hpp"
 #include "teleop/core/units.hpp"
 #include "teleop/dynamics/inverse_dynamics.hpp"
 #include "teleop/dynamics/pose_rates.hpp"
@@ -277,18 +277,11 @@ struct MotionStats {
   }
 };
 
-std::ofstream OpenForWriting(const std::filesystem::path& path) {
-  std::ofstream file(path);
-  if (!file) {
-    throw std::runtime_error("cannot write " + path.string());
-  }
-  return file;
-}
-
 // Runs inverse dynamics along the motion, writes the time series and returns the statistics.
 MotionStats Analyze(const dynamics::PlatformModel& model, const Motion& motion,
                     double sample_rate_hz, const std::filesystem::path& csv_path) {
-  std::ofstream csv = OpenForWriting(csv_path);
+  OutputFile csv_file(csv_path, "--out");
+  std::ostream& csv = csv_file.stream();
   csv << "t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad";
   for (const char* column : {"length", "speed", "force", "power"}) {
     for (int i = 1; i <= kLegCount; ++i) {
@@ -337,16 +330,15 @@ MotionStats Analyze(const dynamics::PlatformModel& model, const Motion& motion,
     }
     csv << '\n';
   }
-  if (!csv) {
-    throw std::runtime_error("cannot write " + csv_path.string());
-  }
+  csv_file.Close();
   return stats;
 }
 
 std::filesystem::path WritePlotScript(const Motion& motion, const std::filesystem::path& dir,
                                       const Drive& drive, const std::string& load) {
   const std::filesystem::path script = dir / (motion.name + "_forces.gp");
-  std::ofstream file = OpenForWriting(script);
+  OutputFile script_file(script, "--out");
+  std::ostream& file = script_file.stream();
   // Paths relative to the script's directory are not what gnuplot uses (it uses its working
   // directory), so the script names the files in full.
   const std::string csv = std::filesystem::absolute(dir / (motion.name + ".csv")).string();
@@ -367,9 +359,7 @@ std::filesystem::path WritePlotScript(const Motion& motion, const std::filesyste
        << "plot for [i=1:6] '" << csv
        // Mirror-image legs often carry the same force: dashes keep both lines visible.
        << "' using 1:(column(19+i)) skip 1 with lines lw 2 dt i title sprintf('leg %d', i)\n";
-  if (!file) {
-    throw std::runtime_error("cannot write " + script.string());
-  }
+  script_file.Close();
   return script;
 }
 
@@ -406,7 +396,8 @@ int RunAnalyzeCommand(const PlatformConfig& config, const AnalyzeOptions& option
     throw std::runtime_error("cannot create " + options.output_dir.string() + ": " +
                              error.message());
   }
-  std::ofstream summary = OpenForWriting(options.output_dir / "summary.csv");
+  OutputFile summary_file(options.output_dir / "summary.csv", "--out");
+  std::ostream& summary = summary_file.stream();
   summary << "motion,duration_s,samples,singular_samples,peak_force_N,peak_rms_force_N,"
              "peak_leg_speed_mps,peak_leg_power_W,peak_total_power_W,within_stroke,"
              "peak_thrust_N,rated_thrust_N,top_leg_speed_mps,peak_ok,rms_ok,speed_ok,can_follow\n";
@@ -425,6 +416,7 @@ int RunAnalyzeCommand(const PlatformConfig& config, const AnalyzeOptions& option
                 rated_thrust, peak_thrust, top_speed);
 
   int status = 0;
+  bool some_motion_exceeds = false;
   bool gnuplot_missing_reported = false;
   for (const Motion& motion : motions) {
     const MotionStats stats =
@@ -449,6 +441,7 @@ int RunAnalyzeCommand(const PlatformConfig& config, const AnalyzeOptions& option
     const bool rms_ok = stats.PeakRms() <= rated_thrust;
     const bool speed_ok = stats.PeakSpeed() <= top_speed;
     const bool can_follow = peak_ok && rms_ok && speed_ok && stats.within_stroke;
+    some_motion_exceeds = some_motion_exceeds || !can_follow;
     out << Format("peak force  %8.2f N    vs peak thrust  %7.1f N    %s\n", stats.PeakForce(),
                   peak_thrust, Verdict(peak_ok))
         << Format("RMS force   %8.2f N    vs rated thrust %7.1f N    %s\n", stats.PeakRms(),
@@ -482,10 +475,10 @@ int RunAnalyzeCommand(const PlatformConfig& config, const AnalyzeOptions& option
       }
     }
   }
-  if (!summary) {
-    throw std::runtime_error("cannot write " + (options.output_dir / "summary.csv").string());
-  }
+  summary_file.Close();
   out << "\nCSV: " << options.output_dir.string() << "/summary.csv and <motion>.csv\n";
+  // The answer "no" in the status too, unless some motion could not even be analysed.
+  if (status == 0 && some_motion_exceeds) status = kAnalyzeExitCannotFollow;
   return status;
 }
 

@@ -46,9 +46,13 @@ struct AnalyzeOptions {
 /// Runs the analysis: for each motion a table on `out`, `<motion>.csv` (the time series),
 /// `<motion>_forces.gp` and `<motion>_forces.png` (the six leg forces over time) in the output
 /// directory, and `summary.csv` with one row per motion. Throws std::invalid_argument for an
-/// unknown motion or a bad parameter and std::runtime_error when a file cannot be written
-/// (setup errors). A missing gnuplot is reported on `out`; the CSV files are still written.
-/// Returns 0 when every motion could be analysed, 1 when some motion met a singular pose.
+/// unknown motion or a bad parameter and std::runtime_error when a file cannot be created
+/// (setup errors), OutputError when one cannot be written in full (a full disk). A missing
+/// gnuplot is reported on `out`; the CSV files are still written. Returns 0 when the drives
+/// can follow every motion, 1 when some motion met a singular pose, else
+/// kAnalyzeExitCannotFollow (3) when the drives cannot follow some motion.
+inline constexpr int kAnalyzeExitCannotFollow = 3;
+
 int RunAnalyzeCommand(const PlatformConfig& config, const AnalyzeOptions& options,
                       std::ostream& out);
 

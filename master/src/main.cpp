@@ -1,7 +1,9 @@
 // teleop-master: the simulator side. Sub-commands are wired here; each one's work lives in
 // its own file. Exit status: 0 success, 1 some input lines failed, 2 bad setup (configuration,
 // files), as CLI11 says for bad command lines; the kinematics commands 3 when every line was
-// answered and some answer was "no" (a pose out of reach, lengths without a pose).
+// answered and some answer was "no" (a pose out of reach, lengths without a pose), analyze 3
+// when the drives cannot follow a motion; 6 when an output (a file, standard output) could not
+// be written in full. Every status per command: docs/exit-statuses.md.
 
 #include <exception>
 #include <initializer_list>
@@ -20,6 +22,7 @@
 #include "teleop/dds/cli_options.hpp"
 #include "teleop/master/platform_run.hpp"
 #include "teleop/core/default_paths.hpp"
+#include "teleop/core/output_file.hpp"
 #include "teleop/master/platform_config.hpp"
 #include "teleop/master/platform_hardware.hpp"
 
@@ -144,6 +147,11 @@ int main(int argc, char** argv) {
       ->add_option("--gnuplot", analyze_options.gnuplot,
                    "gnuplot program for the PNG plots; empty: no plots")
       ->capture_default_str();
+  analyze->footer("Exit status: 0 the drives can follow every motion; 1 some motion met a "
+                  "singular pose (samples skipped); 2 bad setup (configuration, a bad option, "
+                  "--out not writable); 3 every motion analysed, the drives cannot follow some "
+                  "(its table says EXCEEDED); 6 an output could not be written in full (a full "
+                  "disk, a closed standard output); 100 and up a bad command line.");
   analyze->callback([&] {
     status = teleop::master::RunAnalyzeCommand(load_config(), analyze_options, std::cout);
   });
@@ -389,8 +397,13 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+    // An answer that did not reach standard output (`> /dev/full`, a closed pipe) is no answer.
+    teleop::CheckStandardOutput();
   } catch (const CLI::ParseError& error) {
     return app.exit(error);
+  } catch (const teleop::OutputError& error) {
+    std::cerr << "teleop-master: error: " << error.what() << '\n';
+    return teleop::kExitOutputFailed;
   } catch (const std::exception& error) {
     std::cerr << "teleop-master: error: " << error.what() << '\n';
     return kExitSetupError;

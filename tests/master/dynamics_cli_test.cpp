@@ -198,6 +198,18 @@ class AnalyzeCommandTest : public ::testing::Test {
   std::filesystem::path dir_;
 };
 
+TEST_F(AnalyzeCommandTest, DrivesThatCannotFollowSayNoInTheStatus) {
+  AnalyzeOptions options;
+  options.motion = "y-sine";
+  options.cycles = 0.5;
+  options.payload_kg = 5000.0;  // far over what the drives push
+  options.gnuplot.clear();
+  int status = -1;
+  const std::string report = Run(options, status);
+  EXPECT_EQ(status, kAnalyzeExitCannotFollow) << report;
+  EXPECT_NE(report.find("CANNOT follow"), std::string::npos) << report;
+}
+
 TEST_F(AnalyzeCommandTest, YSineReturnsItsEnergyOverACycle) {
   AnalyzeOptions options;
   options.motion = "y-sine";
@@ -362,6 +374,13 @@ TEST_F(AnalyzeCommandTest, BinaryWritesTheTableAndTheCsv) {
   EXPECT_EQ(RunBinary("analyze --motion figure-eight --out " + dir_.string(), "", output), 2)
       << output;
   EXPECT_NE(output.find("unknown motion"), std::string::npos) << output;
+  // The table on a full standard output is lost: the output status (the message, on a
+  // standard error that RunBinary sends the same way, is asserted by tests/system/outputs_test.sh).
+  EXPECT_EQ(RunBinary("analyze --motion y-sine --cycles 0.5 --gnuplot '' --out " + dir_.string() +
+                          " > /dev/full",
+                      "", output),
+            6)
+      << output;
 }
 
 }  // namespace

@@ -190,8 +190,14 @@ void CheckStandardOutput() {
   std::cout.flush();
   const bool stream_failed = !std::cout.good();
   const int flush_result = std::fflush(stdout);
-  const int error = errno;
-  if (stream_failed || flush_result != 0 || std::ferror(stdout) != 0) {
+  int error = errno;
+  const bool lost = stream_failed || flush_result != 0 || std::ferror(stdout) != 0;
+  if (lost && error == 0) {
+    // The write that failed came earlier and its reason is gone: one byte more, to an output
+    // that has lost some already, finds it out (a full device, a closed pipe).
+    if (::write(STDOUT_FILENO, "\n", 1) < 0) error = errno;
+  }
+  if (lost) {
     throw OutputError(std::string{"writing standard output failed: "} +
                       (error != 0 ? std::strerror(error) : "a write was lost"));
   }
