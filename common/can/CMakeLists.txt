@@ -16,5 +16,5 @@ teleop_set_warnings(teleop_can)
 
 # Prints the DBC of the vehicle bus; deploy/can/vehicle.dbc is its output.
 add_executable(teleop-can-dbc tools/teleop_can_dbc_main.cpp)
-target_link_libraries(teleop-can-dbc PRIVATE teleop::can)
+target_link_libraries(teleop-can-dbc PRIVATE teleop::can teleop::core)
 teleop_set_warnings(teleop-can-dbc)

@@ -13,5 +13,5 @@ add_library(teleop_mcap
 add_library(teleop::mcap ALIAS teleop_mcap)
 target_include_directories(teleop_mcap PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(teleop_mcap PRIVATE PkgConfig::ZSTD PkgConfig::LZ4)
+target_link_libraries(teleop_mcap PUBLIC teleop::core PRIVATE PkgConfig::ZSTD PkgConfig::LZ4)
 teleop_set_warnings(teleop_mcap)

@@ -5,6 +5,10 @@
 //   teleop-spy record FILE.mcap [--topics a,b] [--duration S] [--compression zstd|lz4|none]
 //       [--split-size MB] [--split-duration S]
 //   teleop-spy replay FILE.mcap [--rate R] [--loop] [--topics a,b]
+// Exit status: 0 done; 1 an error (nothing found, a recording that exists, a bad file); 2 an
+// unknown topic or a bad --rate; 3 no sample came (echo, hz, latency); 6 an output could
+// not be written in full (the recording, standard output); CLI11's for a bad command line
+// (docs/exit-statuses.md).
 
 #include <algorithm>
 #include <CLI/CLI.hpp>
@@ -25,6 +29,7 @@
 #include "message_json.hpp"
 #include "recorder.hpp"
 #include "stream_stats.hpp"
+#include "teleop/core/output_file.hpp"
 #include "teleop/dds/cli_options.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/dds/reader.hpp"
@@ -179,7 +184,7 @@ int RunStream(const CommonOptions& common, const StreamOptions& stream, StreamMo
                     << teleop::spy::ToText(j["sample"]);
         }
         if (stream.count != 0 && count >= stream.count) {
-          std::cout.flush();
+          teleop::CheckStandardOutput();
           return 0;
         }
       } else {
@@ -188,7 +193,8 @@ int RunStream(const CommonOptions& common, const StreamOptions& stream, StreamMo
       }
     }
     if (any) {
-      std::cout.flush();
+      // Samples that cannot reach standard output end the echo at once (exit 6), not silently.
+      teleop::CheckStandardOutput();
       last_sample = now;
     }
     if (!warned && count == 0 && now - start > std::chrono::duration<double>{common.wait_s}) {
@@ -218,7 +224,7 @@ int RunStream(const CommonOptions& common, const StreamOptions& stream, StreamMo
           j["latency_p99_ms"] = r.latency_p99_ms;
           j["latency_max_ms"] = r.latency_max_ms;
         }
-        std::cout << j.dump() << std::endl;
+        std::cout << j.dump() << '\n';
       } else if (mode == StreamMode::kHz) {
         std::printf("%s: %.1f Hz  (%llu in %.2f s)  total %llu  gaps %llu  reorderings %llu\n",
                     std::string{info.topic_name}.c_str(), r.rate_hz,
@@ -226,13 +232,12 @@ int RunStream(const CommonOptions& common, const StreamOptions& stream, StreamMo
                     static_cast<unsigned long long>(r.total),
                     static_cast<unsigned long long>(r.gaps),
                     static_cast<unsigned long long>(r.reorderings));
-        std::fflush(stdout);
       } else {
         std::printf("%s: latency p50 %.3f ms  p99 %.3f ms  max %.3f ms  (%llu samples)\n",
                     std::string{info.topic_name}.c_str(), r.latency_p50_ms, r.latency_p99_ms,
                     r.latency_max_ms, static_cast<unsigned long long>(r.samples_in_window));
-        std::fflush(stdout);
       }
+      teleop::CheckStandardOutput();
     }
     if (stream.duration_s > 0.0 && now - start >= std::chrono::duration<double>{stream.duration_s}) {
       return count > 0 ? 0 : 3;
@@ -327,7 +332,7 @@ int main(int argc, char** argv) {
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
-  try {
+  const auto run = [&]() -> int {
     if (participants->parsed()) return RunDiscovery(common, false, json);
     if (topics->parsed()) return RunDiscovery(common, true, json);
     if (record->parsed()) {
@@ -352,6 +357,15 @@ int main(int argc, char** argv) {
     return WithMessageType(*id, [&]<class Msg>(std::type_identity<Msg>) {
       return RunStream<Msg>(common, stream, mode);
     });
+  };
+  try {
+    const int status = run();
+    // What did not reach standard output (`> /dev/full`, a closed pipe) is an error too.
+    teleop::CheckStandardOutput();
+    return status;
+  } catch (const teleop::OutputError& error) {
+    std::cerr << "teleop-spy: error: " << error.what() << '\n';
+    return teleop::kExitOutputFailed;
   } catch (const std::exception& error) {
     std::cerr << "teleop-spy: " << error.what() << '\n';
     return 1;

@@ -32,8 +32,8 @@ struct RecordOptions {
 /// it starts is complete in itself (its own schemas and channels).
 class Recording {
  public:
-  /// Creates the first file. Throws std::system_error when it exists (never overwritten) or
-  /// cannot be created.
+  /// Creates the first file. Throws std::runtime_error when it exists (never overwritten) or
+  /// cannot be created; Add(), Flush() and Close() throw OutputError when a write fails.
   explicit Recording(RecordOptions options);
   /// Writes one sample; starts the next file first when splitting says so.
   void Add(dds::TopicId topic, const dds::SerializedSample& sample);

@@ -253,7 +253,7 @@ TEST_F(FileTest, FileLayoutFollowsTheSpecification) {
 TEST_F(FileTest, NeverOverwritesAFile) {
   const auto path = dir_ / "exists.mcap";
   WriteBytes(path, Of("precious"));
-  EXPECT_THROW((Writer{path, WriterOptions{}}), std::system_error);
+  EXPECT_THROW((Writer{path, WriterOptions{}}), std::runtime_error);
   EXPECT_EQ(ReadBytes(path), Of("precious"));
 }
 

@@ -135,7 +135,7 @@ TEST_F(RecordingTest, ANextFileThatExistsIsNotOverwritten) {
       {
         for (std::uint64_t i = 1; i < 30; ++i) recording.Add(dds::TopicId::kVehicleState, Sample(1, i));
       },
-      std::system_error);
+      std::runtime_error);
   std::ifstream in{dir_ / "drive-0002.mcap"};
   std::string text;
   in >> text;

@@ -2,6 +2,9 @@
 //   teleop-can-dbc                 print to standard output
 //   teleop-can-dbc --output FILE   write FILE
 //   teleop-can-dbc --check FILE    exit 1 (saying how to regenerate) when FILE differs
+// Exit status: 0 done (--check: FILE matches); 1 --check: FILE differs or cannot be read;
+// 2 a bad command line or a FILE that cannot be created; 6 the DBC could not be written in
+// full (a full disk, a closed standard output).
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -12,6 +15,7 @@
 
 #include "teleop/can/dbc_writer.hpp"
 #include "teleop/can/vehicle_protocol.hpp"
+#include "teleop/core/output_file.hpp"
 
 namespace {
 
@@ -26,7 +30,13 @@ int main(int argc, char** argv) {
   const std::string dbc = teleop::can::WriteDbc(teleop::can::VehicleMessages());
   if (argc == 1) {
     std::cout << dbc;
-    return std::cout.good() ? 0 : 1;
+    try {
+      teleop::CheckStandardOutput();
+    } catch (const teleop::OutputError& error) {
+      std::cerr << "teleop-can-dbc: " << error.what() << "\n";
+      return teleop::kExitOutputFailed;
+    }
+    return 0;
   }
   if (argc != 3) {
     return Usage();
@@ -34,11 +44,16 @@ int main(int argc, char** argv) {
   const std::string_view mode = argv[1];
   const std::string path = argv[2];
   if (mode == "--output") {
-    std::ofstream file(path, std::ios::binary | std::ios::trunc);
-    file << dbc;
-    if (!file.good()) {
-      std::cerr << "teleop-can-dbc: cannot write " << path << "\n";
-      return 1;
+    try {
+      teleop::OutputFile file(path, "--output");
+      file.Write(dbc);
+      file.Close();
+    } catch (const teleop::OutputError& error) {
+      std::cerr << "teleop-can-dbc: " << error.what() << "\n";
+      return teleop::kExitOutputFailed;
+    } catch (const std::exception& error) {
+      std::cerr << "teleop-can-dbc: " << error.what() << "\n";
+      return 2;
     }
     return 0;
   }

@@ -1,24 +1,15 @@
 #include "teleop/mcap/writer.hpp"
 
-#include <cerrno>
-#include <system_error>
+#include <string_view>
 #include <utility>
 
 namespace teleop::mcap {
-namespace {
-
-[[noreturn]] void Fail(const std::filesystem::path& path, const char* what, int error) {
-  throw std::system_error{error, std::generic_category(),
-                          std::string{what} + " " + path.string()};
-}
-
-}  // namespace
 
 Writer::Writer(const std::filesystem::path& path, WriterOptions options)
-    : path_{path}, options_{std::move(options)}, file_{nullptr, &std::fclose} {
-  // "x": O_EXCL, so that a recording is never overwritten, even by a race with another writer.
-  file_.reset(std::fopen(path.c_str(), "wbx"));
-  if (!file_) Fail(path, "cannot create", errno);
+    : path_{path},
+      options_{std::move(options)},
+      // O_EXCL, so that a recording is never overwritten, even by a race with another writer.
+      file_{path, "the recording", OutputFile::Create::kExclusive} {
   Put(kMagic);
   scratch_.clear();
   Append(scratch_, Header{options_.profile, options_.library});
@@ -34,9 +25,7 @@ Writer::~Writer() {
 }
 
 void Writer::Put(std::span<const std::uint8_t> bytes) {
-  if (!bytes.empty() && std::fwrite(bytes.data(), 1, bytes.size(), file_.get()) != bytes.size()) {
-    Fail(path_, "cannot write to", errno);
-  }
+  file_.Write(std::string_view{reinterpret_cast<const char*>(bytes.data()), bytes.size()});
   data_crc_.Update(bytes);
   offset_ += bytes.size();
 }
@@ -143,7 +132,7 @@ void Writer::CloseChunk() {
 void Writer::Flush() {
   if (closed_) return;
   CloseChunk();
-  if (std::fflush(file_.get()) != 0) Fail(path_, "cannot write to", errno);
+  file_.Flush();
 }
 
 void Writer::Close() {
@@ -185,8 +174,7 @@ void Writer::Close() {
   Put(summary);
   Put(footer_bytes);
   Put(kMagic);
-  std::FILE* file = file_.release();
-  if (std::fclose(file) != 0) Fail(path_, "cannot write to", errno);
+  file_.Close();
 }
 
 }  // namespace teleop::mcap

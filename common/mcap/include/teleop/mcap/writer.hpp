@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "teleop/core/output_file.hpp"
 #include "teleop/mcap/crc32.hpp"
 #include "teleop/mcap/records.hpp"
 
@@ -27,11 +28,12 @@ struct WriterOptions {
   std::string library = "teleop-mcap";
 };
 
-/// Not thread-safe: one thread writes. Errors (file exists, disk full) throw
-/// std::system_error naming the file.
+/// Not thread-safe: one thread writes. A file that cannot be created (it exists) throws
+/// std::runtime_error, a write or close that fails (a full disk) teleop::OutputError, each
+/// naming the file and the reason.
 class Writer {
  public:
-  /// Creates `path`; an existing file is never overwritten (std::system_error, EEXIST).
+  /// Creates `path`; an existing file is never overwritten (std::runtime_error).
   Writer(const std::filesystem::path& path, WriterOptions options);
   /// Closes the file as Close() does; errors are swallowed here (call Close() to see them).
   ~Writer();
@@ -65,7 +67,7 @@ class Writer {
 
   std::filesystem::path path_;
   WriterOptions options_;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
+  OutputFile file_;
   std::uint64_t offset_ = 0;
   Crc32 data_crc_;
   bool closed_ = false;
