@@ -42,11 +42,18 @@
 # every submessage of every topic encrypted and authenticated, the serialized data inside it
 # (--sign-only: every submessage signed, the data readable on the wire; --encrypt-payload: the
 # data encrypted once more on its own, end to end through any relay, at a cost per sample).
-set -euo pipefail
+#
+# Exit status: 0 done; 2 a bad command line or a refused request (the message says why); 6 a
+# step failed while writing DIR (a full disk, a folder that cannot be written: the message
+# names the step and the folder; what was made so far stays).
+set -Eeuo pipefail
 umask 077
 
 die() { echo "teleop-pki: $*" >&2; exit 2; }
-usage() { sed -n '2,/^set -euo/p' "$0" | sed -e '$d' -e 's/^# \{0,1\}//'; exit "${1:-0}"; }
+# Every step that checks its own result says why with die (2); any other failure is openssl or
+# the shell failing to write the site's files.
+trap 'status=$?; echo "teleop-pki: error: writing under $dir failed (line $LINENO, status $status: $BASH_COMMAND); a full disk or a folder that cannot be written?" >&2; exit 6' ERR
+usage() { sed -n '2,/^set -Eeuo/p' "$0" | sed -e '$d' -e 's/^# \{0,1\}//'; exit "${1:-0}"; }
 
 dir=./teleop-pki
 [[ $# -gt 0 ]] || usage 2
