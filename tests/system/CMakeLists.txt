@@ -75,3 +75,13 @@ foreach(run 1 2)
   set_tests_properties(load.demo_drive_${run} PROPERTIES TIMEOUT 180 LABELS "system;load"
     RUN_SERIAL TRUE ENVIRONMENT "TELEOP_SPY=$<TARGET_FILE:teleop-spy>")
 endforeach()
+
+# Every output of every binary against /dev/full and a 64 KiB tmpfs in a private mount
+# namespace: the message names the file, the exit status is the documented one. Domains
+# 171-172.
+add_test(NAME system.outputs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/outputs_test.sh $<TARGET_FILE:teleop-master>
+    $<TARGET_FILE:teleop-slave> $<TARGET_FILE:teleop-spy> $<TARGET_FILE:teleop-can-dbc>
+    ${PROJECT_SOURCE_DIR} 171)
+set_tests_properties(system.outputs PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77
+  LABELS "system;hostile")
