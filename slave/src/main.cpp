@@ -273,7 +273,8 @@ int Run(const Options& options) {
   }
   if (!options.summary.empty()) {
     std::ofstream summary(summary_path);
-    summary << log.summary().ToJson(log.dropped(), drops);
+    summary << log.summary().ToJson(log.dropped(), drops,
+                                    {controller.io().counters(), bus_port.counters()});
     if (!summary.flush()) {
       throw std::runtime_error("cannot write the summary " + summary_path.string());
     }

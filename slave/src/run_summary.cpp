@@ -25,6 +25,47 @@ nlohmann::ordered_json ToJson(const LatencyStats& stats) {
           {"max_ms", stats.max_ms}};
 }
 
+// The CAN input's counts: every frame the slave did not take as new data, by reason, and what
+// the controller reported about the bus.
+nlohmann::ordered_json ToJson(const CanInputCounts& can) {
+  const VehicleIoCounters& io = can.io;
+  const can::CanPortCounters& port = can.port;
+  const can::CanErrorClassCounts& classes = port.error_classes;
+  return {
+      {"frames_received", io.frames_received},
+      {"frames_used", io.frames_usable},
+      {"e2e_rejected",
+       {{"crc", io.e2e_wrong_crc},
+        {"wrong_length", io.e2e_wrong_length},
+        {"invalid_counter", io.e2e_invalid_counter},
+        {"counter_repeated", io.e2e_repeated},
+        {"counter_replayed", io.e2e_conflicts},
+        {"counter_jump", io.e2e_wrong_sequence},
+        {"out_of_range", io.out_of_range},
+        {"timeout", io.timeouts}}},
+      {"resynchronisations", io.e2e_initial},
+      {"unknown_ids", io.unknown_ids},
+      {"not_for_slave", io.not_for_slave},
+      {"frames_dropped_by_receiver", port.dropped_frames},
+      {"error_frames",
+       {{"total", port.error_frames},
+        {"controller", classes.controller},
+        {"protocol", classes.protocol},
+        {"no_ack", classes.no_ack},
+        {"transceiver", classes.transceiver},
+        {"bus_error", classes.bus_error},
+        {"lost_arbitration", classes.lost_arbitration},
+        {"tx_timeout", classes.tx_timeout},
+        {"bus_off", classes.bus_off},
+        {"restarted", classes.restarted}}},
+      {"bus_state_changes",
+       {{"warning", port.error_warning_events},
+        {"passive", port.error_passive_events},
+        {"bus_off", port.bus_off_events},
+        {"restarted", port.restarts}}},
+  };
+}
+
 }  // namespace
 
 std::string WriterIdText(const WriterId& writer) {
@@ -113,7 +154,8 @@ void RunSummary::Add(const StepRecord& record) {
   last_ = r;
 }
 
-std::string RunSummary::ToJson(std::uint64_t dropped_records, const EdgeDrops& edge) const {
+std::string RunSummary::ToJson(std::uint64_t dropped_records, const EdgeDrops& edge,
+                               const CanInputCounts& can) const {
   nlohmann::ordered_json stops = nlohmann::ordered_json::array();
   for (const StopEvent& stop : stops_) {
     nlohmann::ordered_json entry{{"t_s", stop.t_s}, {"cause", stop.cause}, {"speed_mps", stop.speed_mps}};
@@ -171,7 +213,8 @@ std::string RunSummary::ToJson(std::uint64_t dropped_records, const EdgeDrops& e
       {"faults_latched_during_run", fault_list(ever_latched_)},
       {"final_mode", ToString(last_.supervisor.mode)},
       {"final_stop_cause", ToString(last_.supervisor.stop_cause)},
-      {"final_speed_mps", last_.speed_mps}};
+      {"final_speed_mps", last_.speed_mps},
+      {"can_inputs", slave::ToJson(can)}};
   return j.dump(2) + "\n";
 }
 

@@ -9,7 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "teleop/can/can_port.hpp"
 #include "teleop/slave/slave_controller.hpp"
+#include "teleop/slave/vehicle_io.hpp"
 
 namespace teleop::slave {
 
@@ -49,6 +51,13 @@ struct EdgeDrops {
   std::uint64_t queue_full = 0;     ///< more than the loop takes arrived at once
 };
 
+/// What the slave's CAN input saw, for the summary's "can_inputs": the CAN layer's counters
+/// and the port's (error frames, bus states, frames the kernel dropped).
+struct CanInputCounts {
+  VehicleIoCounters io;
+  can::CanPortCounters port;
+};
+
 /// A writer's GUID as text: its 12-byte participant prefix and 4-byte entity id in hex,
 /// "0110a2b3c4d5e6f708090a0b.00000103".
 [[nodiscard]] std::string WriterIdText(const WriterId& writer);
@@ -60,9 +69,10 @@ class RunSummary {
 
   void Add(const StepRecord& record);
 
-  /// The summary as JSON text (nlohmann-json), with the records the log ring dropped and the
-  /// samples the DDS reader dropped.
-  [[nodiscard]] std::string ToJson(std::uint64_t dropped_records, const EdgeDrops& edge = {}) const;
+  /// The summary as JSON text (nlohmann-json), with the records the log ring dropped, the
+  /// samples the DDS reader dropped and the CAN input's counts.
+  [[nodiscard]] std::string ToJson(std::uint64_t dropped_records, const EdgeDrops& edge = {},
+                                   const CanInputCounts& can = {}) const;
 
   [[nodiscard]] double distance_m() const noexcept { return distance_m_; }
   [[nodiscard]] const std::vector<StopEvent>& stops() const noexcept { return stops_; }

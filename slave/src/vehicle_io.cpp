@@ -66,8 +66,10 @@ VehicleIo::VehicleIo(can::CanPort& port, const VehicleIoConfig& config)
     sent_[i].id = sent_ids[i];
     sent_[i].cycle_s = Seconds(spec->cycle);
   }
-  const std::vector<can::CanFilter> filters = can::ReceiveFiltersFor(can::Ecu::kSlave);
-  const can::CanStatus status = port_.SetReceiveFilters(filters);
+  // Every frame is read, not only the slave's: what else is on the bus (unknown ids, a second
+  // sender of the slave's own messages) is counted. The loop's bound on frames per step keeps
+  // a flood from holding the loop.
+  const can::CanStatus status = port_.SetReceiveFilters(can::CanPort::AcceptAll());
   if (status != can::CanStatus::kOk) {
     throw can::CanSetupError("cannot set the slave's receive filters on " +
                              std::string(port_.name()) + ": " +
@@ -112,17 +114,32 @@ void VehicleIo::Accept(Received& entry, const can::CanFrame& frame, double now_s
     ++counters_.frames_usable;
     return;
   }
+  // The first frame after a start, a timeout or a conflict only sets the counter's reference:
+  // neither new data nor an error.
+  if (!checked.error && checked.e2e == can::E2eStatus::kInitial) {
+    ++counters_.e2e_initial;
+    return;
+  }
   // Everything else counts against the sender: a corrupted frame, a stuck or replayed
   // counter, a value out of its signal's range.
   ++entry.errors_in_a_row;
   if (checked.error == can::CodecError::kOutOfRange) {
     ++counters_.out_of_range;
-  } else if (checked.e2e == can::E2eStatus::kRepeated) {
-    ++counters_.e2e_repeated;
-  } else if (checked.e2e == can::E2eStatus::kWrongSequence) {
-    ++counters_.e2e_wrong_sequence;
+    return;
+  }
+  switch (checked.e2e) {
+    case can::E2eStatus::kRepeated: ++counters_.e2e_repeated; return;
+    case can::E2eStatus::kConflict: ++counters_.e2e_conflicts; return;
+    case can::E2eStatus::kWrongSequence: ++counters_.e2e_wrong_sequence; return;
+    default: break;
+  }
+  ++counters_.e2e_errors;
+  if (checked.error == can::CodecError::kWrongDlc) {
+    ++counters_.e2e_wrong_length;
+  } else if (checked.error == can::CodecError::kInvalidCounter) {
+    ++counters_.e2e_invalid_counter;
   } else {
-    ++counters_.e2e_errors;
+    ++counters_.e2e_wrong_crc;
   }
 }
 
@@ -135,7 +152,11 @@ void VehicleIo::Handle(const can::CanFrame& frame, double now_s) noexcept {
     }
   }
   if (entry == nullptr) {
-    ++counters_.unknown_frames;
+    if (!frame.extended && can::FindMessage(frame.id) != nullptr) {
+      ++counters_.not_for_slave;
+    } else {
+      ++counters_.unknown_ids;
+    }
     return;
   }
   switch (frame.id) {
@@ -186,12 +207,15 @@ void VehicleIo::Handle(const can::CanFrame& frame, double now_s) noexcept {
 
 void VehicleIo::UpdateHealth(double now_s) noexcept {
   CanHealth health;
-  for (const Received& entry : received_) {
+  for (Received& entry : received_) {
     EcuHealth& ecu = health.ecus[static_cast<std::size_t>(entry.ecu)];
     if (entry.timeout_s > 0.0) {
       const double reference_s =
           entry.ever_usable ? entry.last_usable_s : start_s_ + config_.startup_grace_s;
-      if (now_s - reference_s > entry.timeout_s) ecu.feedback_timeout = true;
+      const bool timed_out = now_s - reference_s > entry.timeout_s;
+      if (timed_out && !entry.timed_out) ++counters_.timeouts;
+      entry.timed_out = timed_out;
+      if (timed_out) ecu.feedback_timeout = true;
     }
     ecu.consecutive_e2e_errors = std::max(ecu.consecutive_e2e_errors, entry.errors_in_a_row);
     if (entry.ecu_reports_fatal) ecu.reports_fault = true;

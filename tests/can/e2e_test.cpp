@@ -111,14 +111,43 @@ TEST_F(E2eReceiverTest, CounterFifteenIsAnError) {
   EXPECT_EQ(receiver_.errors_in_a_row(), 0U);
 }
 
+TEST_F(E2eReceiverTest, TheLastCounterWithOtherBytesIsAConflictAndDropsTheReference) {
+  // Given a receiver that took counter 4 with content 0xAA.
+  EXPECT_EQ(receiver_.Check(3, 0x11), E2eStatus::kInitial);
+  EXPECT_EQ(receiver_.Check(4, 0xAA), E2eStatus::kOk);
+  // When a frame with counter 4 but other bytes arrives (a replay beside the genuine sender).
+  EXPECT_EQ(receiver_.Check(4, 0xBB), E2eStatus::kConflict);
+  // Then the next frame only sets the reference again, and the one after it is used.
+  EXPECT_EQ(receiver_.Check(5, 0xCC), E2eStatus::kInitial);
+  EXPECT_EQ(receiver_.Check(6, 0xDD), E2eStatus::kOk);
+}
+
+TEST_F(E2eReceiverTest, AReplayStreamOneAheadOfTheSenderIsTakenAtMostOnce) {
+  // Given a genuine sender and a replayer whose counters run one ahead of it, interleaved
+  // (replayed bytes differ from the genuine ones with the same counter).
+  EXPECT_EQ(receiver_.Check(0, 100), E2eStatus::kInitial);
+  EXPECT_EQ(receiver_.Check(1, 101), E2eStatus::kOk);  // genuine
+  int replayed_taken = 0;
+  for (std::uint8_t genuine = 2; genuine < 14; ++genuine) {
+    const std::uint8_t replayed = genuine;  // the replayer's frame with the next counter first
+    if (IsUsable(receiver_.Check(replayed, 900U + replayed))) ++replayed_taken;
+    // The genuine frame reveals the conflict: the stream is not used while both send.
+    EXPECT_EQ(receiver_.Check(genuine, 100U + genuine), E2eStatus::kConflict)
+        << "genuine " << int{genuine};
+  }
+  // Then only the first replayed frame could pass for the genuine one.
+  EXPECT_EQ(replayed_taken, 1);
+}
+
 TEST_F(E2eReceiverTest, ResetMakesTheNextFrameInitial) {
   EXPECT_EQ(receiver_.Check(3), E2eStatus::kInitial);
   receiver_.Reset();
   EXPECT_EQ(receiver_.Check(3), E2eStatus::kInitial);
 }
 
-TEST(E2eStatusTest, OnlyInitialOkAndSomeLostAreUsable) {
-  EXPECT_TRUE(IsUsable(E2eStatus::kInitial));
+TEST(E2eStatusTest, OnlyOkAndSomeLostAreUsable) {
+  EXPECT_FALSE(IsUsable(E2eStatus::kInitial));
+  EXPECT_FALSE(IsUsable(E2eStatus::kConflict));
   EXPECT_TRUE(IsUsable(E2eStatus::kOk));
   EXPECT_TRUE(IsUsable(E2eStatus::kOkSomeLost));
   EXPECT_FALSE(IsUsable(E2eStatus::kRepeated));

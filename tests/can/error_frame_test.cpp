@@ -16,6 +16,25 @@ std::array<std::uint8_t, 8> Data(std::uint8_t controller = 0) {
   return data;
 }
 
+TEST(CountErrorClasses, EachClassNamedInTheErrorIdIsCountedOnce) {
+  CanErrorClassCounts counts;
+  CountErrorClasses(CAN_ERR_PROT | CAN_ERR_ACK, counts);
+  CountErrorClasses(CAN_ERR_CRTL | CAN_ERR_CNT, counts);
+  CountErrorClasses(CAN_ERR_BUSOFF, counts);
+  CountErrorClasses(CAN_ERR_RESTARTED, counts);
+  CountErrorClasses(CAN_ERR_TX_TIMEOUT | CAN_ERR_LOSTARB | CAN_ERR_TRX | CAN_ERR_BUSERROR, counts);
+  CountErrorClasses(CAN_ERR_PROT, counts);
+  EXPECT_EQ(counts.protocol, 2U);
+  EXPECT_EQ(counts.no_ack, 1U);
+  EXPECT_EQ(counts.controller, 1U);
+  EXPECT_EQ(counts.bus_off, 1U);
+  EXPECT_EQ(counts.restarted, 1U);
+  EXPECT_EQ(counts.tx_timeout, 1U);
+  EXPECT_EQ(counts.lost_arbitration, 1U);
+  EXPECT_EQ(counts.transceiver, 1U);
+  EXPECT_EQ(counts.bus_error, 1U);
+}
+
 TEST(DecodeErrorFrame, BusOff) {
   const auto info = DecodeErrorFrame(CAN_ERR_BUSOFF, Data(), CanBusState::kErrorPassive);
   EXPECT_TRUE(info.bus_off);

@@ -159,6 +159,24 @@ TEST_F(InProcessCanBusTest, InjectedErrorPassiveIsReportedOnceAndStillCommunicat
   EXPECT_EQ(a.counters().error_passive_events, 1U);
 }
 
+TEST_F(InProcessCanBusTest, InjectedStateChangesAreCountedByStateAndClass) {
+  InProcessCanPort a = bus_->Attach("a");
+  a.InjectBusState(CanBusState::kErrorWarning);
+  a.InjectBusState(CanBusState::kErrorPassive);
+  a.InjectBusState(CanBusState::kBusOff);
+  a.InjectBusState(CanBusState::kErrorActive);  // restart
+  a.InjectBusState(CanBusState::kErrorActive);  // no change: no error frame
+  const CanPortCounters counters = a.counters();
+  EXPECT_EQ(counters.error_frames, 4U);
+  EXPECT_EQ(counters.error_warning_events, 1U);
+  EXPECT_EQ(counters.error_passive_events, 1U);
+  EXPECT_EQ(counters.bus_off_events, 1U);
+  EXPECT_EQ(counters.restarts, 1U);
+  EXPECT_EQ(counters.error_classes.controller, 2U);
+  EXPECT_EQ(counters.error_classes.bus_off, 1U);
+  EXPECT_EQ(counters.error_classes.restarted, 1U);
+}
+
 TEST_F(InProcessCanBusTest, InvalidFramesAreRefused) {
   InProcessCanPort a = bus_->Attach("a");
   CanFrame frame = Frame(0x800);  // 12 bits in a standard id

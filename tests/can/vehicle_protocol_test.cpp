@@ -257,29 +257,36 @@ TEST(VehicleProtocolEncode, OutOfRangeOrNonFiniteValuesAreNotEncoded) {
 
 TEST(VehicleProtocolChecked, SequenceOfGoodRepeatedReplayedAndCorruptFrames) {
   E2eReceiver receiver = MakeE2eReceiver(message_id::kSteeringCommand);
+  // The first frame only sets the reference.
   auto result = DecodeChecked<SteeringCommand>(GoodSteering(0), receiver);
   EXPECT_EQ(result.e2e, E2eStatus::kInitial);
-  EXPECT_TRUE(result.usable());
-  EXPECT_DOUBLE_EQ(result.message.road_wheel_angle_rad, 0.1234);
+  EXPECT_FALSE(result.usable());
 
   result = DecodeChecked<SteeringCommand>(GoodSteering(1), receiver);
   EXPECT_EQ(result.e2e, E2eStatus::kOk);
   EXPECT_TRUE(result.usable());
+  EXPECT_DOUBLE_EQ(result.message.road_wheel_angle_rad, 0.1234);
 
   // The same frame again (stuck sender or a replay of the last frame).
   result = DecodeChecked<SteeringCommand>(GoodSteering(1), receiver);
   EXPECT_EQ(result.e2e, E2eStatus::kRepeated);
   EXPECT_FALSE(result.usable());
 
-  // One lost frame is within the command's tolerance (max delta 2).
+  // The command's rule is exactly +1: a lost frame makes the next one a wrong sequence, on
+  // which the receiver resynchronises.
   result = DecodeChecked<SteeringCommand>(GoodSteering(3), receiver);
-  EXPECT_EQ(result.e2e, E2eStatus::kOkSomeLost);
+  EXPECT_EQ(result.e2e, E2eStatus::kWrongSequence);
+  EXPECT_FALSE(result.usable());
+  result = DecodeChecked<SteeringCommand>(GoodSteering(4), receiver);
+  EXPECT_EQ(result.e2e, E2eStatus::kOk);
   EXPECT_TRUE(result.usable());
 
   // An old frame replayed.
   result = DecodeChecked<SteeringCommand>(GoodSteering(0), receiver);
   EXPECT_EQ(result.e2e, E2eStatus::kWrongSequence);
   EXPECT_FALSE(result.usable());
+  result = DecodeChecked<SteeringCommand>(GoodSteering(0), receiver);
+  EXPECT_EQ(result.e2e, E2eStatus::kRepeated);
 
   // A corrupted frame is an error and does not move the reference.
   CanFrame corrupt = GoodSteering(1);
@@ -322,6 +329,137 @@ TEST(VehicleProtocolChecked, WrongIdLeavesTheReceiverUntouched) {
   const auto result = DecodeChecked<BrakeCommand>(GoodSteering(0), receiver);
   EXPECT_EQ(result.error, CodecError::kWrongId);
   EXPECT_EQ(receiver.errors_in_a_row(), 0U);
+}
+
+TEST(VehicleProtocolChecked, TheLastCounterWithOtherDataIsAConflict) {
+  E2eReceiver receiver = MakeE2eReceiver(message_id::kSteeringCommand);
+  (void)DecodeChecked<SteeringCommand>(GoodSteering(4), receiver);
+  ASSERT_TRUE(DecodeChecked<SteeringCommand>(GoodSteering(5), receiver).usable());
+  SteeringCommand other;
+  other.enable = true;
+  other.road_wheel_angle_rad = -0.2;
+  const auto replayed = Encode(other, 5);
+  ASSERT_TRUE(replayed);
+  EXPECT_EQ(DecodeChecked<SteeringCommand>(*replayed, receiver).e2e, E2eStatus::kConflict);
+  EXPECT_EQ(DecodeChecked<SteeringCommand>(GoodSteering(6), receiver).e2e, E2eStatus::kInitial);
+  EXPECT_TRUE(DecodeChecked<SteeringCommand>(GoodSteering(7), receiver).usable());
+}
+
+// ---- the counter rule of each message ----------------------------------------------------------
+
+TEST(VehicleProtocolCounterRule, TightestRuleFollowsCycleAndTimeout) {
+  using std::chrono::milliseconds;
+  EXPECT_EQ(TightestMaxDeltaCounter(milliseconds{10}, milliseconds{50}), 1);
+  EXPECT_EQ(TightestMaxDeltaCounter(milliseconds{20}, milliseconds{100}), 1);
+  EXPECT_EQ(TightestMaxDeltaCounter(milliseconds{100}, milliseconds{0}), 1);  // event-driven
+  EXPECT_EQ(TightestMaxDeltaCounter(milliseconds{33}, milliseconds{100}), 1);  // 99 < 100
+  EXPECT_EQ(TightestMaxDeltaCounter(milliseconds{34}, milliseconds{100}), 2);  // 102 >= 100
+  EXPECT_EQ(TightestMaxDeltaCounter(milliseconds{50}, milliseconds{150}), 2);
+  EXPECT_EQ(TightestMaxDeltaCounter(milliseconds{100}, milliseconds{300}), 2);
+}
+
+// The decided rule of every message: its largest accepted step.
+struct CounterRuleCase {
+  std::uint32_t id;
+  int max_delta;
+};
+constexpr std::array kCounterRules{
+    CounterRuleCase{message_id::Fault(Ecu::kSlave), 1},
+    CounterRuleCase{message_id::Fault(Ecu::kSteering), 1},
+    CounterRuleCase{message_id::Fault(Ecu::kBrake), 1},
+    CounterRuleCase{message_id::Fault(Ecu::kDrive), 1},
+    CounterRuleCase{message_id::Fault(Ecu::kSensor), 1},
+    CounterRuleCase{message_id::Fault(Ecu::kImu), 1},
+    CounterRuleCase{message_id::kSteeringCommand, 1},
+    CounterRuleCase{message_id::kBrakeCommand, 1},
+    CounterRuleCase{message_id::kDriveCommand, 1},
+    CounterRuleCase{message_id::kSteeringFeedback, 1},
+    CounterRuleCase{message_id::kBrakeFeedback, 1},
+    CounterRuleCase{message_id::kDriveFeedback, 1},
+    CounterRuleCase{message_id::kBatteryStatus, 2},
+    CounterRuleCase{message_id::kWheelSpeeds, 1},
+    CounterRuleCase{message_id::kImuSpecificForce, 1},
+    CounterRuleCase{message_id::kImuAngularRate, 1},
+    CounterRuleCase{message_id::kLaserRange, 1},
+    CounterRuleCase{message_id::kUltrasonicRanges, 2},
+    CounterRuleCase{message_id::Heartbeat(Ecu::kSlave), 2},
+    CounterRuleCase{message_id::Heartbeat(Ecu::kSteering), 2},
+    CounterRuleCase{message_id::Heartbeat(Ecu::kBrake), 2},
+    CounterRuleCase{message_id::Heartbeat(Ecu::kDrive), 2},
+    CounterRuleCase{message_id::Heartbeat(Ecu::kSensor), 2},
+    CounterRuleCase{message_id::Heartbeat(Ecu::kImu), 2},
+};
+
+TEST(VehicleProtocolCounterRule, EveryMessageHasItsDecidedRule) {
+  ASSERT_EQ(kCounterRules.size(), VehicleMessages().size());
+  for (const CounterRuleCase& rule : kCounterRules) {
+    const MessageSpec* message = FindMessage(rule.id);
+    ASSERT_NE(message, nullptr) << rule.id;
+    EXPECT_EQ(message->max_delta_counter, rule.max_delta) << message->name;
+    EXPECT_EQ(message->max_delta_counter, TightestMaxDeltaCounter(message->cycle, message->timeout))
+        << message->name;
+  }
+}
+
+// Just inside and just past the rule on both sides, for every message, starting from
+// counters that exercise the wrap 14 -> 0.
+TEST(VehicleProtocolCounterRule, EachMessageAcceptsItsLargestStepAndRejectsOneMoreAndAnyStepBack) {
+  for (const CounterRuleCase& rule : kCounterRules) {
+    const auto max_delta = static_cast<std::uint8_t>(rule.max_delta);
+    for (std::uint8_t start = 0; start < kAliveCounterModulo; ++start) {
+      SCOPED_TRACE("id " + std::to_string(rule.id) + " start " + std::to_string(start));
+      const auto at = [start](int step) {
+        return static_cast<std::uint8_t>((start + step + 2 * kAliveCounterModulo) %
+                                         kAliveCounterModulo);
+      };
+      const auto synced = [&] {
+        E2eReceiver receiver = MakeE2eReceiver(rule.id);
+        EXPECT_EQ(receiver.Check(at(-1), 1), E2eStatus::kInitial);
+        EXPECT_EQ(receiver.Check(at(0), 2), E2eStatus::kOk);
+        return receiver;
+      };
+      E2eReceiver receiver = synced();
+      EXPECT_TRUE(IsUsable(receiver.Check(at(max_delta), 3)));  // the largest step
+      receiver = synced();
+      EXPECT_EQ(receiver.Check(at(max_delta + 1), 3), E2eStatus::kWrongSequence);  // one more
+      receiver = synced();
+      EXPECT_EQ(receiver.Check(at(0), 2), E2eStatus::kRepeated);  // no step, same bytes
+      receiver = synced();
+      EXPECT_EQ(receiver.Check(at(0), 3), E2eStatus::kConflict);  // no step, other bytes
+      receiver = synced();
+      EXPECT_EQ(receiver.Check(at(-1), 1), E2eStatus::kWrongSequence);  // one step back
+    }
+  }
+}
+
+TEST(VehicleProtocolCounterRule, ReplayedCapturesOfEveryMessageAreTakenOnlyWithTheNextCounter) {
+  // Given a receiver synchronised on counter 7, a replayed frame of each older counter value
+  // (a capture 1..14 frames old) is new data only when it carries exactly the next counter (or
+  // within the loss allowance): at most max_delta of the 15 values, never a repeat or older.
+  for (const CounterRuleCase& rule : kCounterRules) {
+    int taken = 0;
+    for (std::uint8_t replayed = 0; replayed < kAliveCounterModulo; ++replayed) {
+      E2eReceiver receiver = MakeE2eReceiver(rule.id);
+      (void)receiver.Check(6, 1);
+      ASSERT_EQ(receiver.Check(7, 2), E2eStatus::kOk);
+      if (IsUsable(receiver.Check(replayed, 100U + replayed))) ++taken;
+    }
+    EXPECT_EQ(taken, rule.max_delta) << rule.id;
+  }
+}
+
+TEST(VehicleProtocolCounterRule, TheDbcCommentStatesEachMessagesRule) {
+  for (const MessageSpec& message : VehicleMessages()) {
+    const std::string text = CounterRuleText(message);
+    SCOPED_TRACE(text);
+    if (message.max_delta_counter == 1) {
+      EXPECT_NE(text.find("exactly +1 per frame"), std::string::npos);
+    } else {
+      EXPECT_NE(text.find("+" + std::to_string(message.max_delta_counter) + " with one lost frame"),
+                std::string::npos);
+    }
+    EXPECT_NE(text.find("none of them is new data"), std::string::npos);
+  }
 }
 
 // ---- the table's invariants --------------------------------------------------------------------

@@ -189,6 +189,15 @@ TEST(SlaveSummary, NamesAFaultStopAndItsFault) {
   EXPECT_GT(stops[0]["speed_mps"].get<double>(), 0.5);
   EXPECT_EQ(summary["final_mode"], "fault_stop");
   EXPECT_EQ(summary["latched_faults"], nlohmann::json::array({"feedback_timeout:brake"}));
+  // The silent brake ECU's feedback is one timeout in the CAN input's counts; the clean
+  // in-process bus has no rejected frame and no error frame.
+  const nlohmann::json& can = summary["can_inputs"];
+  EXPECT_GE(can["e2e_rejected"]["timeout"].get<int>(), 1) << can.dump();
+  EXPECT_EQ(can["e2e_rejected"]["crc"], 0) << can.dump();
+  EXPECT_EQ(can["e2e_rejected"]["counter_replayed"], 0) << can.dump();
+  EXPECT_EQ(can["unknown_ids"], 0) << can.dump();
+  EXPECT_EQ(can["error_frames"]["total"], 0) << can.dump();
+  EXPECT_GT(can["frames_used"].get<int>(), 1000) << can.dump();
 }
 
 }  // namespace

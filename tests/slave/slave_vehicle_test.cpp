@@ -378,7 +378,10 @@ TEST(SlaveVehicle, AStuckCounterIsAFaultStop) {
   const std::optional<double> fault_s = rig.RunUntilMode(6.0, SupervisorMode::kFaultStop);
   ASSERT_TRUE(fault_s);
   EXPECT_NE(rig.last().supervisor.latched_faults & fault::E2eErrors(Ecu::kSensor), 0U);
-  EXPECT_GT(rig.controller().io().counters().e2e_repeated, 2U);
+  // A stuck counter over changing wheel speeds: a repeat when the bytes stay, a conflict when
+  // they change; three of them latch the fault.
+  const VehicleIoCounters& counters = rig.controller().io().counters();
+  EXPECT_GE(counters.e2e_repeated + counters.e2e_conflicts, 3U);
 }
 
 TEST(SlaveVehicle, ReplayedFramesAreAFaultStop) {
@@ -412,6 +415,78 @@ TEST(SlaveVehicle, TwoReplayedFramesAreToleratedButCounted) {
   rig.RunUntil(4.0);
   EXPECT_EQ(rig.last().supervisor.mode, SupervisorMode::kDriving);
   EXPECT_EQ(rig.controller().io().counters().e2e_repeated, 2U);
+}
+
+TEST(SlaveVehicle, ACaptureReplayedBesideTheSensorIsNotTakenAndIsAFaultStop) {
+  // Given a node that captured the wheel speeds while the vehicle stood (0 m/s) ...
+  Rig rig(Scenario("{}", ""));
+  const std::array filters{can::CanFilter::Standard(can::message_id::kWheelSpeeds)};
+  ASSERT_EQ(rig.other().SetReceiveFilters(filters), can::CanStatus::kOk);
+  rig.RunUntil(0.4);
+  std::vector<can::CanFrame> capture;
+  can::CanFrame frame;
+  while (rig.other().Receive(frame, std::chrono::nanoseconds{0}) == can::CanStatus::kOk) {
+    capture.push_back(frame);
+  }
+  ASSERT_GE(capture.size(), 30U);
+  rig.RunUntil(3.0);
+  ASSERT_EQ(rig.last().supervisor.mode, SupervisorMode::kDriving);
+  ASSERT_GT(rig.last().measured.wheel_speeds.front_left_mps, 1.0);
+  // When it replays the capture at the sensor's rate, beside the genuine sensor, while the
+  // vehicle drives at over 1 m/s.
+  int standing_still_taken = 0;
+  std::optional<double> fault_s;
+  for (std::size_t i = 0; i < capture.size() && !fault_s; ++i) {
+    ASSERT_EQ(rig.other().Send(capture[i]), can::CanStatus::kOk);
+    rig.StepOnce();
+    if (rig.last().measured.wheel_speeds.front_left_mps < 0.5) ++standing_still_taken;
+    rig.StepOnce();
+    if (rig.last().measured.wheel_speeds.front_left_mps < 0.5) ++standing_still_taken;
+    if (rig.last().supervisor.mode == SupervisorMode::kFaultStop) fault_s = rig.now_s();
+  }
+  // Then no replayed speed was taken as the vehicle's, and the conflicting frames latched an
+  // E2E fault of the sensor ECU within the replay's first 100 ms: a fault stop.
+  EXPECT_EQ(standing_still_taken, 0);
+  ASSERT_TRUE(fault_s);
+  EXPECT_LT(*fault_s, 3.1);
+  EXPECT_NE(rig.last().supervisor.latched_faults & fault::E2eErrors(Ecu::kSensor), 0U);
+  const VehicleIoCounters& counters = rig.controller().io().counters();
+  EXPECT_GT(counters.e2e_conflicts + counters.e2e_wrong_sequence, 2U);
+  EXPECT_TRUE(rig.last().commands.brake.emergency_brake);
+}
+
+TEST(SlaveVehicle, UnknownIdsAndASecondCommanderAreCountedAndIgnored) {
+  Rig rig(Scenario("{}", ""));
+  rig.RunUntil(2.0);
+  // Given frames the slave has no use for: unknown standard and extended ids, and a steering
+  // command from another node.
+  can::CanFrame unknown;
+  unknown.id = 0x123;
+  unknown.dlc = 8;
+  can::CanFrame extended = unknown;
+  extended.id = 0x185;  // the wheel speeds' id, but extended: another frame altogether
+  extended.extended = true;
+  const auto command = can::Encode(can::SteeringCommand{true, 0.5, 2.0}, 0);
+  ASSERT_TRUE(command);
+  for (int i = 0; i < 50; ++i) {
+    ASSERT_EQ(rig.other().Send(unknown), can::CanStatus::kOk);
+    ASSERT_EQ(rig.other().Send(extended), can::CanStatus::kOk);
+    rig.StepOnce();
+  }
+  // Then the unknown ones are counted and change nothing.
+  const VehicleIoCounters& counters = rig.controller().io().counters();
+  EXPECT_EQ(counters.unknown_ids, 100U);
+  EXPECT_EQ(counters.e2e_errors + counters.e2e_conflicts + counters.e2e_wrong_sequence, 0U);
+  EXPECT_EQ(rig.last().supervisor.mode, SupervisorMode::kDriving);
+  // And the second commander's frames are counted by the slave; the steering ECU, which sees
+  // them beside the slave's, latches its command E2E fault and the slave stops.
+  for (int i = 0; i < 10; ++i) {
+    ASSERT_EQ(rig.other().Send(*command), can::CanStatus::kOk);
+    rig.StepOnce();
+  }
+  EXPECT_EQ(counters.not_for_slave, 10U);
+  const std::optional<double> stop_s = rig.RunUntilMode(3.0, SupervisorMode::kFaultStop);
+  EXPECT_TRUE(stop_s);
 }
 
 TEST(SlaveVehicle, CorruptFaultFramesFromANodeAreAFaultStop) {

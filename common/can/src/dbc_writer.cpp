@@ -141,7 +141,8 @@ std::string WriteDbc(std::span<const MessageSpec> messages) {
        "edit. Every message: byte 0 CRC-8 SAE J1850 over the data ID (TeleopDataId, low byte "
        "then high byte) and bytes 1..dlc-1; low nibble of byte 1 alive counter 0..14.\";");
   for (const MessageSpec& message : messages) {
-    line("CM_ BO_ " + std::to_string(message.id) + " " + Quoted(message.comment) + ";");
+    line("CM_ BO_ " + std::to_string(message.id) + " " +
+         Quoted(std::string(message.comment) + ". " + CounterRuleText(message)) + ";");
     for (const SignalSpec& signal : message.signals) {
       if (!signal.comment.empty()) {
         line("CM_ SG_ " + std::to_string(message.id) + " " + DbcSignalName(message, signal) + " " +

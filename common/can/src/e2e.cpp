@@ -50,6 +50,7 @@ std::string_view ToString(E2eStatus status) noexcept {
     case E2eStatus::kOk: return "ok";
     case E2eStatus::kOkSomeLost: return "ok-some-lost";
     case E2eStatus::kRepeated: return "repeated";
+    case E2eStatus::kConflict: return "conflict";
     case E2eStatus::kWrongSequence: return "wrong-sequence";
     case E2eStatus::kError: return "error";
   }
@@ -62,7 +63,7 @@ E2eReceiver::E2eReceiver(std::uint8_t max_delta_counter) noexcept
                 "max_delta_counter must be in 1..14");
 }
 
-E2eStatus E2eReceiver::Check(std::uint8_t counter) noexcept {
+E2eStatus E2eReceiver::Check(std::uint8_t counter, std::uint64_t content) noexcept {
   if (counter > kAliveCounterMax) {
     return RecordError();
   }
@@ -70,17 +71,26 @@ E2eStatus E2eReceiver::Check(std::uint8_t counter) noexcept {
   if (!has_reference_) {
     has_reference_ = true;
     last_counter_ = counter;
+    last_content_ = content;
     repeated_in_a_row_ = 0;
     return E2eStatus::kInitial;
   }
   const auto delta = static_cast<std::uint8_t>(
       (counter + kAliveCounterModulo - last_counter_) % kAliveCounterModulo);
   if (delta == 0) {
+    if (content != last_content_) {
+      // Two different frames with one counter: one of them was not the sender's. Which one
+      // cannot be told, so neither is trusted until the stream proves itself again.
+      has_reference_ = false;
+      repeated_in_a_row_ = 0;
+      return E2eStatus::kConflict;
+    }
     ++repeated_in_a_row_;
     return E2eStatus::kRepeated;
   }
   repeated_in_a_row_ = 0;
   last_counter_ = counter;
+  last_content_ = content;
   if (delta == 1) {
     return E2eStatus::kOk;
   }

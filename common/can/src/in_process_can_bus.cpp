@@ -224,18 +224,25 @@ void InProcessCanPort::InjectBusState(CanBusState state) noexcept {
     if (state == previous) {
       return;
     }
+    // Counted as the error frame a SocketCAN controller would send for the change.
     ++node_->counters.error_frames;
     node_->state = state;
     if (state == CanBusState::kBusOff) {
+      ++node_->counters.error_classes.bus_off;
       ++node_->counters.bus_off_events;
       node_->state_report_pending = true;
     } else if (state == CanBusState::kErrorPassive) {
+      ++node_->counters.error_classes.controller;
       ++node_->counters.error_passive_events;
       node_->state_report_pending = true;
     } else {
       node_->state_report_pending = false;
+      if (state == CanBusState::kErrorWarning) ++node_->counters.error_warning_events;
       if (previous == CanBusState::kBusOff) {
+        ++node_->counters.error_classes.restarted;
         ++node_->counters.restarts;
+      } else {
+        ++node_->counters.error_classes.controller;
       }
     }
   }

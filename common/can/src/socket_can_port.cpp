@@ -110,6 +110,21 @@ ErrorFrameInfo DecodeErrorFrame(std::uint32_t error_class, const std::array<std:
   return info;
 }
 
+void CountErrorClasses(std::uint32_t error_class, CanErrorClassCounts& counts) noexcept {
+  const auto count = [error_class](std::uint32_t bit, std::uint64_t& counter) {
+    if ((error_class & bit) != 0U) ++counter;
+  };
+  count(CAN_ERR_TX_TIMEOUT, counts.tx_timeout);
+  count(CAN_ERR_LOSTARB, counts.lost_arbitration);
+  count(CAN_ERR_CRTL, counts.controller);
+  count(CAN_ERR_PROT, counts.protocol);
+  count(CAN_ERR_TRX, counts.transceiver);
+  count(CAN_ERR_ACK, counts.no_ack);
+  count(CAN_ERR_BUSOFF, counts.bus_off);
+  count(CAN_ERR_BUSERROR, counts.bus_error);
+  count(CAN_ERR_RESTARTED, counts.restarted);
+}
+
 SocketCanPort::SocketCanPort(std::string interface_name, const SocketCanOptions& options)
     : interface_name_(std::move(interface_name)) {
   if (interface_name_.empty() || interface_name_.size() >= IFNAMSIZ) {
@@ -290,11 +305,15 @@ CanStatus SocketCanPort::ReadOne(CanFrame& frame) noexcept {
     std::memcpy(data.data(), raw.data, data.size());
     const CanBusState previous = state_.load(std::memory_order_relaxed);
     const ErrorFrameInfo info = DecodeErrorFrame(raw.can_id & CAN_ERR_MASK, data, previous);
+    CountErrorClasses(raw.can_id & CAN_ERR_MASK, receive_counters_.error_classes);
     state_.store(info.state, std::memory_order_relaxed);
     if (info.restarted) {
       ++receive_counters_.restarts;
     }
     if (info.state != previous) {
+      if (info.state == CanBusState::kErrorWarning) {
+        ++receive_counters_.error_warning_events;
+      }
       if (info.state == CanBusState::kBusOff) {
         ++receive_counters_.bus_off_events;
         return CanStatus::kBusOff;

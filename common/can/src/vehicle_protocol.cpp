@@ -43,7 +43,8 @@ constexpr SignalSpec kCrc =
              "CRC-8 SAE J1850 (poly 0x1D, init 0xFF, xor-out 0xFF) over the data ID (low byte, "
              "high byte) and bytes 1..dlc-1");
 constexpr SignalSpec kCounter =
-    Unsigned("alive_counter", 8, 4, 1.0, 0.0, 14.0, "", "Alive counter 0..14, +1 per frame");
+    Unsigned("alive_counter", 8, 4, 1.0, 0.0, 14.0, "",
+             "Alive counter 0..14, +1 per frame; the message's comment states the receiver's rule");
 
 constexpr std::array<ValueName, 3> kDirectionNames{
     ValueName{0, "neutral"}, ValueName{1, "forward"}, ValueName{2, "reverse"}};
@@ -198,13 +199,15 @@ constexpr MessageSpec FaultSpec(Ecu ecu, std::string_view name) {
           milliseconds{100},
           milliseconds{0},
           static_cast<std::uint16_t>(0x0E00U + static_cast<unsigned>(ecu)),
-          kAliveCounterMax,
+          1,
           kFaultSignals,
           "Active faults of the node: on change, then every 100 ms while any is active"};
 }
 
 // ---- THE TABLE: the single source of truth of the vehicle bus --------------------------------
-//           id                           name             dlc sender     receivers
+// Each MessageSpec: id, name, dlc, sender, receivers, send type, cycle, timeout, data ID and
+// the largest accepted counter step, which is TightestMaxDeltaCounter(cycle, timeout) (checked
+// below): 1 for the 10 and 20 ms messages and the fault reports, 2 for the 50 and 100 ms ones.
 constexpr std::array kMessages{
     FaultSpec(Ecu::kSlave, "SlaveFault"),
     FaultSpec(Ecu::kSteering, "SteeringFault"),
@@ -213,40 +216,40 @@ constexpr std::array kMessages{
     FaultSpec(Ecu::kSensor, "SensorFault"),
     FaultSpec(Ecu::kImu, "ImuFault"),
     MessageSpec{message_id::kSteeringCommand, "SteeringCommand", 5, Ecu::kSlave, kToSteering,
-                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0A01, 2,
+                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0A01, 1,
                 kSteeringCommandSignals, "Steering setpoint"},
     MessageSpec{message_id::kBrakeCommand, "BrakeCommand", 4, Ecu::kSlave, kToBrake,
-                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0A02, 2,
+                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0A02, 1,
                 kBrakeCommandSignals, "Brake setpoint"},
     MessageSpec{message_id::kDriveCommand, "DriveCommand", 5, Ecu::kSlave, kToDrive,
-                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0A03, 2,
+                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0A03, 1,
                 kDriveCommandSignals, "Accelerator and direction"},
     MessageSpec{message_id::kSteeringFeedback, "SteeringFeedback", 6, Ecu::kSteering, kToSlave,
-                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0B01, 3,
+                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0B01, 1,
                 kSteeringFeedbackSignals, "Steering actuator state"},
     MessageSpec{message_id::kBrakeFeedback, "BrakeFeedback", 6, Ecu::kBrake, kToSlave,
-                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0B02, 3,
+                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0B02, 1,
                 kBrakeFeedbackSignals, "Brake actuator state"},
     MessageSpec{message_id::kDriveFeedback, "DriveFeedback", 6, Ecu::kDrive, kToSlave,
-                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0B03, 3,
+                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0B03, 1,
                 kDriveFeedbackSignals, "Traction motor state"},
     MessageSpec{message_id::kBatteryStatus, "BatteryStatus", 7, Ecu::kDrive, kToSlave,
                 SendType::kCyclic, milliseconds{100}, milliseconds{300}, 0x0B04, 2,
                 kBatteryStatusSignals, "Traction battery"},
     MessageSpec{message_id::kWheelSpeeds, "WheelSpeeds", 8, Ecu::kSensor, kToSlave,
-                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0C01, 3,
+                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0C01, 1,
                 kWheelSpeedsSignals, "Wheel speeds"},
     MessageSpec{message_id::kImuSpecificForce, "ImuSpecificForce", 8, Ecu::kImu, kToSlave,
-                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0C02, 3,
+                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0C02, 1,
                 kImuSpecificForceSignals, "IMU specific force in the body frame"},
     MessageSpec{message_id::kImuAngularRate, "ImuAngularRate", 8, Ecu::kImu, kToSlave,
-                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0C03, 3,
+                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0C03, 1,
                 kImuAngularRateSignals, "IMU angular rate in the body frame"},
     MessageSpec{message_id::kLaserRange, "LaserRange", 4, Ecu::kSensor, kToSlave,
-                SendType::kCyclic, milliseconds{20}, milliseconds{100}, 0x0C04, 3,
+                SendType::kCyclic, milliseconds{20}, milliseconds{100}, 0x0C04, 1,
                 kLaserRangeSignals, "Forward laser range finder"},
     MessageSpec{message_id::kUltrasonicRanges, "UltrasonicRanges", 8, Ecu::kSensor, kToSlave,
-                SendType::kCyclic, milliseconds{50}, milliseconds{150}, 0x0C05, 3,
+                SendType::kCyclic, milliseconds{50}, milliseconds{150}, 0x0C05, 2,
                 kUltrasonicRangesSignals, "Four ultrasonic range sensors"},
     HeartbeatSpec(Ecu::kSlave, "SlaveHeartbeat"),
     HeartbeatSpec(Ecu::kSteering, "SteeringHeartbeat"),
@@ -255,6 +258,13 @@ constexpr std::array kMessages{
     HeartbeatSpec(Ecu::kSensor, "SensorHeartbeat"),
     HeartbeatSpec(Ecu::kImu, "ImuHeartbeat"),
 };
+
+static_assert(std::all_of(kMessages.begin(), kMessages.end(),
+                          [](const MessageSpec& m) {
+                            return m.max_delta_counter ==
+                                   TightestMaxDeltaCounter(m.cycle, m.timeout);
+                          }),
+              "every message's counter rule is the tightest its cycle and timeout allow");
 
 static_assert(std::is_sorted(kMessages.begin(), kMessages.end(),
                              [](const MessageSpec& a, const MessageSpec& b) { return a.id < b.id; }),
@@ -617,6 +627,24 @@ const SignalSpec* FindSignal(std::uint32_t id, std::string_view name) noexcept {
   return it != message->signals.end() ? &*it : nullptr;
 }
 
+std::string CounterRuleText(const MessageSpec& message) {
+  const unsigned max_delta = message.max_delta_counter;
+  std::string text = "Receiver's counter rule: ";
+  if (max_delta == 1) {
+    text += "exactly +1 per frame";
+  } else {
+    text += "+1, or +" + std::to_string(max_delta) + " with " +
+            (max_delta == 2 ? std::string("one lost frame")
+                            : "up to " + std::to_string(max_delta - 1) + " lost frames") +
+            " (" + std::to_string(message.cycle.count()) + " ms cycle, " +
+            std::to_string(message.timeout.count()) + " ms timeout)";
+  }
+  text += "; the same counter with the same bytes is a repeat, with other bytes a conflict (the "
+          "stream is dropped until two frames follow each other), a larger jump or an older "
+          "counter is a wrong sequence (resynchronised, not used); none of them is new data.";
+  return text;
+}
+
 E2eReceiver MakeE2eReceiver(std::uint32_t id) noexcept {
   const MessageSpec* spec = FindMessage(id);
   TELEOP_DEMAND(spec != nullptr, "MakeE2eReceiver: the id is not a vehicle message");
@@ -683,7 +711,7 @@ Checked<Message> DecodeChecked(const CanFrame& frame, E2eReceiver& receiver) noe
     result.e2e = receiver.RecordError();
     return result;
   }
-  result.e2e = receiver.Check(*counter);
+  result.e2e = receiver.Check(*counter, LoadLittleEndian(frame));
   if (!result.error) {
     result.message = Traits<Message>::FromValues(*spec, values);
   }

@@ -186,30 +186,37 @@ void VehicleEmulator::ReadCommands(double now_s) noexcept {
     if (status != can::CanStatus::kOk) break;
     std::size_t actuator = kActuators;
     bool usable = false;
+    // The first frame after a start only sets the counter's reference: neither used nor an
+    // error.
+    bool initial = false;
+    const auto note = [&initial](const auto& checked) {
+      initial = !checked.error && checked.e2e == can::E2eStatus::kInitial;
+      return checked.usable();
+    };
     switch (frame.id) {
       case id::kSteeringCommand: {
         actuator = kSteering;
         const auto checked = can::DecodeChecked<can::SteeringCommand>(frame, command_e2e_[kSteering]);
-        if ((usable = checked.usable())) steering_command_ = checked.message;
+        if ((usable = note(checked))) steering_command_ = checked.message;
         break;
       }
       case id::kBrakeCommand: {
         actuator = kBrake;
         const auto checked = can::DecodeChecked<can::BrakeCommand>(frame, command_e2e_[kBrake]);
-        if ((usable = checked.usable())) brake_command_ = checked.message;
+        if ((usable = note(checked))) brake_command_ = checked.message;
         break;
       }
       case id::kDriveCommand: {
         actuator = kDrive;
         const auto checked = can::DecodeChecked<can::DriveCommand>(frame, command_e2e_[kDrive]);
-        if ((usable = checked.usable())) drive_command_ = checked.message;
+        if ((usable = note(checked))) drive_command_ = checked.message;
         break;
       }
       default:
         ++counters_.frames_ignored;  // the slave's heartbeat and faults: nothing to act on
         break;
     }
-    if (actuator == kActuators) continue;
+    if (actuator == kActuators || initial) continue;
     EcuCommandState& ecu = commands_[actuator];
     if (usable) {
       ++counters_.commands_usable;

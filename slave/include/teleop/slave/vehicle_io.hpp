@@ -4,7 +4,8 @@
 /// through a CanPort& (SocketCAN on the vehicle, the in-process bus in tests and the simulated
 /// run), so the control code cannot tell them apart.
 ///
-/// - Read(now_s) drains every frame that is waiting, decodes each through the protocol's
+/// - Read(now_s) drains every frame that is waiting (the port receives every id, so that
+///   unknown ids are counted), decodes each through the protocol's
 ///   codecs and one E2eReceiver per message, and keeps the latest usable value of each;
 ///   it tracks per-message timeouts (the protocol table's), E2E errors in a row and bus-off,
 ///   and condenses them into the supervisor's CanHealth.
@@ -66,15 +67,28 @@ struct VehicleIoConfig {
   double timeout_scale = 1.0;
 };
 
-/// Counters since construction, for the log and tests.
+/// Counters since construction, for the log, the run's summary and tests.
 struct VehicleIoCounters {
   std::uint64_t frames_received = 0;
   std::uint64_t frames_usable = 0;
-  std::uint64_t e2e_errors = 0;   ///< frames whose length, CRC or counter value was bad
-  std::uint64_t e2e_repeated = 0; ///< repeated counters (stuck sender or replay)
-  std::uint64_t e2e_wrong_sequence = 0;
+  /// Frames of the slave's messages whose length, CRC or counter value was bad: the sum of
+  /// the next three.
+  std::uint64_t e2e_errors = 0;
+  std::uint64_t e2e_wrong_length = 0;
+  std::uint64_t e2e_wrong_crc = 0;
+  std::uint64_t e2e_invalid_counter = 0;  ///< counter 15
+  std::uint64_t e2e_repeated = 0;  ///< the last frame again (stuck sender or replay)
+  std::uint64_t e2e_conflicts = 0;  ///< the last counter with other bytes (a replay beside the sender)
+  std::uint64_t e2e_wrong_sequence = 0;  ///< a counter jump beyond the message's rule, or back
+  std::uint64_t e2e_initial = 0;  ///< first frames after start, a timeout or a conflict (not used)
+  std::uint64_t timeouts = 0;  ///< times a monitored message went quiet for its timeout
   std::uint64_t out_of_range = 0;
-  std::uint64_t unknown_frames = 0;  ///< passed the filters but are not for the slave
+  /// Frames whose id is not in the protocol table (or extended frames): another bus's traffic,
+  /// a misconfigured node or a flood.
+  std::uint64_t unknown_ids = 0;
+  /// Frames of the table that the slave is not a receiver of, other than its own: a second
+  /// node sending the slave's commands or heartbeat.
+  std::uint64_t not_for_slave = 0;
   std::uint64_t frames_sent = 0;
   std::uint64_t send_failures = 0;
   std::uint64_t encode_failures = 0;  ///< a command value outside its signal's range
@@ -83,8 +97,8 @@ struct VehicleIoCounters {
 /// The slave's CAN layer. Holds a reference to `port`, which must outlive it.
 class VehicleIo {
  public:
-  /// Sets `port`'s receive filters to the slave's messages (throws can::CanSetupError when
-  /// the port refuses them).
+  /// Sets `port` to receive every frame (throws can::CanSetupError when the port refuses):
+  /// frames that are not the slave's are counted and dropped in Read().
   VehicleIo(can::CanPort& port, const VehicleIoConfig& config);
 
   /// Drains the port and updates the measured values and the health. Real-time safe.
@@ -112,6 +126,7 @@ class VehicleIo {
     bool ever_usable = false;
     std::uint32_t errors_in_a_row = 0;
     bool ecu_reports_fatal = false;  ///< from this heartbeat or fault report
+    bool timed_out = false;
   };
   struct Sent {
     std::uint32_t id = 0;

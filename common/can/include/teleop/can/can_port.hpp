@@ -62,12 +62,29 @@ struct CanFilter {
 /// Whether `frame` passes any of `filters`.
 [[nodiscard]] bool PassesAny(std::span<const CanFilter> filters, const CanFrame& frame) noexcept;
 
+/// Error frames by the classes their error id names (linux/can/error.h, CAN_ERR_*); one frame
+/// may name several classes.
+struct CanErrorClassCounts {
+  std::uint64_t tx_timeout = 0;        ///< CAN_ERR_TX_TIMEOUT
+  std::uint64_t lost_arbitration = 0;  ///< CAN_ERR_LOSTARB
+  std::uint64_t controller = 0;        ///< CAN_ERR_CRTL: warning/passive/active, overflows
+  std::uint64_t protocol = 0;          ///< CAN_ERR_PROT: bit, form, stuff errors
+  std::uint64_t transceiver = 0;       ///< CAN_ERR_TRX
+  std::uint64_t no_ack = 0;            ///< CAN_ERR_ACK: nobody acknowledged a sent frame
+  std::uint64_t bus_off = 0;           ///< CAN_ERR_BUSOFF
+  std::uint64_t bus_error = 0;         ///< CAN_ERR_BUSERROR
+  std::uint64_t restarted = 0;         ///< CAN_ERR_RESTARTED
+};
+
 /// Counters a port keeps since it was opened.
 struct CanPortCounters {
   std::uint64_t frames_sent = 0;
   std::uint64_t frames_received = 0;
   /// Error frames seen (SocketCAN) or error states injected (in-process).
   std::uint64_t error_frames = 0;
+  CanErrorClassCounts error_classes;
+  /// Changes of the controller state into error-warning, error-passive and bus-off.
+  std::uint64_t error_warning_events = 0;
   std::uint64_t bus_off_events = 0;
   std::uint64_t error_passive_events = 0;
   /// Controller restarts after bus-off.

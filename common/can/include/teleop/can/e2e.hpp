@@ -55,34 +55,49 @@ class AliveCounter {
   std::uint8_t next_ = 0;
 };
 
-/// What the receiver concluded about one frame (profile 1's check status).
+/// What the receiver concluded about one frame (profile 1's check status, made stricter: the
+/// first frame after construction, Reset() or a conflict only sets the reference).
 enum class E2eStatus : std::uint8_t {
-  kInitial,        ///< The first valid frame since construction or Reset(): no reference yet.
+  kInitial,        ///< The first valid frame since construction, Reset() or a kConflict: it
+                   ///< sets the reference but its data is not used (it may be a replay).
   kOk,             ///< The counter advanced by exactly one.
   kOkSomeLost,     ///< It advanced by 2 .. max_delta_counter: frames were lost, within tolerance.
-  kRepeated,       ///< The same counter again: a stuck sender or a replayed frame; no new data.
+  kRepeated,       ///< The same counter and the same bytes again: a stuck sender or a replay of
+                   ///< the last frame; no new data.
+  kConflict,       ///< The same counter as the last frame but other bytes: two senders of one
+                   ///< message, one of them replaying. No new data; the receiver drops its
+                   ///< reference, so the next frame is kInitial.
   kWrongSequence,  ///< It jumped by more than max_delta_counter (or went back): too many lost
-                   ///< frames or an old frame replayed. The receiver resynchronises on it.
+                   ///< frames or an old frame replayed. Not used; the receiver resynchronises on
+                   ///< it, so only a frame that follows it by exactly one is used again.
   kError,          ///< The frame was unusable: wrong length, wrong CRC or counter 15.
 };
 
 [[nodiscard]] std::string_view ToString(E2eStatus status) noexcept;
 
-/// True for the statuses whose data may be used (kInitial, kOk, kOkSomeLost).
+/// True for the statuses whose data may be used (kOk, kOkSomeLost).
 [[nodiscard]] constexpr bool IsUsable(E2eStatus status) noexcept {
-  return status == E2eStatus::kInitial || status == E2eStatus::kOk ||
-         status == E2eStatus::kOkSomeLost;
+  return status == E2eStatus::kOk || status == E2eStatus::kOkSomeLost;
 }
 
 /// The receiver's state for one message: a small pure state machine, real-time safe.
+///
+/// A frame's data is used only when its counter follows the last frame's by 1 ..
+/// max_delta_counter. A replay of the last frame is kRepeated; a replayed frame with an older
+/// counter is kWrongSequence; a replayed frame that carries the next counter and reaches the
+/// receiver before the genuine one is indistinguishable from it by CRC and counter alone, but
+/// the genuine frame then arrives as kConflict and the receiver uses nothing more until two
+/// frames in a row follow each other again.
 class E2eReceiver {
  public:
-  /// `max_delta_counter` >= 1: the largest counter step still accepted (1 + frames that may
-  /// be lost in a row).
+  /// `max_delta_counter` in 1..14: the largest counter step still accepted (1 + frames that
+  /// may be lost in a row).
   explicit E2eReceiver(std::uint8_t max_delta_counter) noexcept;
 
-  /// Checks the counter of a frame whose length and CRC were verified.
-  E2eStatus Check(std::uint8_t counter) noexcept;
+  /// Checks the counter of a frame whose length and CRC were verified; `content` is the
+  /// frame's bytes (any fixed packing, e.g. little-endian), compared with the last frame's to
+  /// tell a repeat from a conflict.
+  E2eStatus Check(std::uint8_t counter, std::uint64_t content = 0) noexcept;
   /// Records a frame that failed its length or CRC check; returns kError.
   E2eStatus RecordError() noexcept;
   /// Forgets the reference counter: the next frame is kInitial again (e.g. after a timeout).
@@ -98,6 +113,7 @@ class E2eReceiver {
   std::uint8_t max_delta_counter_;
   bool has_reference_ = false;
   std::uint8_t last_counter_ = 0;
+  std::uint64_t last_content_ = 0;
   std::uint32_t repeated_in_a_row_ = 0;
   std::uint32_t errors_in_a_row_ = 0;
 };

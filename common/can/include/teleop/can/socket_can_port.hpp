@@ -49,6 +49,10 @@ struct ErrorFrameInfo {
                                               const std::array<std::uint8_t, 8>& data,
                                               CanBusState previous) noexcept;
 
+/// Adds one error frame whose error id (without CAN_ERR_FLAG) is `error_class` to `counts`,
+/// one count per class it names. Pure.
+void CountErrorClasses(std::uint32_t error_class, CanErrorClassCounts& counts) noexcept;
+
 /// Send and Receive may be called from two threads (one each); the other calls belong to the
 /// receiving thread, except bus_state() and last_errno(), which any thread may read.
 class SocketCanPort final : public CanPort {

@@ -24,6 +24,7 @@
 #include <expected>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -38,7 +39,7 @@ inline constexpr std::uint32_t kVehicleBusBitrate_bps = 500'000;
 /// The protocol's version, the DBC's VERSION: the major number changes when a frame's layout
 /// or scaling changes (old and new nodes cannot talk), the minor one when only names, value
 /// tables or attributes do.
-inline constexpr std::string_view kVehicleProtocolVersion = "1.1";
+inline constexpr std::string_view kVehicleProtocolVersion = "1.2";
 
 /// The nodes on the vehicle bus. The value is the node id used in the heartbeat (0x700 + id)
 /// and fault (0x080 + id) frame ids.
@@ -127,11 +128,31 @@ struct MessageSpec {
   std::chrono::milliseconds timeout;
   /// The E2E data ID (never sent; part of the CRC).
   std::uint16_t data_id;
-  /// The largest accepted counter step (E2eReceiver).
+  /// The largest accepted counter step (E2eReceiver): TightestMaxDeltaCounter(cycle, timeout).
   std::uint8_t max_delta_counter;
   std::span<const SignalSpec> signals;
   std::string_view comment;
 };
+
+/// The tightest counter rule for a message sent every `cycle` and monitored with `timeout`
+/// (zero: not monitored) by a receiver that reads every frame as it arrives (the slave drains
+/// its socket every 5 ms cycle, faster than any message's cycle, so it sees each frame and
+/// never has to skip a counter value between two reads).
+///
+/// On CAN a frame is lost only when a receive queue overflows or a controller goes bus-off;
+/// a step of exactly one is the rule. A loss is recovered without accepting any jump: the
+/// frame after the gap is kWrongSequence (not used, the receiver resynchronises on it) and
+/// the next one is used again, so one lost frame leaves a gap of three cycles without data.
+/// Where three cycles reach the timeout (the 50 and 100 ms messages) that would turn every
+/// single lost frame into a timeout, so one lost frame is accepted (step 2, a gap of two
+/// cycles). Event-driven messages have no timeout: exactly one.
+[[nodiscard]] constexpr std::uint8_t TightestMaxDeltaCounter(
+    std::chrono::milliseconds cycle, std::chrono::milliseconds timeout) noexcept {
+  return timeout.count() == 0 || 3 * cycle < timeout ? 1 : 2;
+}
+
+/// The receiver's counter rule of `message` in words, for the DBC's comments (allocates).
+[[nodiscard]] std::string CounterRuleText(const MessageSpec& message);
 
 /// Every message of the vehicle bus, in id order.
 [[nodiscard]] std::span<const MessageSpec> VehicleMessages() noexcept;
