@@ -132,7 +132,12 @@ int Run(const Options& options) {
   if (options.can_interface) {
     const std::string name =
         options.can_interface->empty() ? config.can_interface : *options.can_interface;
-    slave_port = std::make_unique<can::SocketCanPort>(name);
+    // The slave reads every frame on the bus (unknown ones are counted): room for about 4000
+    // frames, a second of a saturated 500 kbit/s bus, so that a stalled moment or a flood
+    // does not push out the ECUs' frames.
+    can::SocketCanOptions socket_options;
+    socket_options.receive_buffer_bytes = 4 << 20;
+    slave_port = std::make_unique<can::SocketCanPort>(name, socket_options);
   } else {
     bus = can::InProcessCanBus::Create();
     slave_port = std::make_unique<can::InProcessCanPort>(bus->Attach("slave"));

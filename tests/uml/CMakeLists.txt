@@ -123,6 +123,13 @@ else()
 endif()
 set_tests_properties(uml.can_log_replay PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 LABELS uml)
 
+# The slave's CAN inputs on vcan0 beside teleop-vehicle-sim: a cangen flood of random ids and
+# injected error frames (counted by id and class, bus-off a fault stop), then candump's capture
+# of the wheel speeds replayed with canplayer (no replayed data taken, an E2E fault stop).
+teleop_add_uml_test(uml.can_inputs TIMEOUT 150
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can_inputs_test.sh $<TARGET_FILE:teleop-slave>
+    $<TARGET_FILE:teleop-vehicle-sim> ${PROJECT_SOURCE_DIR}/deploy/scenarios/slave_drive.yaml
+    ${PROJECT_SOURCE_DIR}/deploy/config/slave.yaml)
 # A guest is one slow virtual CPU: with another test beside it on this host its processes
 # stall for hundreds of milliseconds (a vehicle at 4 m/s then stops a metre late). Each UML
 # test runs alone.

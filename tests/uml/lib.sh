@@ -28,3 +28,14 @@ start_candump() {
   done
   fail "candump never logged the marker frame"
 }
+
+# stretched_slave_config SRC DEST SCALE: the slave configuration SRC with can.timeout_scale set
+# to SCALE, written to DEST. User-mode Linux on a loaded host stalls a process for hundreds of
+# milliseconds at times (measured: cycles up to 0.6 s), far beyond the protocol's 50 ms
+# timeouts; a test about behaviour, not timing, stretches every CAN timeout on both sides by
+# the same factor (the config's can.timeout_scale, meant for exactly this; the emulator's
+# --timeout-scale). Everything else stays the shipped configuration.
+stretched_slave_config() {
+  sed "s/^  timeout_scale: .*/  timeout_scale: $3/" "$1" > "$2"
+  grep -qF "timeout_scale: $3" "$2" || fail "cannot set timeout_scale in $2"
+}

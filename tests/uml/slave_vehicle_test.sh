@@ -14,15 +14,11 @@ out_dir=${5:-}
 bus=vcan0
 work=$(mktemp -d)
 trap 'kill "${candump_pid:-}" 2> /dev/null || true; rm -rf "$work"' EXIT
-# User-mode Linux on a loaded host stalls a process for hundreds of milliseconds at times
-# (measured: cycles up to 0.6 s), far beyond the protocol's 50 ms timeouts. This test is about
-# behaviour, not timing: both sides stretch every CAN timeout by the same factor (the config's
-# can.timeout_scale, meant for exactly this); everything else is the shipped configuration.
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+# Every CAN timeout stretched on both sides (see stretched_slave_config).
 timeout_scale=20
 slave_yaml=$work/slave.yaml
-sed "s/^  timeout_scale: .*/  timeout_scale: $timeout_scale/" "$4" > "$slave_yaml"
-grep -qF "timeout_scale: $timeout_scale" "$slave_yaml" || { echo "FAIL: cannot set timeout_scale"; exit 1; }
-source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+stretched_slave_config "$4" "$slave_yaml" "$timeout_scale"
 # Its own fail: with every process's output, which is what tells why in a guest.
 fail() { echo "FAIL: $*"; for f in "$work"/*.out; do echo "--- $f"; cat "$f"; done; exit 1; }
 

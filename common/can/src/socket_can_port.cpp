@@ -166,6 +166,16 @@ SocketCanPort::SocketCanPort(std::string interface_name, const SocketCanOptions&
   if (error_number != 0) {
     fail("cannot set the receive filters (CAN_RAW_FILTER)", error_number);
   }
+  if (options.receive_buffer_bytes < 0) {
+    fail("the receive buffer size is negative", 0);
+  }
+  if (options.receive_buffer_bytes > 0 &&
+      setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &options.receive_buffer_bytes,
+                 sizeof(options.receive_buffer_bytes)) != 0 &&
+      setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &options.receive_buffer_bytes,
+                 sizeof(options.receive_buffer_bytes)) != 0) {
+    fail("cannot set the receive buffer (SO_RCVBUF)", errno);
+  }
   const int on = 1;
   if (setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof(on)) != 0) {
     fail("cannot enable kernel receive timestamps (SO_TIMESTAMPNS)", errno);

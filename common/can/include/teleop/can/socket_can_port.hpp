@@ -25,6 +25,11 @@ struct SocketCanOptions {
   /// Also receive the frames this socket sent (CAN_RAW_RECV_OWN_MSGS). Other sockets on the
   /// same interface see them regardless (the kernel's local loopback stays on).
   bool receive_own_frames = false;
+  /// The socket's receive buffer in bytes (SO_RCVBUFFORCE where the process may, else
+  /// SO_RCVBUF, which the kernel caps at net.core.rmem_max); 0 keeps the kernel's default.
+  /// A node that reads every frame of a busy bus needs room for the frames that arrive while
+  /// it is descheduled: each frame takes about 1 KiB of buffer.
+  int receive_buffer_bytes = 0;
 };
 
 /// What one SocketCAN error frame says. Pure data, decoded by DecodeErrorFrame().
