@@ -25,6 +25,11 @@ struct SocketCanOptions {
   /// Also receive the frames this socket sent (CAN_RAW_RECV_OWN_MSGS). Other sockets on the
   /// same interface see them regardless (the kernel's local loopback stays on).
   bool receive_own_frames = false;
+  /// The socket's receive buffer in bytes (SO_RCVBUFFORCE where the process may, else
+  /// SO_RCVBUF, which the kernel caps at net.core.rmem_max); 0 keeps the kernel's default.
+  /// A node that reads every frame of a busy bus needs room for the frames that arrive while
+  /// it is descheduled: each frame takes about 1 KiB of buffer.
+  int receive_buffer_bytes = 0;
 };
 
 /// What one SocketCAN error frame says. Pure data, decoded by DecodeErrorFrame().
@@ -48,6 +53,10 @@ struct ErrorFrameInfo {
 [[nodiscard]] ErrorFrameInfo DecodeErrorFrame(std::uint32_t error_class,
                                               const std::array<std::uint8_t, 8>& data,
                                               CanBusState previous) noexcept;
+
+/// Adds one error frame whose error id (without CAN_ERR_FLAG) is `error_class` to `counts`,
+/// one count per class it names. Pure.
+void CountErrorClasses(std::uint32_t error_class, CanErrorClassCounts& counts) noexcept;
 
 /// Send and Receive may be called from two threads (one each); the other calls belong to the
 /// receiving thread, except bus_state() and last_errno(), which any thread may read.
