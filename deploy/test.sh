@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The test command: installs what the build and the tests need, builds with warnings as errors,
-# and runs every test with CTest. Benchmarks are built but not run (see the README).
+# and runs every test with CTest; then builds the fuzz preset and fuzzes each input path for a
+# bounded time (tests/fuzz). Benchmarks are built but not run (see the README).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 deploy/install-deps.sh
@@ -10,3 +11,7 @@ deploy/build.sh ci
 # The load drives (label load) are run on purpose, not here: under both cores' load one drive
 # in eight still ends in a false link-loss stop (the README, tests/system: ctest -L load).
 ctest --preset ci --parallel 2 --label-exclude load
+# Each libFuzzer target for 15 s on its committed corpus, two at a time (tests/fuzz/README.md).
+cmake --preset fuzz
+cmake --build --preset fuzz --parallel 2
+ctest --preset fuzz

@@ -2,7 +2,9 @@
 // in any number of a sample makes it kNonFinite, whichever field it is in. Direct, without
 // DDS, so that no field escapes by timing.
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <string>
@@ -13,6 +15,7 @@
 
 #include "../../common/dds/src/wire.hpp"  // private: the conversions under test
 #include "sample_messages.hpp"
+#include "teleop/dds/serialized.hpp"
 
 namespace teleop::dds {
 namespace {
@@ -122,6 +125,25 @@ TYPED_TEST(WireValidation, ANonFiniteNumberInAnyFieldIsRejected) {
       EXPECT_EQ(VerdictOf(broken), SampleVerdict::kNonFinite) << field << " = " << bad;
     }
   }
+}
+
+// Fast CDR throws for a bool byte other than 0 or 1 (found by tests/fuzz dds_samples): the
+// sample must be refused as malformed, on the reader's path and the recorder's, not end the
+// process from a Fast DDS thread.
+TEST(WireDeserialization, ABoolByteOtherThanZeroOrOneIsAMalformedSample) {
+  std::vector<std::uint8_t> cdr(240, 0);
+  cdr[1] = 0x01;  // encapsulation: CDR little-endian
+  for (std::size_t i = 40; i <= 66; ++i) cdr[i] = 0xE0;
+
+  internal::Wire<m::DriverControls>::PubSub type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload{static_cast<std::uint32_t>(cdr.size())};
+  std::copy(cdr.begin(), cdr.end(), payload.data);
+  payload.length = static_cast<std::uint32_t>(cdr.size());
+  internal::Wire<m::DriverControls>::Type wire;
+  EXPECT_FALSE(type.deserialize(&payload, &wire));
+
+  SerializedSample described;
+  EXPECT_FALSE(DescribeSerialized(TopicId::kDriverControls, cdr, described));
 }
 
 }  // namespace

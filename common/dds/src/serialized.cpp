@@ -32,21 +32,6 @@ namespace {
 
 namespace w = teleop::msg;
 
-// Calls fn(std::type_identity<WireTraits>{}) for the wire type of `topic`.
-template <class Fn>
-decltype(auto) WithWire(TopicId topic, Fn&& fn) {
-  namespace m = teleop::messages;
-  switch (topic) {
-    case TopicId::kDriverControls: return fn(std::type_identity<internal::Wire<m::DriverControls>>{});
-    case TopicId::kEmergencyStop: return fn(std::type_identity<internal::Wire<m::EmergencyStop>>{});
-    case TopicId::kVehicleState: return fn(std::type_identity<internal::Wire<m::VehicleState>>{});
-    case TopicId::kRanges: return fn(std::type_identity<internal::Wire<m::Ranges>>{});
-    case TopicId::kPlatformState: return fn(std::type_identity<internal::Wire<m::PlatformState>>{});
-    case TopicId::kHealth: break;
-  }
-  return fn(std::type_identity<internal::Wire<m::Health>>{});
-}
-
 // The key members by IDL name, as text.
 std::map<std::string, std::string> KeyOf(const w::DriverControls& s) { return {{"vehicle_id", std::to_string(s.vehicle_id())}}; }
 std::map<std::string, std::string> KeyOf(const w::EmergencyStop& s) {
@@ -129,7 +114,7 @@ class SerializedType final : public fdds::TopicDataType {
 };
 
 fdds::TypeSupport MakeSerializedType(TopicId topic) {
-  return WithWire(topic, []<class WireT>(std::type_identity<WireT>) {
+  return internal::WithWire(topic, []<class WireT>(std::type_identity<WireT>) {
     return fdds::TypeSupport{new SerializedType<WireT>()};
   });
 }
@@ -138,7 +123,7 @@ fdds::TypeSupport MakeSerializedType(TopicId topic) {
 
 bool DescribeSerialized(TopicId topic, std::span<const std::uint8_t> cdr,
                         SerializedSample& out) {
-  return WithWire(topic, [&]<class WireT>(std::type_identity<WireT>) {
+  return internal::WithWire(topic, [&]<class WireT>(std::type_identity<WireT>) {
     typename WireT::PubSub type;
     return Describe<WireT>(type, cdr, out);
   });

@@ -2,6 +2,9 @@
 // Private: per message, its wire type, the conversions both ways and the range checks.
 // Conversions are the only place that knows both representations.
 
+#include <fastcdr/exceptions/Exception.h>
+#include <fastrtps/rtps/common/SerializedPayload.h>
+
 #include <driver_controls.h>
 #include <driver_controlsPubSubTypes.h>
 #include <health.h>
@@ -20,8 +23,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
+#include <type_traits>
 
 #include "teleop/dds/status.hpp"
+#include "teleop/dds/topics.hpp"
 #include "teleop/messages/driver_controls.hpp"
 #include "teleop/messages/health.hpp"
 #include "teleop/messages/platform_state.hpp"
@@ -97,6 +102,22 @@ void StringFromWire(const eprosima::fastrtps::fixed_string<M>& wire, m::BoundedS
   text.Assign(std::string_view{wire.c_str(), wire.size()});
 }
 
+/// The generated type support of a wire type, whose deserialize reports a malformed sample
+/// as false instead of throwing: fastddsgen's catches only a short buffer, and Fast CDR
+/// throws for others (a bool byte other than 0 or 1, a string length past its bound), which
+/// would escape a reader's listener or the recorder on a Fast DDS thread and end the process.
+template <class Generated>
+class CheckedPubSub final : public Generated {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return Generated::deserialize(payload, data);
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+      return false;
+    }
+  }
+};
+
 template <class Msg>
 struct Wire;
 
@@ -104,7 +125,7 @@ struct Wire;
 template <>
 struct Wire<m::DriverControls> {
   using Type = teleop::msg::DriverControls;
-  using PubSub = teleop::msg::DriverControlsPubSubType;
+  using PubSub = CheckedPubSub<teleop::msg::DriverControlsPubSubType>;
   static std::uint32_t Key(const Type& w) { return w.vehicle_id(); }
   static void ToWire(const m::DriverControls& d, Type& w) {
     w.vehicle_id(d.header.key);
@@ -138,7 +159,7 @@ struct Wire<m::DriverControls> {
 template <>
 struct Wire<m::EmergencyStop> {
   using Type = teleop::msg::EmergencyStop;
-  using PubSub = teleop::msg::EmergencyStopPubSubType;
+  using PubSub = CheckedPubSub<teleop::msg::EmergencyStopPubSubType>;
   static std::uint32_t Key(const Type& w) { return w.vehicle_id(); }
   static void ToWire(const m::EmergencyStop& d, Type& w) {
     w.vehicle_id(d.header.key);
@@ -161,7 +182,7 @@ struct Wire<m::EmergencyStop> {
 template <>
 struct Wire<m::VehicleState> {
   using Type = teleop::msg::VehicleState;
-  using PubSub = teleop::msg::VehicleStatePubSubType;
+  using PubSub = CheckedPubSub<teleop::msg::VehicleStatePubSubType>;
   static std::uint32_t Key(const Type& w) { return w.vehicle_id(); }
   static void ToWire(const m::VehicleState& d, Type& w) {
     w.vehicle_id(d.header.key);
@@ -237,7 +258,7 @@ struct Wire<m::VehicleState> {
 template <>
 struct Wire<m::Ranges> {
   using Type = teleop::msg::Ranges;
-  using PubSub = teleop::msg::RangesPubSubType;
+  using PubSub = CheckedPubSub<teleop::msg::RangesPubSubType>;
   static std::uint32_t Key(const Type& w) { return w.vehicle_id(); }
   static void ToWire(const m::Ranges& d, Type& w) {
     w.vehicle_id(d.header.key);
@@ -286,7 +307,7 @@ inline void PoseFromWire(const teleop::msg::Pose& w, m::PoseMessage& d, Checker&
 template <>
 struct Wire<m::PlatformState> {
   using Type = teleop::msg::PlatformState;
-  using PubSub = teleop::msg::PlatformStatePubSubType;
+  using PubSub = CheckedPubSub<teleop::msg::PlatformStatePubSubType>;
   static std::uint32_t Key(const Type& w) { return w.platform_id(); }
   static void ToWire(const m::PlatformState& d, Type& w) {
     w.platform_id(d.header.key);
@@ -339,7 +360,7 @@ struct Wire<m::PlatformState> {
 template <>
 struct Wire<m::Health> {
   using Type = teleop::msg::Health;
-  using PubSub = teleop::msg::HealthPubSubType;
+  using PubSub = CheckedPubSub<teleop::msg::HealthPubSubType>;
   static std::uint32_t Key(const Type& w) {
     // The instance is (system id, role); fold both into one number for the per-key checks.
     return w.system_id() * 16U + static_cast<std::uint32_t>(w.role());
@@ -374,5 +395,19 @@ struct Wire<m::Health> {
     return check.Verdict();
   }
 };
+
+// Calls fn(std::type_identity<WireTraits>{}) for the wire type of `topic`.
+template <class Fn>
+decltype(auto) WithWire(TopicId topic, Fn&& fn) {
+  switch (topic) {
+    case TopicId::kDriverControls: return fn(std::type_identity<Wire<m::DriverControls>>{});
+    case TopicId::kEmergencyStop: return fn(std::type_identity<Wire<m::EmergencyStop>>{});
+    case TopicId::kVehicleState: return fn(std::type_identity<Wire<m::VehicleState>>{});
+    case TopicId::kRanges: return fn(std::type_identity<Wire<m::Ranges>>{});
+    case TopicId::kPlatformState: return fn(std::type_identity<Wire<m::PlatformState>>{});
+    case TopicId::kHealth: break;
+  }
+  return fn(std::type_identity<Wire<m::Health>>{});
+}
 
 }  // namespace teleop::dds::internal

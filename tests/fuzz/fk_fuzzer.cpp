@@ -1,0 +1,17 @@
+// `teleop-master kinematics fk`: JSON Lines requests {"legs":[6],"guess":[6],"sensor":bool}
+// on the deployed platform.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "fuzz_support.hpp"
+#include "kinematics_commands.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static const teleop::master::PlatformConfig config =
+      teleop::master::LoadPlatformConfig(TELEOP_FUZZ_PLATFORM_CONFIG);
+  teleop::fuzz::CheckJsonLinesCommand(teleop::fuzz::AsText(data, size), [](auto& in, auto& out) {
+    return teleop::master::RunForwardKinematicsCommand(config, in, out);
+  });
+  return 0;
+}

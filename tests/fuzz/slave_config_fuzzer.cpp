@@ -1,0 +1,14 @@
+// The slave configuration (deploy/config/slave.yaml), through the common config reader.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "fuzz_support.hpp"
+#include "teleop/slave/slave_config.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  teleop::fuzz::CheckConfigLoader(teleop::fuzz::AsText(data, size), [](auto text, auto name) {
+    return teleop::slave::ParseSlaveConfig(text, name);
+  });
+  return 0;
+}
