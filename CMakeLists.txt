@@ -57,6 +57,7 @@ if(TELEOP_BUILD_TESTS)
 endif()
 
 if(TELEOP_FUZZ)
+  enable_testing()
   include(cmake/TeleopFuzz.cmake)
 endif()
 

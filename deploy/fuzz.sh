@@ -34,7 +34,7 @@ done
 run_one() {
   local name="$1" seconds="$2" bin="$3" runs="$4"
   local dir="$runs/$name" seeds="tests/fuzz/corpus/$name"
-  rm -rf "$dir/new"
+  rm -rf "$dir/new" "$dir/artifacts"
   mkdir -p "$dir/found" "$dir/artifacts" "$dir/new"
   local dict=()
   [[ -f "tests/fuzz/$name.dict" ]] && dict=(-dict="tests/fuzz/$name.dict")
