@@ -365,6 +365,25 @@ TEST_F(Supervisor, GivenDriving_WhenEmergencyStopTopicEngaged_ThenMaximumBrake) 
   EXPECT_NE(out.latched_faults & fault::kEmergencyStopRemote, 0U);
 }
 
+TEST_F(Supervisor, GivenEmergencyStopTopicEngaged_WhenEveryStationReleases_ThenStaysLatchedUntilAReset) {
+  GivenDriving();
+  input_.remote_emergency_stop = true;
+  StepWith(Command(0.0, 0.5));
+  BrakeToStandstill(Command(0.0, 0.5));
+  input_.remote_emergency_stop = false;  // every station released
+  // The operator's safe first commands, at standstill and for a second: no reset, no driving.
+  const SupervisorOutput released = Drive(SafeFirst(), 200);
+  EXPECT_EQ(released.mode, SupervisorMode::kEmergencyStop);
+  EXPECT_NE(released.latched_faults & fault::kEmergencyStopRemote, 0U);
+  EXPECT_TRUE(IsMaximumBrake(released));
+  EXPECT_EQ(released.demand.throttle_fraction, 0.0);
+  // The reset returns to standby, and only the next safe first command drives.
+  DriverCommand reset = SafeFirst();
+  reset.reset_request = true;
+  EXPECT_EQ(StepWith(reset).mode, SupervisorMode::kStandby);
+  EXPECT_EQ(StepWith(SafeFirst()).mode, SupervisorMode::kDriving);
+}
+
 TEST_F(Supervisor, GivenDriving_WhenRejectedCommandCarriesEmergencyStop_ThenStillStops) {
   GivenDriving();
   DriverCommand command = Command(kNaN, 0.0);
