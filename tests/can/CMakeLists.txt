@@ -9,6 +9,8 @@ teleop_add_gtest(can_tests
     dbc_writer_test.cpp
     candump_log_test.cpp
   LIBS teleop::can teleop::test_allocation_counter)
+target_compile_definitions(can_tests PRIVATE
+  TELEOP_VEHICLE_DBC="${PROJECT_SOURCE_DIR}/deploy/can/vehicle.dbc")
 
 # The committed DBC must be what the protocol table generates.
 add_test(NAME can.dbc_matches_table

@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace teleop::can {
 namespace {
@@ -109,7 +112,18 @@ TEST(DbcStartValues, TheTypedDefaultsEncodeToZero) {
   ExpectDefaultsEncodeToZero<FaultReport>();
 }
 
-TEST_F(DbcWriterTest, IsDeterministic) { EXPECT_EQ(dbc_, WriteDbc(VehicleMessages())); }
+// The whole text against the committed deploy/can/vehicle.dbc, the file DBC tools and the
+// vehicle's ECU suppliers read, reviewed as text; written from a copy of the table in other
+// memory, so that neither the table's addresses nor an earlier call can shape the output.
+TEST(DbcWriterFile, AWriteFromACopyOfTheTableIsTheCommittedDbc) {
+  std::ifstream file{TELEOP_VEHICLE_DBC, std::ios::binary};
+  ASSERT_TRUE(file) << "cannot read " << TELEOP_VEHICLE_DBC;
+  std::ostringstream committed;
+  committed << file.rdbuf();
+  ASSERT_FALSE(committed.str().empty());
+  const std::vector<MessageSpec> copy(VehicleMessages().begin(), VehicleMessages().end());
+  EXPECT_EQ(WriteDbc(copy), committed.str());
+}
 
 }  // namespace
 }  // namespace teleop::can
