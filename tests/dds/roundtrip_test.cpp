@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "sample_messages.hpp"
@@ -165,20 +166,30 @@ TEST(ReaderKeyFilter, DropsOtherVehicles) {
   Reader<m::VehicleState> reader{subscriber, options};
   Writer<m::VehicleState> writer{publisher};
   ASSERT_TRUE(test::WaitFor([&] { return writer.MatchedReaders() > 0; }, 10s));
+  // The topic is best effort: a sample of either vehicle may be lost, so the writer sends a
+  // pair (vehicle 1, then 2) with fresh sequence numbers until the reader has taken one of
+  // vehicle 2 and filtered one of vehicle 1; every sample it takes must be vehicle 2's.
   m::VehicleState state = test::SampleMessage<m::VehicleState>();
   Received<m::VehicleState> received;
-  const bool arrived = test::WaitFor(
+  std::uint64_t taken = 0;
+  std::uint64_t taken_of_other_vehicles = 0;
+  const bool both_seen = test::WaitFor(
       [&] {
-        state.header.key = 1;
-        writer.Publish(state);
-        state.header.key = 2;
-        writer.Publish(state);
-        return reader.TryTake(received);
+        for (std::uint32_t key : {1U, 2U}) {
+          state.header.key = key;
+          ++state.header.sequence_number;
+          writer.Publish(state);
+        }
+        while (reader.TryTake(received)) {
+          ++taken;
+          if (received.message.header.key != 2U) ++taken_of_other_vehicles;
+        }
+        return taken > 0 && reader.Status().filtered_by_key > 0;
       },
       10s);
-  ASSERT_TRUE(arrived);
-  EXPECT_EQ(received.message.header.key, 2U);
-  EXPECT_GT(reader.Status().filtered_by_key, 0U);
+  EXPECT_TRUE(both_seen) << taken << " samples taken, " << reader.Status().filtered_by_key
+                         << " filtered by key";
+  EXPECT_EQ(taken_of_other_vehicles, 0U);
 }
 
 }  // namespace
