@@ -48,7 +48,47 @@ TEST(PlatformAcceptance, EncoderFeedbackTracksTheCircle) {
               summary.rms_position_error_m * 1e3, summary.max_position_error_m * 1e3);
   EXPECT_LE(summary.rms_position_error_m, 0.5e-3);
   EXPECT_LE(summary.max_position_error_m, 2e-3);
+  // The loop follows its feedback, so the platform can be no closer to the command than the
+  // encoders' own measurement is to the truth; with the force feed-forward and the PID both
+  // doing their part it is not much further either (measured: 1.00 times the encoder pose's
+  // RMS error, 0.055 mm at most; without the force feed-forward 2.4 times and 1.0 mm, without
+  // the PID 1.8 times). The run is in simulated time with seeded noise: the same every time.
+  EXPECT_LE(summary.rms_position_error_m, 1.4 * summary.rms_encoder_pose_error_m);
+  EXPECT_LE(summary.max_position_error_m, 0.25e-3);
   ExpectLegsStayedInStroke(config, summary);
+}
+
+// Each part of the loop carries its share: the circle tracked with the whole loop, without
+// the inverse-dynamics force feed-forward (the drives then sag under the legs' loads until the
+// PID catches up) and without the PID (the leg-rate feed-forward alone, open loop). A loop
+// whose feed-forward or PID does nothing tracks as the one without it.
+TEST(PlatformAcceptance, TheForceFeedForwardAndThePidEachCarryTheirShare) {
+  const PlatformConfig config = DefaultConfig();
+  PlatformConfig without_feedforward = config;
+  without_feedforward.controller.dynamics_feedforward = false;
+  PlatformConfig without_pid = config;
+  without_pid.controller.kp_per_s = 0.0;
+  without_pid.controller.ki_per_s2 = 0.0;
+  without_pid.controller.kd_s = 0.0;
+  const RunSummary whole = RunPlatformExperiment(config, Circle("encoder"));
+  const RunSummary no_feedforward = RunPlatformExperiment(without_feedforward, Circle("encoder"));
+  const RunSummary no_pid = RunPlatformExperiment(without_pid, Circle("encoder"));
+  for (const RunSummary* run : {&whole, &no_feedforward, &no_pid}) {
+    ASSERT_TRUE(run->engaged);
+    EXPECT_EQ(run->faults, kFaultNone);
+  }
+  std::printf("circle: whole loop RMS %.4f mm, max %.4f mm, rotation RMS %.5f deg; without the "
+              "force feed-forward max %.4f mm; without the PID RMS %.4f mm, rotation RMS "
+              "%.5f deg\n",
+              whole.rms_position_error_m * 1e3, whole.max_position_error_m * 1e3,
+              whole.rms_rotation_error_rad * 180.0 / std::numbers::pi,
+              no_feedforward.max_position_error_m * 1e3, no_pid.rms_position_error_m * 1e3,
+              no_pid.rms_rotation_error_rad * 180.0 / std::numbers::pi);
+  // Measured: 0.055 mm against 1.0 mm at most; 0.039 against 0.072 mm and 0.0036 against
+  // 0.0071 deg RMS.
+  EXPECT_LT(whole.max_position_error_m, 0.25 * no_feedforward.max_position_error_m);
+  EXPECT_LT(whole.rms_position_error_m, 0.75 * no_pid.rms_position_error_m);
+  EXPECT_LT(whole.rms_rotation_error_rad, 0.75 * no_pid.rms_rotation_error_rad);
 }
 
 // With potentiometer feedback the loop follows the potentiometer pose, so the platform's
