@@ -20,3 +20,7 @@ add_test(NAME ecosystem_mcap_foxglove_refuses_damage
   COMMAND "${NODE_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/check_mcap.mjs" "${run_dir}-damaged")
 set_tests_properties(ecosystem_mcap_foxglove_refuses_damage PROPERTIES
   FIXTURES_REQUIRED ecosystem_recording TIMEOUT 120 WILL_FAIL TRUE)
+
+# Label ecosystem: ctest -L ecosystem (docs/testing.md).
+set_tests_properties(ecosystem_mcap_recording ecosystem_mcap_foxglove
+  ecosystem_mcap_foxglove_refuses_damage PROPERTIES LABELS ecosystem)

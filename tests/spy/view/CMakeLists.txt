@@ -17,3 +17,6 @@ add_test(NAME view.secured
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh secured ${PROJECT_SOURCE_DIR}
     ${PROJECT_BINARY_DIR} 25 18750 18751 ${CMAKE_CURRENT_BINARY_DIR}/secured)
 set_tests_properties(view.secured PROPERTIES TIMEOUT 180)
+
+# Label view: ctest -L view (docs/testing.md).
+set_tests_properties(view.protocol view.page view.secured PROPERTIES LABELS view)
