@@ -1,5 +1,5 @@
 // The master's dynamics commands: in-process, `kinematics dynamics` (JSON Lines) against the
-// library it wraps and against physics, and `analyze` (tables, CSV, plots) on the default
+// statics worked by hand and the legs' geometry, and `analyze` (tables, CSV, plots) on the default
 // platform configuration; then both through the real binary, as a user runs them.
 
 #include <algorithm>
@@ -15,12 +15,15 @@
 #include <unistd.h>
 #include <vector>
 
+#include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "analyze_command.hpp"
 #include "dynamics_command.hpp"
 #include "teleop/dynamics/inverse_dynamics.hpp"
+#include "teleop/kinematics/inverse_kinematics.hpp"
 #include "teleop/master/dynamics_model.hpp"
 #include "teleop/master/platform_config.hpp"
 
@@ -69,34 +72,41 @@ TEST(DynamicsModel, HoldsTable1) {
   EXPECT_EQ(model.g_A.z(), -9.80665);
 }
 
-TEST(DynamicsCommand, AnswersEachLineWithTheLibrarysForcesToTheLastBit) {
-  const dynamics::PlatformModel model = MakeDynamicsModel(Config());
+TEST(DynamicsCommand, AWrenchOnATiltedPlatformAtRestIsCarriedThroughTheLegDirections) {
+  // At rest the legs carry the weights and the external wrench F = [f; m at Bo] (what the
+  // surroundings exert on the platform). Its share is linear in F and independent of every
+  // mass: with leg forces phi along the unit leg vectors s_i, acting at the platform joints
+  // p_i = R b_i from Bo, the platform's equilibrium gives sum phi_i [s_i; p_i x s_i] = -F.
+  // The legs' geometry comes from the kinematics alone; the CLI's answers, line by line, must
+  // differ by exactly that share.
   kinematics::Vector6d pose = Config().home;
   pose += kinematics::Vector6d{0.02, -0.01, 0.03, 0.05, -0.02, 0.1};
-  const kinematics::Vector6d twist{0.1, -0.2, 0.05, 0.1, 0.2, -0.3};
-  const kinematics::Vector6d accel{1.0, 0.5, -2.0, 0.3, -0.7, 0.2};
-  nlohmann::json with_wrench = nlohmann::json::parse(Line(pose, twist, accel));
-  with_wrench["wrench"] = {0.0, 0.0, -700.0, 10.0, 0.0, 0.0};
+  const kinematics::Vector6d zero = kinematics::Vector6d::Zero();
+  const kinematics::Vector6d wrench{120.0, -80.0, -700.0, 35.0, -20.0, 15.0};
+  nlohmann::json loaded = nlohmann::json::parse(Line(pose, zero, zero));
+  loaded["wrench"] = std::vector<double>(wrench.data(), wrench.data() + 6);
   int failed = -1;
-  const auto lines = RunDynamics(Line(pose, twist, accel) + "\n" + with_wrench.dump() + "\n", failed);
+  const auto lines = RunDynamics(Line(pose, zero, zero) + loaded.dump() + "\n", failed);
   EXPECT_EQ(failed, 0);
   ASSERT_EQ(lines.size(), 2u);
-  dynamics::InverseDynamicsWorkspace workspace;
-  dynamics::InverseDynamicsResult result;
-  kinematics::Vector6d wrench = kinematics::Vector6d::Zero();
-  for (std::size_t k = 0; k < 2; ++k) {
-    if (k == 1) {
-      wrench << 0.0, 0.0, -700.0, 10.0, 0.0, 0.0;
-    }
-    ASSERT_EQ(dynamics::SolveInverseDynamics(model, pose, twist, accel, wrench, workspace, result),
-              dynamics::DynamicsStatus::kOk);
-    ASSERT_TRUE(lines[k].contains("forces")) << lines[k];
-    ASSERT_EQ(lines[k]["forces"].size(), 6u);
-    for (int i = 0; i < 6; ++i) {
-      EXPECT_EQ(lines[k]["forces"][static_cast<std::size_t>(i)].get<double>(),
-                result.actuator_forces_N[i]);
-    }
+
+  kinematics::LegSolution legs;
+  kinematics::SolveInverseKinematics(Config().actuators, pose, legs);
+  Eigen::Matrix<double, 6, 6> unit_wrenches;  // column i: leg i's unit wrench at Bo
+  for (std::size_t i = 0; i < 6; ++i) {
+    unit_wrenches.block<3, 1>(0, static_cast<Eigen::Index>(i)) = legs.s_i_A[i];
+    unit_wrenches.block<3, 1>(3, static_cast<Eigen::Index>(i)) =
+        legs.p_BoBi_A[i].cross(legs.s_i_A[i]);
   }
+  const kinematics::Vector6d share = unit_wrenches.fullPivLu().solve(-wrench);
+  ASSERT_TRUE(lines[0].contains("forces") && lines[1].contains("forces"));
+  for (std::size_t i = 0; i < 6; ++i) {
+    const double difference =
+        lines[1]["forces"][i].get<double>() - lines[0]["forces"][i].get<double>();
+    EXPECT_NEAR(difference, share[static_cast<Eigen::Index>(i)], 1e-6) << "leg " << i + 1;
+  }
+  // The wrench's share is not a small part of the answer: the test sees a wrong mapping.
+  EXPECT_GT(share.cwiseAbs().maxCoeff(), 100.0);
 }
 
 TEST(DynamicsCommand, PlatformAtRestOnLevelGroundPushesEveryLegAlike) {
