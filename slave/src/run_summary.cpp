@@ -10,9 +10,6 @@
 namespace teleop::slave {
 namespace {
 
-// A run of hours keeps at most this many latency samples each (8 MB); later ones are counted.
-constexpr std::size_t kMaxLatencySamples = std::size_t{1} << 20;
-
 bool IsStop(SupervisorMode mode) noexcept {
   return mode == SupervisorMode::kStopping || mode == SupervisorMode::kObstacleStop ||
          mode == SupervisorMode::kEmergencyStop || mode == SupervisorMode::kFaultStop;
@@ -39,25 +36,34 @@ std::string WriterIdText(const WriterId& writer) {
   return text;
 }
 
-LatencyStats ComputeLatencyStats(std::vector<double> samples_s) {
-  LatencyStats stats;
-  if (samples_s.empty()) return stats;
-  std::sort(samples_s.begin(), samples_s.end());
-  const auto rank = [&samples_s](double p) {
-    const auto n = static_cast<double>(samples_s.size());
-    const auto index = static_cast<std::size_t>(std::max(0.0, std::ceil(p * n) - 1.0));
-    return samples_s[std::min(index, samples_s.size() - 1)] * 1e3;
-  };
-  stats.count = samples_s.size();
-  stats.p50_ms = rank(0.50);
-  stats.p99_ms = rank(0.99);
-  stats.max_ms = samples_s.back() * 1e3;
-  return stats;
+void LatencyHistogram::Add(double latency_s) noexcept {
+  const double s = std::isfinite(latency_s) && latency_s > 0.0 ? latency_s : 0.0;
+  const double bin = std::floor(s / kBin_s);
+  const std::size_t index =
+      bin < static_cast<double>(kBins - 1) ? static_cast<std::size_t>(bin) : kBins - 1;
+  ++counts_[index];
+  ++count_;
+  max_s_ = std::max(max_s_, s);
 }
 
-RunSummary::RunSummary() {
-  applied_latency_s_.reserve(4096);
-  frame_latency_s_.reserve(4096);
+LatencyStats LatencyHistogram::Stats() const noexcept {
+  LatencyStats stats;
+  if (count_ == 0) return stats;
+  const auto quantile_ms = [this](double p) {
+    const auto rank = static_cast<std::uint64_t>(
+        std::max(1.0, std::ceil(p * static_cast<double>(count_))));
+    std::uint64_t seen = 0;
+    for (std::size_t bin = 0; bin < kBins; ++bin) {
+      seen += counts_[bin];
+      if (seen >= rank) return std::min(static_cast<double>(bin + 1) * kBin_s, max_s_) * 1e3;
+    }
+    return max_s_ * 1e3;
+  };
+  stats.count = count_;
+  stats.p50_ms = quantile_ms(0.50);
+  stats.p99_ms = quantile_ms(0.99);
+  stats.max_ms = max_s_ * 1e3;
+  return stats;
 }
 
 void RunSummary::Add(const StepRecord& record) {
@@ -95,12 +101,8 @@ void RunSummary::Add(const StepRecord& record) {
     ++commands_accepted_;
     const double applied_s = r.vehicle_state.last_command_age_s;
     const double in_slave_s = std::max(0.0, record.step_end_s - record.step_start_s);
-    if (applied_latency_s_.size() < kMaxLatencySamples) {
-      applied_latency_s_.push_back(applied_s);
-      frame_latency_s_.push_back(applied_s + in_slave_s);
-    } else {
-      ++latency_samples_dropped_;
-    }
+    applied_latency_.Add(applied_s);
+    frame_latency_.Add(applied_s + in_slave_s);
   }
 
   has_previous_ = true;
@@ -160,9 +162,8 @@ std::string RunSummary::ToJson(std::uint64_t dropped_records, const EdgeDrops& e
       {"stops", std::move(stops)},
       {"operator_to_vehicle_latency",
        {{"commands_accepted", commands_accepted_},
-        {"samples_not_kept", latency_samples_dropped_},
-        {"to_applying_cycle", slave::ToJson(ComputeLatencyStats(applied_latency_s_))},
-        {"to_can_command_frame", slave::ToJson(ComputeLatencyStats(frame_latency_s_))}}},
+        {"to_applying_cycle", slave::ToJson(applied_latency_.Stats())},
+        {"to_can_command_frame", slave::ToJson(frame_latency_.Stats())}}},
       {"rejected_commands", {{"total", rejected_total}, {"by_reason", std::move(rejected)}}},
       {"commander", supervisor.commander ? WriterIdText(*supervisor.commander) : "none"},
       {"foreign_writers", std::move(foreign)},

@@ -33,6 +33,25 @@ struct LatencyStats {
   double max_ms = 0.0;
 };
 
+/// Latencies in constant memory, however long the run: a histogram of 10 us bins up to 1 s
+/// (a longer latency counts in the last bin; the maximum is kept exactly). Its percentiles
+/// are the upper edge of the bin that holds the nearest rank, at most the maximum.
+class LatencyHistogram {
+ public:
+  static constexpr double kBin_s = 10e-6;
+  static constexpr std::size_t kBins = 100'000;
+
+  LatencyHistogram() : counts_(kBins, 0U) {}
+  /// A latency in s; a negative or non-finite one counts as 0.
+  void Add(double latency_s) noexcept;
+  [[nodiscard]] LatencyStats Stats() const noexcept;
+
+ private:
+  std::vector<std::uint32_t> counts_;
+  std::uint64_t count_ = 0;
+  double max_s_ = 0.0;
+};
+
 /// One entry into a stop: the time since the first cycle, why, and the speed then.
 struct StopEvent {
   double t_s = 0.0;
@@ -56,8 +75,6 @@ struct EdgeDrops {
 /// Accumulates the summary; Add from the log thread only.
 class RunSummary {
  public:
-  RunSummary();
-
   void Add(const StepRecord& record);
 
   /// The summary as JSON text (nlohmann-json), with the records the log ring dropped and the
@@ -80,14 +97,10 @@ class RunSummary {
   std::uint32_t previous_faults_ = 0;
   std::uint32_t ever_latched_ = 0;
   std::vector<StopEvent> stops_;
-  std::vector<double> applied_latency_s_;
-  std::vector<double> frame_latency_s_;
-  std::uint64_t latency_samples_dropped_ = 0;
+  LatencyHistogram applied_latency_;
+  LatencyHistogram frame_latency_;
   std::uint64_t commands_accepted_ = 0;
   SlaveStepResult last_;
 };
-
-/// Percentiles of `samples_s` (s) in ms (nearest rank). Sorts a copy.
-[[nodiscard]] LatencyStats ComputeLatencyStats(std::vector<double> samples_s);
 
 }  // namespace teleop::slave
