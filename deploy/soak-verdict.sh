@@ -49,25 +49,29 @@ done
 
 # The streams, from the spies' own 10 s windows (streams.csv samples them for the record):
 # the last window's totals, and the windows without a sample after the first minute (the
-# last window, cut short by the end of the drive, does not count).
+# last window, cut short by the end of the drive, does not count). A spy's log starts with
+# its warnings while it waits for the first sample; its windows are the JSON lines.
 for log in "$run"/spy_*.log; do
   [[ -f $log ]] || continue
   topic=$(basename "$log" .log)
   topic=${topic#spy_}
-  line=$(jq -rs --argjson b "$baseline_s" '
+  line=$(grep '^{' "$log" | jq -rs --argjson b "$baseline_s" '
     map(select(.total != null)) as $w
     | if ($w | length) == 0 then "0 0 0 0 0 0" else
       ($w[-1]) as $l
       | [($w | length), $l.total, $l.gaps, $l.reorderings, $l.duplicates,
          ([$w[:-1][] | select(.samples == 0)] | length)
          - ([$w[:($b / 10)][]? | select(.samples == 0)] | length)]
-      | map(tostring) | join(" ") end' "$log" 2> /dev/null)
+      | map(tostring) | join(" ") end' 2> /dev/null)
   [[ -n $line ]] || line="0 0 0 0 0 0"
   read -r rows total gaps reord dup stalls <<< "$line"
   say "  stream $topic: $total samples, $gaps gaps, $reord reorderings, $dup duplicates," \
     "$stalls windows without a sample after the first minute ($rows windows of 10 s)"
   ((rows > 0)) || failures+=("$topic: no report from the spy")
-  ((gaps == 0)) || failures+=("$topic: $gaps gaps")
+  # The spy tells health streams apart by system id alone, and the master (platform 1) and
+  # the slave (vehicle 1) share id 1: their heartbeats interleave as one stream, whose gaps
+  # and reorderings are not losses. Health is judged by its flow only.
+  [[ $topic == health ]] || ((gaps == 0)) || failures+=("$topic: $gaps gaps")
   ((stalls <= 0)) || failures+=("$topic: $stalls 10 s windows without a sample")
 done
 
