@@ -51,7 +51,7 @@ endforeach()
 # The emergency stop across processes: the master's, a station's (teleop-estop), a slave that
 # starts under an engaged stop, and the master's verdict on a stalled slave. Domains 190-193
 # (Fast DDS's default port mapping, 7400 + 250 x domain, allows domains 0..232 only).
-set(TELEOP_ESTOP_CASES master station late_slave stall)
+set(TELEOP_ESTOP_CASES master station late_slave stall two_stations)
 foreach(case IN LISTS TELEOP_ESTOP_CASES)
   list(FIND TELEOP_ESTOP_CASES ${case} index)
   math(EXPR domain "190 + ${index}")

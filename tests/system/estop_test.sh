@@ -13,6 +13,9 @@
 #               `teleop-master reset` and the script's re-arm drive again; the master exits 4
 #               (a stop its operator did not command) and says so in its last line.
 #   late_slave  a slave that starts while a station's stop is engaged never drives.
+#   two_stations  station front engaged, then station rear released: a reset is refused while
+#               front still holds its stop (one released station never clears another's);
+#               once front releases too, the reset clears the stop.
 #   stall       SIGSTOP of the slave for 2 s: the master says the vehicle state is missing,
 #               then logs the loop_stall stop, and exits 4.
 set -u
@@ -181,6 +184,43 @@ case $mode in
     awk -v t="$(echo "$first" | sed -E 's/^t=([0-9.]+) s.*/\1/')" 'BEGIN { exit !(t < 2) }' ||
       fail "the slave took more than 2 s to take the station's engaged stop"
     kill -TERM "$estop_pid"; wait_exit "$estop_pid" 10
+    ;;
+
+  two_stations)
+    start front "$estop" --domain "$domain" --station front < /dev/null
+    wait_for_text "$work/front.log" "ENGAGED" 20 || fail "station front did not start engaged"
+    start_slave "$scenarios/drive_rearm.yaml"
+    start master "$master" drive --engage --domain "$domain" --driver-scenario "$scenarios/drive_rearm.yaml" \
+      --duration 25 --control-socket "$socket" --out "$work/master"
+    wait_for_text "$work/slave.log" "mode emergency_stop" 20 ||
+      fail "the slave did not take station front's engaged stop"
+    mkfifo "$work/rear.in"
+    exec 3<> "$work/rear.in"
+    "$estop" --domain "$domain" --station rear --start-released < "$work/rear.in" \
+      > "$work/rear.log" 2>&1 &
+    started_pids+=("$!")
+    wait_for_text "$work/rear.log" "released" 20 || fail "station rear did not start"
+    sleep 1  # rear's released sample reaches the slave (discovery, then transient local)
+    "$master" reset --control-socket "$socket" > "$work/reset1.out" 2>&1
+    asked=$(slave_t)
+    wait_slave_t "$(awk -v a="$asked" 'BEGIN { print a + 1.5 }')" 15
+    rows "$work/slave.csv" "$asked" inf | awk '$2 != "emergency_stop" { bad = 1 } END { exit bad }' ||
+      fail "a reset cleared the stop while station front still held it (station rear had released)"
+    echo "reset with front engaged and rear released: the vehicle stayed in emergency_stop"
+    kill -TERM "$front_pid"; wait_exit "$front_pid" 10
+    # SIGTERM leaves front's last word (engaged) behind; a released front is a new station
+    # process under the same name.
+    mkfifo "$work/front.in"
+    exec 4<> "$work/front.in"
+    "$estop" --domain "$domain" --station front --start-released < "$work/front.in" \
+      > "$work/front2.log" 2>&1 &
+    started_pids+=("$!")
+    wait_for_text "$work/front2.log" "released" 20 || fail "station front did not restart released"
+    sleep 1
+    "$master" reset --control-socket "$socket" | tee "$work/reset2.out"
+    wait_for_text "$work/slave.log" "mode standby" 5 ||
+      fail "with every station released the reset did not clear the stop"
+    stop_cleanly "$slave_pid" 10 teleop-slave
     ;;
 
   stall)
