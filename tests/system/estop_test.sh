@@ -104,8 +104,10 @@ case $mode in
     check_stop "$work/slave.csv" emergency_stop "$(awk -v a="$armed" 'BEGIN { print a + 13.5 }')" ||
       fail "the vehicle did not stop, or drove before the re-arm"
     standby_t=$(first_mode_t "$work/slave.csv" standby "$estop_t")
-    echo "standby after the script's reset at slave time ${standby_t:-never} s (script: armed + 7 s)"
-    awk -v s="${standby_t:-0}" -v a="$armed" 'BEGIN { exit !(s - a > 6.9 && s - a < 8.5) }' ||
+    echo "standby after the script's reset at slave time ${standby_t:-never} s (script: the stop + 3 s)"
+    # From the stop, not from the arming: both are the script's events in slave time, while the
+    # arming moves with the slave's start-up grace (a first sample inside it is refused).
+    awk -v s="${standby_t:-0}" -v e="$estop_t" 'BEGIN { exit !(s - e > 2.9 && s - e < 4.5) }' ||
       fail "the script's release and reset did not bring the vehicle to standby"
     driving_again "$work/slave.csv" "$(awk -v a="$armed" 'BEGIN { print a + 13.9 }')" ||
       fail "the vehicle did not drive again after the re-arm"
