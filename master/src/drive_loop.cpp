@@ -81,7 +81,7 @@ namespace {
 PlatformControllerConfig ControllerConfigOf(const PlatformConfig& config,
                                             int enable_grace_cycles) {
   PlatformControllerConfig controller = MakeControllerConfig(config);
-  controller.enable_grace_cycles = enable_grace_cycles;
+  controller.safety.enable_grace_cycles = enable_grace_cycles;
   return controller;
 }
 

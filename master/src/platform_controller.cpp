@@ -12,16 +12,9 @@ using kinematics::kLegCount;
 using kinematics::PoseVector;
 
 PlatformSafetyConfig MakeSafetyConfig(const PlatformControllerConfig& config) noexcept {
-  PlatformSafetyConfig safety;
+  PlatformSafetyConfig safety = config.safety;
   safety.min_length_m = config.actuators.min_length_m;
   safety.max_length_m = config.actuators.max_length_m;
-  safety.soft_limit_margin_m = config.soft_limit_margin_m;
-  safety.max_following_error_m = config.max_following_error_m;
-  safety.max_disagreement_m = config.max_disagreement_m;
-  safety.max_disagreement_rad = config.max_disagreement_rad;
-  safety.fault_debounce_cycles = config.fault_debounce_cycles;
-  safety.setpoint_timeout_s = config.setpoint_timeout_s;
-  safety.enable_grace_cycles = config.enable_grace_cycles;
   return safety;
 }
 

@@ -329,7 +329,7 @@ RunSummary RunExperiment(const PlatformConfig& config, const RunOptions& options
                          ExperimentRig& rig, double first_cycle_s, std::ostream* log,
                          std::ostream& warnings) {
   PlatformControllerConfig controller_config = MakeControllerConfig(config);
-  controller_config.enable_grace_cycles = rig.enable_grace_cycles();
+  controller_config.safety.enable_grace_cycles = rig.enable_grace_cycles();
   PlatformController controller(controller_config, rig.drives(), rig.potentiometers());
 
   std::optional<OutputFile> csv_file;

@@ -58,12 +58,12 @@ PlatformControllerConfig MakeControllerConfig(const PlatformConfig& config) {
       settings.potentiometer_feedback ? FeedbackSource::kPotentiometer : FeedbackSource::kEncoder;
   controller.limits = LimiterConfig(config, 1.0);
   controller.parking_limits = LimiterConfig(config, settings.parking_fraction);
-  controller.soft_limit_margin_m = settings.soft_limit_margin_m;
-  controller.max_following_error_m = settings.max_following_error_m;
-  controller.max_disagreement_m = settings.max_disagreement_m;
-  controller.max_disagreement_rad = settings.max_disagreement_rad;
-  controller.fault_debounce_cycles = settings.fault_debounce_cycles;
-  controller.setpoint_timeout_s = settings.setpoint_timeout_s;
+  controller.safety.soft_limit_margin_m = settings.soft_limit_margin_m;
+  controller.safety.max_following_error_m = settings.max_following_error_m;
+  controller.safety.max_disagreement_m = settings.max_disagreement_m;
+  controller.safety.max_disagreement_rad = settings.max_disagreement_rad;
+  controller.safety.fault_debounce_cycles = settings.fault_debounce_cycles;
+  controller.safety.setpoint_timeout_s = settings.setpoint_timeout_s;
   controller.homing_cycles = settings.homing_cycles;
   return controller;
 }

@@ -318,7 +318,7 @@ TEST(PlatformController, ADriveFaultOnCanopenQuickStopsTheOtherDrives) {
   ASSERT_TRUE(drives.ready());
 
   PlatformControllerConfig controller_config = MakeControllerConfig(config);
-  controller_config.enable_grace_cycles = 25;  // the power state machine's walk, 0.1 s
+  controller_config.safety.enable_grace_cycles = 25;  // the power state machine's walk, 0.1 s
   PlatformController controller{controller_config, drives, plant};
   double t_s = 0.0;
   const auto cycle = [&] {

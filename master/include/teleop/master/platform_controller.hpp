@@ -76,21 +76,10 @@ struct PlatformControllerConfig {
   /// Table 2 limits while engaged, and the reduced ones used to park.
   control::MotionLimiterConfig limits;
   control::MotionLimiterConfig parking_limits;
-  /// Soft limits: a leg must stay this far inside its [min, max] length (m).
-  double soft_limit_margin_m = 0.002;
-  /// A leg whose measured length is further than this from its setpoint (m) is not following.
-  double max_following_error_m = 0.005;
-  /// Encoder and potentiometer poses may differ by this much in position (m) and rotation (rad).
-  double max_disagreement_m = 0.003;
-  double max_disagreement_rad = 0.01;
-  /// Consecutive cycles of a failed check before it latches (filters a single noisy sample).
-  int fault_debounce_cycles = 5;
-  /// While engaged, a setpoint older than this is stale (s).
-  double setpoint_timeout_s = 0.1;
-  /// Cycles a drive may take from Enable(true) until it reports enabled before that is a drive
-  /// fault: one for drives that switch on at once; a CiA 402 drive walks its power state
-  /// machine one transition per SYNC (shutdown, switch on, enable operation).
-  int enable_grace_cycles = 1;
+  /// The safety checks' limits (PlatformSafetyConfig: soft-limit margin, following error,
+  /// disagreement, debounce, setpoint timeout, enable grace). Their leg lengths are the
+  /// actuators': the controller sets `min_length_m` and `max_length_m` from `actuators`.
+  PlatformSafetyConfig safety;
   /// Cycles of potentiometer readings averaged by homing.
   int homing_cycles = 200;
   /// Parked counts as arrived at home within this distance (m) and angle (rad).
