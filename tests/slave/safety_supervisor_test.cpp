@@ -208,7 +208,13 @@ TEST_F(Supervisor, GivenStandby_WhenSafeCommandWithoutEnable_ThenStaysInStandby)
 TEST_F(Supervisor, GivenStandby_WhenSafeFirstCommandCarriesEmergencyStop_ThenEmergencyStop) {
   DriverCommand command = SafeFirst();
   command.emergency_stop = true;
-  EXPECT_EQ(StepWith(command).mode, SupervisorMode::kEmergencyStop);
+  const SupervisorOutput out = StepWith(command);
+  EXPECT_EQ(out.mode, SupervisorMode::kEmergencyStop);
+  // A command that carries the stop is no safe first command: its writer does not become the
+  // commander, and the refused arming is counted.
+  EXPECT_FALSE(out.accepted_command.has_value());
+  EXPECT_EQ(out.command_rejection, Rejection::kNotArmed);
+  EXPECT_EQ(out.refused_arm_count, 1U);
 }
 
 TEST_F(Supervisor, GivenStandby_WhenSafeFirstCommandIsTooOld_ThenRefused) {
@@ -436,6 +442,18 @@ TEST_F(Supervisor, GivenEmergencyStop_WhenReleasedResetAndFreshSafeCommand_ThenD
 // At 3 m/s with the defaults: 3 * 0.2 + 9 / (2 * 3) + 0.5 = 2.6 m.
 constexpr double kStoppingDistanceAt3mps_m = 2.6;
 
+// The obstacle stop brakes with everything until the vehicle stands: a vehicle still creeping
+// just above the standstill speed is moving, one just below it is held.
+TEST_F(Supervisor, GivenObstacleStop_WhenCreepingJustAboveStandstill_ThenFullBrakeUntilBelowIt) {
+  GivenDriving(3.0, 0.4);
+  input_.ranges.laser = {1.0, true};
+  ASSERT_EQ(StepWith(Command(0.4, 0.0)).mode, SupervisorMode::kObstacleStop);
+  input_.speed_mps = 2.0 * config_.standstill_speed_mps;
+  EXPECT_TRUE(IsMaximumBrake(StepWith()));
+  input_.speed_mps = 0.5 * config_.standstill_speed_mps;
+  EXPECT_TRUE(IsHold(StepWith()));
+}
+
 TEST_F(Supervisor, GivenDrivingForward_WhenLaserRangeBelowStoppingDistance_ThenBrakesRegardlessOfThrottle) {
   GivenDriving(3.0, 0.6);
   input_.ranges.laser = {kStoppingDistanceAt3mps_m + 0.01, true};
@@ -614,6 +632,30 @@ TEST_F(Supervisor, GivenDriving_WhenSpeedIsNaN_ThenFaultStop) {
   EXPECT_TRUE(IsMaximumBrake(out));
 }
 
+// A speed that is not a number is never taken for slow or for standing still: the facing
+// range at 3 m is in the path of a vehicle of unknown speed, and the fault stop brakes with
+// everything until a real speed says the vehicle stands.
+TEST_F(Supervisor, GivenDriving_WhenSpeedIsNaN_ThenARangeAheadIsInThePathAndTheBrakeStaysFull) {
+  GivenDriving();
+  input_.ranges.laser = {3.0, true};
+  input_.speed_mps = kNaN;
+  for (int i = 0; i < 5; ++i) {
+    const SupervisorOutput out = StepWith();
+    EXPECT_TRUE(out.obstacle_in_path) << i;
+    EXPECT_TRUE(IsMaximumBrake(out)) << i;
+  }
+}
+
+TEST_F(Supervisor, GivenDriving_WhenClockIsNaN_ThenFaultStop) {
+  GivenDriving();
+  step_commands_.clear();
+  input_.commands = step_commands_;
+  input_.now_s = kNaN;
+  const SupervisorOutput out = supervisor_.Step(input_);
+  EXPECT_EQ(out.mode, SupervisorMode::kFaultStop);
+  EXPECT_EQ(out.latched_faults & fault::kClockInvalid, fault::kClockInvalid);
+}
+
 TEST_F(Supervisor, GivenDriving_WhenClockRunsBackwards_ThenFaultStop) {
   GivenDriving();
   step_ -= 10;
@@ -700,6 +742,27 @@ TEST_F(Supervisor, GivenDriving_WhenCommandFromTheFuture_ThenRejected) {
   DriverCommand command = Command(0.9, 0.0);
   command.source_time_s = Now() + 0.5;
   EXPECT_EQ(StepWith(command).command_rejection, Rejection::kFromTheFuture);
+}
+
+// The bounds probed just past them, both sides: a sequence number one behind the last, and a
+// stamp just beyond the allowed lead.
+TEST_F(Supervisor, GivenDriving_WhenSequenceIsOneBehindTheLast_ThenRejectedAsOutOfOrder) {
+  GivenDriving(3.0, 0.4);
+  DriverCommand behind = Command(0.9, 0.0);
+  behind.sequence_number -= 2;  // Command() has taken the next number: the last is one behind it
+  const SupervisorOutput out = StepWith(behind);
+  EXPECT_EQ(out.command_rejection, Rejection::kOutOfOrder);
+  EXPECT_EQ(out.demand.throttle_fraction, 0.4);
+}
+
+TEST_F(Supervisor, GivenDriving_WhenCommandLeadsJustPastTheBound_ThenRejected) {
+  GivenDriving();
+  DriverCommand within = Command(0.5, 0.0);
+  within.source_time_s = Now() + 0.9 * config_.max_command_lead_s;
+  EXPECT_TRUE(StepWith(within).accepted_command.has_value());
+  DriverCommand beyond = Command(0.5, 0.0);
+  beyond.source_time_s = Now() + 1.1 * config_.max_command_lead_s;
+  EXPECT_EQ(StepWith(beyond).command_rejection, Rejection::kFromTheFuture);
 }
 
 TEST_F(Supervisor, GivenDriving_WhenAnyFieldIsNotFinite_ThenRejectedAndCounted) {
