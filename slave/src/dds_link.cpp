@@ -10,7 +10,7 @@
 namespace teleop::slave {
 namespace {
 
-// Ranges, health rejections and (without IMU frames) the vehicle state: 20 Hz.
+// Ranges, health rejections and (when IMU frames stop after the first) the vehicle state: 20 Hz.
 constexpr auto kSlowPeriod = std::chrono::milliseconds{50};
 
 dds::ReaderOptions ControlsOptionsFor(std::uint32_t vehicle_id, double max_command_age_s) {
@@ -157,6 +157,10 @@ void SlavePublisher::Run() {
   SupervisorMode reported_mode = SupervisorMode::kStandby;
   std::uint32_t reported_faults = 0;
   bool reported = false;
+  // Until the first IMU frame is decoded the state's motion fields hold no measurement (zero
+  // specific force reads as free fall to the master's cueing): no vehicle state goes out
+  // before it; the mode and faults go out on the health topic meanwhile.
+  bool imu_measured = false;
   auto last_state = Clock::now();
   auto next_slow = Clock::now() + kSlowPeriod;
   while (!stop_.load()) {
@@ -168,6 +172,7 @@ void SlavePublisher::Run() {
       state.header.key = vehicle_id_;
       (void)vehicle_state_writer_.Publish(state);
       last_state = Clock::now();
+      imu_measured = true;
     }
     if (newest_.ReadNew(outputs)) have_outputs = true;
     if (!have_outputs) continue;  // the loop has not run yet: nothing to publish
@@ -182,8 +187,9 @@ void SlavePublisher::Run() {
     if (now < next_slow) continue;
     next_slow += kSlowPeriod;
     if (next_slow <= now) next_slow = now + kSlowPeriod;
-    if (now - last_state >= kSlowPeriod) {
-      // No IMU frame for a while: the newest state, so that the master still sees the mode.
+    if (imu_measured && now - last_state >= kSlowPeriod) {
+      // No IMU frame for a while: the newest state (its last measured motion), so that the
+      // master still sees the mode.
       outputs.vehicle_state.header.key = vehicle_id_;
       (void)vehicle_state_writer_.Publish(outputs.vehicle_state);
       last_state = now;

@@ -109,7 +109,7 @@ void VehicleIo::Read(double now_s) noexcept {
 }
 
 template <class Message>
-void VehicleIo::Accept(Received& entry, const can::CanFrame& frame, double now_s, Message& out,
+bool VehicleIo::Accept(Received& entry, const can::CanFrame& frame, double now_s, Message& out,
                        bool* has) noexcept {
   const can::Checked<Message> checked = can::DecodeChecked<Message>(frame, entry.e2e);
   if (checked.usable()) {
@@ -119,25 +119,25 @@ void VehicleIo::Accept(Received& entry, const can::CanFrame& frame, double now_s
     entry.ever_usable = true;
     entry.errors_in_a_row = 0;
     ++counters_.frames_usable;
-    return;
+    return true;
   }
   // The first frame after a start, a timeout or a conflict only sets the counter's reference:
   // neither new data nor an error.
   if (!checked.error && checked.e2e == can::E2eStatus::kInitial) {
     ++counters_.e2e_initial;
-    return;
+    return false;
   }
   // Everything else counts against the sender: a corrupted frame, a stuck or replayed
   // counter, a value out of its signal's range.
   ++entry.errors_in_a_row;
   if (checked.error == can::CodecError::kOutOfRange) {
     ++counters_.out_of_range;
-    return;
+    return false;
   }
   switch (checked.e2e) {
-    case can::E2eStatus::kRepeated: ++counters_.e2e_repeated; return;
-    case can::E2eStatus::kConflict: ++counters_.e2e_conflicts; return;
-    case can::E2eStatus::kWrongSequence: ++counters_.e2e_wrong_sequence; return;
+    case can::E2eStatus::kRepeated: ++counters_.e2e_repeated; return false;
+    case can::E2eStatus::kConflict: ++counters_.e2e_conflicts; return false;
+    case can::E2eStatus::kWrongSequence: ++counters_.e2e_wrong_sequence; return false;
     default: break;
   }
   ++counters_.e2e_errors;
@@ -148,6 +148,7 @@ void VehicleIo::Accept(Received& entry, const can::CanFrame& frame, double now_s
   } else {
     ++counters_.e2e_wrong_crc;
   }
+  return false;
 }
 
 void VehicleIo::Handle(const can::CanFrame& frame, double now_s) noexcept {
@@ -183,8 +184,11 @@ void VehicleIo::Handle(const can::CanFrame& frame, double now_s) noexcept {
       Accept(*entry, frame, now_s, measured_.wheel_speeds, &measured_.has_wheel_speeds);
       return;
     case id::kImuSpecificForce:
-      Accept(*entry, frame, now_s, measured_.imu_specific_force, &measured_.has_imu);
-      if (entry->errors_in_a_row == 0) ++measured_.imu_frames;
+      // Counted only when its data was taken: a frame that only set the counter's reference
+      // holds no measurement the vehicle state may carry.
+      if (Accept(*entry, frame, now_s, measured_.imu_specific_force, &measured_.has_imu)) {
+        ++measured_.imu_frames;
+      }
       return;
     case id::kImuAngularRate:
       Accept(*entry, frame, now_s, measured_.imu_angular_rate, nullptr);

@@ -325,5 +325,19 @@ TEST(SlaveCommandPath, EachDecodedImuFrameIsOneNewVehicleStateNoneRepeatedOrSkip
   for (const auto& [values, n] : states_of_values) EXPECT_EQ(n, 1);
 }
 
+TEST(SlaveCommandPath, TheFirstNewVehicleStateCarriesAMeasuredImuFrame) {
+  // Given a slave just started: the IMU's first frame only sets the counter's reference.
+  Rig rig;
+  // When the first step says "new IMU frame", its state carries a measurement: gravity, not
+  // the zero specific force of nothing measured yet (free fall to the master's cueing).
+  for (int cycle = 0; cycle < 200; ++cycle) {
+    const SlaveStepResult& result = rig.Cycle();
+    if (!result.new_imu_frame) continue;
+    EXPECT_GT(result.vehicle_state.specific_force_V_mps2[2], 9.0) << "cycle " << cycle;
+    return;
+  }
+  FAIL() << "no IMU frame in 200 cycles";
+}
+
 }  // namespace
 }  // namespace teleop::slave

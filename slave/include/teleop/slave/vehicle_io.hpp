@@ -160,8 +160,9 @@ class VehicleIo {
   };
 
   void Handle(const can::CanFrame& frame, double now_s) noexcept;
+  /// Decodes and checks a received frame into `out`; true when its data was taken.
   template <class Message>
-  void Accept(Received& entry, const can::CanFrame& frame, double now_s, Message& out,
+  bool Accept(Received& entry, const can::CanFrame& frame, double now_s, Message& out,
               bool* has) noexcept;
   void UpdateHealth(double now_s) noexcept;
   template <class Message>
