@@ -8,9 +8,10 @@ deploy/install-deps.sh
 # Keep test traffic on this machine: the workplace's multicast guard, when it is beside us.
 if [[ -x ../shared/tools/net-guard ]]; then ../shared/tools/net-guard || true; fi
 deploy/build.sh ci
-# The load drives (label load) are run on purpose, not here: under both cores' load one drive
-# in eight still ends in a false link-loss stop (docs/testing.md: ctest -L load).
-ctest --preset ci --parallel 2 --label-exclude load
+# Run on purpose, not here (docs/testing.md): the load drives (label load; under both cores'
+# load a drive can still end in a false link-loss stop) and the three-minute soak (label soak,
+# alone on the host: ctest -L soak, or deploy/soak.sh MINUTES).
+ctest --preset ci --parallel 2 --label-exclude 'load|soak'
 # Each libFuzzer target for 15 s on its committed corpus, two at a time (tests/fuzz/README.md).
 cmake --preset fuzz
 cmake --build --preset fuzz --parallel 2
