@@ -84,6 +84,14 @@ struct Rig {
       }
     }
   }
+  // Homes and parks, then asks to engage and runs one cycle; false when it never parked.
+  bool HomeAndEngage() {
+    controller.RequestStart();
+    if (!RunUntil(PlatformMode::kParked)) return false;
+    controller.RequestEngage();
+    Step();
+    return true;
+  }
   bool RunUntil(PlatformMode mode, double limit_s = 20.0) {
     const double end_s = t_s + limit_s;
     while (t_s < end_s) {
@@ -111,10 +119,7 @@ struct Rig {
 
 TEST(PlatformControllerKinematics, TrackedPosesEqualColdSolvesAlongTheCircle) {
   Rig rig;
-  rig.controller.RequestStart();
-  ASSERT_TRUE(rig.RunUntil(PlatformMode::kParked));
-  rig.controller.RequestEngage();
-  rig.Step();
+  ASSERT_TRUE(rig.HomeAndEngage());
   ASSERT_EQ(rig.controller.status().mode, PlatformMode::kEngaged);
   rig.FollowCircle(rig.t_s, 3000);  // 0.3 of a turn, at up to 63 mm/s
   EXPECT_EQ(rig.controller.status().mode, PlatformMode::kEngaged);
@@ -127,10 +132,7 @@ TEST(PlatformControllerKinematics, TrackedPosesEqualColdSolvesAlongTheCircle) {
 
 TEST(PlatformControllerKinematics, AfterAFaultAndAReEngageThePosesStillEqualColdSolves) {
   Rig rig;
-  rig.controller.RequestStart();
-  ASSERT_TRUE(rig.RunUntil(PlatformMode::kParked));
-  rig.controller.RequestEngage();
-  rig.Step();
+  ASSERT_TRUE(rig.HomeAndEngage());
   const double start_s = rig.t_s;
   rig.FollowCircle(start_s, 1500);
   // Moving at speed, the setpoint source falls silent: the platform parks home, and is
@@ -157,10 +159,7 @@ TEST(PlatformControllerKinematics, AfterAFaultAndAReEngageThePosesStillEqualCold
 
 TEST(PlatformControllerKinematics, APotentiometerThatJumpsIsCaughtAsADisagreement) {
   Rig rig;
-  rig.controller.RequestStart();
-  ASSERT_TRUE(rig.RunUntil(PlatformMode::kParked));
-  rig.controller.RequestEngage();
-  rig.Step();
+  ASSERT_TRUE(rig.HomeAndEngage());
   const double start_s = rig.t_s;
   rig.FollowCircle(start_s, 1000);
   ASSERT_EQ(rig.controller.status().faults, kFaultNone);
