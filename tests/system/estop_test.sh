@@ -196,11 +196,7 @@ case $mode in
       --duration 25 --control-socket "$socket" --out "$work/master"
     wait_for_text "$work/slave.log" "mode emergency_stop" 20 ||
       fail "the slave did not take station front's engaged stop"
-    mkfifo "$work/rear.in"
-    exec 3<> "$work/rear.in"
-    "$estop" --domain "$domain" --station rear --start-released < "$work/rear.in" \
-      > "$work/rear.log" 2>&1 &
-    started_pids+=("$!")
+    start rear "$estop" --domain "$domain" --station rear --start-released < /dev/null
     wait_for_text "$work/rear.log" "released" 20 || fail "station rear did not start"
     sleep 1  # rear's released sample reaches the slave (discovery, then transient local)
     "$master" reset --control-socket "$socket" > "$work/reset1.out" 2>&1
@@ -212,11 +208,7 @@ case $mode in
     kill -TERM "$front_pid"; wait_exit "$front_pid" 10
     # SIGTERM leaves front's last word (engaged) behind; a released front is a new station
     # process under the same name.
-    mkfifo "$work/front.in"
-    exec 4<> "$work/front.in"
-    "$estop" --domain "$domain" --station front --start-released < "$work/front.in" \
-      > "$work/front2.log" 2>&1 &
-    started_pids+=("$!")
+    start front2 "$estop" --domain "$domain" --station front --start-released < /dev/null
     wait_for_text "$work/front2.log" "released" 20 || fail "station front did not restart released"
     sleep 1
     "$master" reset --control-socket "$socket" | tee "$work/reset2.out"
