@@ -20,16 +20,16 @@ target_compile_definitions(teleop_test_process INTERFACE ${dds_test_definitions}
 teleop_add_gtest(dds_events_test SOURCES events_test.cpp
   LIBS teleop::dds teleop_test_process fastrtps fastcdr)
 add_dependencies(dds_events_test teleop_dds_test_publisher)
-teleop_add_gtest(dds_profile_test SOURCES profile_test.cpp LIBS teleop::dds fastrtps fastcdr)
+teleop_add_gtest(dds_profile_test ONE_CASE_AT_A_TIME SOURCES profile_test.cpp LIBS teleop::dds fastrtps fastcdr)
 teleop_add_gtest(dds_loopback_only_test SOURCES loopback_only_test.cpp
   LIBS teleop::dds teleop_test_process nlohmann_json::nlohmann_json)
 add_dependencies(dds_loopback_only_test teleop_dds_test_publisher teleop-spy)
 teleop_add_gtest(dds_health_publisher_test SOURCES health_publisher_test.cpp
   LIBS teleop::dds teleop_test_process)
 # DDS Security: the credentials checks, with a site made by deploy/security/teleop-pki.sh.
-teleop_add_gtest(dds_security_test SOURCES security_test.cpp LIBS teleop::dds)
+teleop_add_gtest(dds_security_test ONE_CASE_AT_A_TIME SOURCES security_test.cpp LIBS teleop::dds)
 target_compile_definitions(dds_security_test PRIVATE
   TELEOP_PKI_TOOL="${PROJECT_SOURCE_DIR}/deploy/security/teleop-pki.sh")
 # Field by field, the wire -> message checks (the private conversions, without DDS).
 teleop_add_gtest(dds_wire_validation_test SOURCES wire_validation_test.cpp LIBS teleop::dds teleop::idl fastrtps fastcdr)
-teleop_add_gtest(dds_thread_priority_test SOURCES thread_priority_test.cpp LIBS teleop::dds)
+teleop_add_gtest(dds_thread_priority_test ONE_CASE_AT_A_TIME SOURCES thread_priority_test.cpp LIBS teleop::dds)

@@ -563,13 +563,13 @@ TEST(DriveBinary, TheOperatorsWheelDrivesAndItsUnplugIsTheSafeStop) {
 // Both operators at once is a setup error (exit 2), as is a mapping that does not load.
 TEST(DriveBinary, AnOperatorInputThatCannotBeUsedIsASetupError) {
   test::Subprocess both{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
-                         TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "226", "--duration", "1",
+                         TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "75", "--duration", "1",
                          "--operator-input", TELEOP_DEFAULT_PLATFORM_CONFIG, "--driver-scenario",
                          TELEOP_DEFAULT_PLATFORM_CONFIG}};
   EXPECT_EQ(both.Wait(30s).value_or(-1), 2) << both.Err();
   EXPECT_NE(both.Err().find("give one"), std::string::npos) << both.Err();
   test::Subprocess missing{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
-                            TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "226", "--duration", "1",
+                            TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "75", "--duration", "1",
                             "--operator-input", "/nonexistent/operator.yaml"}};
   EXPECT_EQ(missing.Wait(30s).value_or(-1), 2) << missing.Err();
   EXPECT_NE(missing.Err().find("/nonexistent/operator.yaml"), std::string::npos)

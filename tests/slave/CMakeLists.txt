@@ -30,7 +30,7 @@ teleop_add_gtest(slave_loop_no_allocation_tests
 target_compile_definitions(slave_loop_no_allocation_tests PRIVATE
   TELEOP_SLAVE_YAML="${PROJECT_SOURCE_DIR}/deploy/config/slave.yaml")
 # The real teleop-slave binary over loopback DDS, as a child process.
-teleop_add_gtest(slave_dds_tests
+teleop_add_gtest(slave_dds_tests ONE_CASE_AT_A_TIME
   SOURCES slave_dds_test.cpp
   LIBS teleop::dds teleop::messages)
 target_compile_definitions(slave_dds_tests PRIVATE
