@@ -9,3 +9,6 @@ target_include_directories(teleop_kinematics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(teleop_kinematics PUBLIC Eigen3::Eigen PRIVATE teleop::core)
 teleop_set_warnings(teleop_kinematics)
+# The 1 kHz loop's hot path: -O3 unrolls the fixed-size Newton elimination, and without errno
+# (never read here) sqrt is one instruction. Debug builds stay unoptimised.
+target_compile_options(teleop_kinematics PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3> -fno-math-errno)

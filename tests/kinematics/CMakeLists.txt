@@ -7,4 +7,5 @@ teleop_add_gtest(kinematics_tests
     forward_kinematics_test.cpp
     forward_kinematics_failure_test.cpp
     workspace_test.cpp
+    rotation_test.cpp
   LIBS teleop::kinematics teleop::test_thesis_platform)

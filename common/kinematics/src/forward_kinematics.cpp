@@ -68,9 +68,8 @@ void Evaluate(const Hexapod& hexapod, const LegLengths& lengths_m, const PoseVec
   }
 }
 
-// The Newton system [A | C] of steps 4 and 5, one row per leg, stored row by row so that
-// elimination and row swaps run over contiguous memory.
-using NewtonSystem = Eigen::Matrix<double, kLegCount, kLegCount + 1, Eigen::RowMajor>;
+// The Newton system [A | C] of steps 4 and 5, one row per leg.
+using NewtonSystem = Eigen::Matrix<double, kLegCount, kLegCount + 1>;
 
 // The thesis' A_ij = df_i/da_j and C_i = -f_i. df_i/dp = 2 d_i; df_i/dtheta_k =
 // 2 d_i . (dR/dtheta_k b_i) = 2 d_i . (axis_k x R b_i) = 2 axis_k . (R b_i x d_i).
@@ -91,9 +90,10 @@ void BuildNewtonSystem(const Evaluation& e, NewtonSystem& system) noexcept {
 
 // Solves A delta = C by Gaussian elimination with partial pivoting on [A | C] (destroyed).
 // Returns false when a pivot is below kSingularPivotRatio of A's largest entry or is not
-// finite. Fixed size, no allocation. Rows are updated whole (7 wide, fixed size, so the
-// compiler vectorises and unrolls them): entries left of the pivot column are then stale but
-// never read again, and the back substitution multiplies them by zeros.
+// finite. Fixed size, no allocation. Stored column by column: the pivot search and each
+// column's update run down contiguous memory, and with every trip count a constant the
+// compiler unrolls the whole elimination. Entries below the diagonal are left stale (never
+// read again).
 bool SolveNewtonSystem(NewtonSystem& system, Vector6d& delta) noexcept {
   const double scale = system.leftCols<kLegCount>().cwiseAbs().maxCoeff();
   if (!(scale > 0.0) || !std::isfinite(scale)) {
@@ -101,31 +101,46 @@ bool SolveNewtonSystem(NewtonSystem& system, Vector6d& delta) noexcept {
   }
   const double smallest_pivot = kSingularPivotRatio * scale;
   Vector6d inverse_pivots;
+#pragma GCC unroll 6
   for (int k = 0; k < kLegCount; ++k) {
     int pivot_row = k;
     double pivot_abs = std::abs(system(k, k));
+#pragma GCC unroll 6
     for (int r = k + 1; r < kLegCount; ++r) {
       const double candidate = std::abs(system(r, k));
-      if (candidate > pivot_abs) {
-        pivot_abs = candidate;
-        pivot_row = r;
-      }
+      pivot_row = candidate > pivot_abs ? r : pivot_row;
+      pivot_abs = candidate > pivot_abs ? candidate : pivot_abs;
     }
     if (!(pivot_abs >= smallest_pivot)) {
       return false;
     }
-    if (pivot_row != k) {
-      system.row(k).swap(system.row(pivot_row));
+#pragma GCC unroll 7
+    for (int j = k; j <= kLegCount; ++j) {
+      std::swap(system(k, j), system(pivot_row, j));
     }
     inverse_pivots[k] = 1.0 / system(k, k);
+    double multipliers[kLegCount];
+#pragma GCC unroll 6
     for (int r = k + 1; r < kLegCount; ++r) {
-      system.row(r) -= (system(r, k) * inverse_pivots[k]) * system.row(k);
+      multipliers[r] = system(r, k) * inverse_pivots[k];
+    }
+#pragma GCC unroll 7
+    for (int j = k + 1; j <= kLegCount; ++j) {
+      const double pivot_row_entry = system(k, j);
+#pragma GCC unroll 6
+      for (int r = k + 1; r < kLegCount; ++r) {
+        system(r, j) -= multipliers[r] * pivot_row_entry;
+      }
     }
   }
-  delta.setZero();
+#pragma GCC unroll 6
   for (int k = kLegCount - 1; k >= 0; --k) {
-    delta[k] = (system(k, kLegCount) - system.row(k).head<kLegCount>().dot(delta)) *
-               inverse_pivots[k];
+    double sum = system(k, kLegCount);
+#pragma GCC unroll 6
+    for (int j = k + 1; j < kLegCount; ++j) {
+      sum -= system(k, j) * delta[j];
+    }
+    delta[k] = sum * inverse_pivots[k];
   }
   return true;
 }

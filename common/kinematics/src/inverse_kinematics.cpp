@@ -14,20 +14,28 @@ void SolveInverseKinematics(const Hexapod& hexapod, const PoseVector& X_AB,
                             LegSolution& out) noexcept {
   const Eigen::Matrix3d R_AB = detail::Rotation(X_AB);
   const Eigen::Vector3d p_AoBo_A = X_AB.head<3>();
-  out.reachable = true;
+  // Each leg in locals, written out once: `out` may alias `hexapod` as far as the compiler
+  // knows, so reading back what was just stored would be reloaded from memory.
+  bool reachable = true;
   for (int i = 0; i < kLegCount; ++i) {
     const auto leg = static_cast<std::size_t>(i);
     // Thesis eq. (5)-(7): a_i + d_i s_i = p + R b_i.
-    out.p_BoBi_A[leg] = R_AB * hexapod.p_BoBi_B[leg];
-    out.d_AiBi_A[leg] = p_AoBo_A + out.p_BoBi_A[leg] - hexapod.p_AoAi_A[leg];
-    const double length = out.d_AiBi_A[leg].norm();
+    const Eigen::Vector3d p_BoBi_A = R_AB * hexapod.p_BoBi_B[leg];
+    const Eigen::Vector3d d_AiBi_A = p_AoBo_A + p_BoBi_A - hexapod.p_AoAi_A[leg];
+    const double length = d_AiBi_A.norm();
+    // Both bounds evaluated (no branch): a leg's verdict costs two compares.
+    const bool within_limits =
+        (length >= hexapod.min_length_m) & (length <= hexapod.max_length_m);
+    out.p_BoBi_A[leg] = p_BoBi_A;
+    out.d_AiBi_A[leg] = d_AiBi_A;
     out.lengths_m[i] = length;
     // One division and three products, not three divisions (the compiler may not make that
     // exchange by itself under IEEE rules).
-    out.s_i_A[leg] = out.d_AiBi_A[leg] * (1.0 / length);
-    out.within_limits[leg] = length >= hexapod.min_length_m && length <= hexapod.max_length_m;
-    out.reachable = out.reachable && out.within_limits[leg];
+    out.s_i_A[leg] = d_AiBi_A * (1.0 / length);
+    out.within_limits[leg] = within_limits;
+    reachable = reachable & within_limits;
   }
+  out.reachable = reachable;
 }
 
 LegLengths LegLengthsAt(const Hexapod& hexapod, const PoseVector& X_AB) noexcept {
