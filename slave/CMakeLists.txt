@@ -31,6 +31,7 @@ teleop_set_warnings(teleop_vehicle_sim)
 
 add_executable(teleop-slave
   src/dds_link.cpp
+  src/imu_watch.cpp
   src/main.cpp
   src/run_summary.cpp
   src/step_log.cpp)

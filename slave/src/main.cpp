@@ -23,6 +23,7 @@
 #include <CLI/CLI.hpp>
 
 #include "dds_link.hpp"
+#include "imu_watch.hpp"
 #include "step_log.hpp"
 #include "teleop/can/candump_log.hpp"
 #include "teleop/can/in_process_can_bus.hpp"
@@ -208,20 +209,34 @@ int Run(const Options& options) {
   const auto period = std::chrono::nanoseconds{
       static_cast<std::int64_t>(std::llround(1e9 / config.loop_rate_hz))};
   // The loop thread: emulated ECUs (in-process), then the slave's cycle, then the hand-off.
-  PeriodicLoop loop(
-      period,
-      [&](double now_s) {
-        if (emulator) emulator->Step(now_s);
-        // The clock around the step, for the summary's time from a command to its CAN frame.
-        const double step_start_s = SteadySeconds();
-        const slave::SlaveStepResult& result = controller.Step(now_s);
-        log.Push(result, step_start_s, SteadySeconds(), UnixTimeNow());
-        if (publisher) publisher->Offer(result);
-      },
-      options.priority, options.priority > 0);
+  const auto cycle = [&](double now_s) {
+    if (emulator) emulator->Step(now_s);
+    // The clock around the step, for the summary's time from a command to its CAN frame.
+    const double step_start_s = SteadySeconds();
+    const slave::SlaveStepResult& result = controller.Step(now_s);
+    log.Push(result, step_start_s, SteadySeconds(), UnixTimeNow());
+    if (publisher) publisher->Offer(result);
+  };
+  PeriodicLoop loop(period, cycle, options.priority, options.priority > 0);
+  // A real vehicle for a master: each IMU frame wakes the loop for a cycle at once, so that
+  // its vehicle state does not wait for the next one (the simulated ECUs step inside the
+  // cycles, so their frames are read in the cycle that made them).
+  std::optional<slave::ImuWatch> imu_watch;
+  if (dds_driver && !emulator) {
+    imu_watch.emplace(std::string(slave_port->name()), arrival, options.priority);
+    if (!imu_watch->priority_warning().empty()) {
+      std::cerr << "teleop-slave: warning: SCHED_FIFO not granted ("
+                << imu_watch->priority_warning() << "): the IMU watch runs at normal priority\n";
+    }
+  }
   if (dds_driver) {
-    // Between cycles, on the loop thread: a fresh command to the actuator frames at once.
+    // Between cycles, on the loop thread: a fresh command to the actuator frames at once, and
+    // a fresh IMU frame to the vehicle state.
     loop.SetWakeHandler(arrival, [&](double now_s) {
+      if (imu_watch && imu_watch->TakeArrival()) {
+        cycle(now_s);
+        return controller.next_wake_s();
+      }
       const double step_start_s = SteadySeconds();
       if (const slave::SlaveStepResult* result = controller.OnInput(now_s)) {
         log.Push(*result, step_start_s, SteadySeconds(), UnixTimeNow());
@@ -239,6 +254,21 @@ int Run(const Options& options) {
     std::cout << "until SIGINT/SIGTERM";
   }
   std::cout << " at " << config.loop_rate_hz << " Hz" << std::endl;
+  // Frames that queued while the process set up (seconds on a slow start: the DDS
+  // participant, the outputs) describe the vehicle as it was then: the first cycle starts
+  // from a drained socket. Bounded, as a cycle's read is, against a babbling node.
+  std::uint64_t discarded_at_start = 0;
+  for (can::CanFrame frame; discarded_at_start < 65536; ++discarded_at_start) {
+    const can::CanStatus status = bus_port.Receive(frame, std::chrono::nanoseconds{0});
+    if (status == can::CanStatus::kWouldBlock || status == can::CanStatus::kClosed ||
+        status == can::CanStatus::kIoError) {
+      break;
+    }
+  }
+  if (discarded_at_start > 0) {
+    std::cout << "teleop-slave: " << discarded_at_start
+              << " CAN frames queued during start-up discarded" << std::endl;
+  }
   const LoopSetup setup = loop.Start();
   if (!setup.warning.empty()) std::cerr << "teleop-slave: warning: " << setup.warning << '\n';
   // The main thread only waits for the end of the run (or a signal); the loop keeps its own
@@ -247,6 +277,7 @@ int Run(const Options& options) {
     std::cout << "teleop-slave: stopped by a signal" << std::endl;
   }
   loop.Stop();
+  if (imu_watch) imu_watch->Stop();
   log.Stop();
   if (can_log) can_log->Stop();
 
@@ -285,6 +316,9 @@ int Run(const Options& options) {
                 static_cast<unsigned long long>(log.dropped()),
                 static_cast<unsigned long long>(publisher ? publisher->dropped() : 0));
   std::cout << line;
+  if (imu_watch) {
+    std::cout << "teleop-slave: imu_watch frames=" << imu_watch->frames() << '\n';
+  }
   if (emulator) {
     const vehicle::VehicleState& v = emulator->state();
     std::snprintf(line, sizeof line, "teleop-slave: vehicle x_m=%.3f y_m=%.3f yaw_rad=%.3f speed_mps=%.3f\n",

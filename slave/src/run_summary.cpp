@@ -146,6 +146,13 @@ void RunSummary::Add(const StepRecord& record) {
     applied_latency_.Add(applied_s);
     frame_latency_.Add(applied_s + in_slave_s);
   }
+  // The vehicle -> operator side: from an IMU frame's receive stamp (the kernel's, on the
+  // wall clock) to the end of the step that decoded it, when its vehicle state is handed to
+  // the publisher.
+  if (r.new_imu_frame && r.measured.imu_receive_time.count() > 0) {
+    imu_latency_.Add(std::chrono::duration<double>(record.unix_time - r.measured.imu_receive_time)
+                         .count());
+  }
 
   has_previous_ = true;
   previous_t_s_ = t_s;
@@ -207,6 +214,7 @@ std::string RunSummary::ToJson(std::uint64_t dropped_records, const EdgeDrops& e
        {{"commands_accepted", commands_accepted_},
         {"to_applying_cycle", slave::ToJson(applied_latency_.Stats())},
         {"to_can_command_frame", slave::ToJson(frame_latency_.Stats())}}},
+      {"imu_frame_to_vehicle_state", slave::ToJson(imu_latency_.Stats())},
       {"rejected_commands", {{"total", rejected_total}, {"by_reason", std::move(rejected)}}},
       {"commander", supervisor.commander ? WriterIdText(*supervisor.commander) : "none"},
       {"foreign_writers", std::move(foreign)},

@@ -109,6 +109,7 @@ class RunSummary {
   std::vector<StopEvent> stops_;
   LatencyHistogram applied_latency_;
   LatencyHistogram frame_latency_;
+  LatencyHistogram imu_latency_;
   std::uint64_t commands_accepted_ = 0;
   SlaveStepResult last_;
 };

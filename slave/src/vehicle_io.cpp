@@ -188,6 +188,7 @@ void VehicleIo::Handle(const can::CanFrame& frame, double now_s) noexcept {
       // holds no measurement the vehicle state may carry.
       if (Accept(*entry, frame, now_s, measured_.imu_specific_force, &measured_.has_imu)) {
         ++measured_.imu_frames;
+        measured_.imu_receive_time = frame.receive_time;
       }
       return;
     case id::kImuAngularRate:

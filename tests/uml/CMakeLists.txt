@@ -130,6 +130,12 @@ teleop_add_uml_test(uml.can_inputs TIMEOUT 150
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can_inputs_test.sh $<TARGET_FILE:teleop-slave>
     $<TARGET_FILE:teleop-vehicle-sim> ${PROJECT_SOURCE_DIR}/deploy/scenarios/slave_drive.yaml
     ${PROJECT_SOURCE_DIR}/deploy/config/slave.yaml)
+# teleop-slave over DDS on vcan0 beside teleop-vehicle-sim: each IMU frame wakes the loop (its
+# vehicle state leaves with the frame, not at the next cycle); the latency with and without the
+# watch is printed. Its DDS participant is on the guest's own loopback (domain 210).
+teleop_add_uml_test(uml.imu_watch TIMEOUT 180
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/imu_watch_test.sh $<TARGET_FILE:teleop-slave>
+    $<TARGET_FILE:teleop-vehicle-sim> ${PROJECT_SOURCE_DIR}/deploy/scenarios/slave_drive.yaml 210)
 # A guest is one slow virtual CPU: with another test beside it on this host its processes
 # stall for hundreds of milliseconds (a vehicle at 4 m/s then stops a metre late). Each UML
 # test runs alone.

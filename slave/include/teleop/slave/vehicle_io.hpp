@@ -28,6 +28,7 @@
 /// is not real-time safe.
 
 #include <array>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 
@@ -64,6 +65,9 @@ struct MeasuredVehicle {
   bool has_imu = false;
   /// Usable ImuSpecificForce frames decoded so far: a change says a new IMU frame.
   std::uint64_t imu_frames = 0;
+  /// When the newest of them was received (CanFrame::receive_time: the kernel's stamp on
+  /// CLOCK_REALTIME on a real bus).
+  std::chrono::nanoseconds imu_receive_time{0};
 };
 
 /// Settings of the CAN layer (part of the slave's YAML).
