@@ -16,3 +16,24 @@ add_library(teleop_test_thesis_platform INTERFACE)
 add_library(teleop::test_thesis_platform ALIAS teleop_test_thesis_platform)
 target_include_directories(teleop_test_thesis_platform INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(teleop_test_thesis_platform INTERFACE teleop::kinematics)
+
+# A child process for tests: the one way a test starts a process (header-only).
+add_library(teleop_test_subprocess INTERFACE)
+add_library(teleop::test_subprocess ALIAS teleop_test_subprocess)
+target_include_directories(teleop_test_subprocess INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# DDS domains reserved at run time, so that tests running side by side never share one;
+# dds_domains.sh is the same allocator for shell tests.
+add_library(teleop_test_dds_domain STATIC dds_domain.cpp)
+add_library(teleop::test_dds_domain ALIAS teleop_test_dds_domain)
+target_include_directories(teleop_test_dds_domain PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+teleop_set_warnings(teleop_test_dds_domain)
+
+if(TELEOP_BUILD_TESTS)
+  # The allocator itself: distinct ids in one process and across a child, the pool's end, and
+  # the shell helper's pool equal to this one.
+  teleop_add_gtest(test_support_dds_domain_test SOURCES dds_domain_test.cpp
+    LIBS teleop::test_dds_domain teleop::test_subprocess teleop::test_scratch_dir)
+  target_compile_definitions(test_support_dds_domain_test PRIVATE
+    TELEOP_DDS_DOMAINS_SH="${CMAKE_CURRENT_SOURCE_DIR}/dds_domains.sh")
+endif()

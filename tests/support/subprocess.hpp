@@ -1,6 +1,9 @@
 #pragma once
-// A child process for tests: spawned with posix_spawn, stdout (and stderr) captured through
-// pipes, waited for or killed with bounded timeouts. Killed (SIGKILL) on destruction.
+// A child process for tests, the one way tests start one: spawned with posix_spawnp, stdin
+// from a file or /dev/null, stdout and stderr captured through pipes, waited for, stopped or
+// killed with bounded timeouts. Killed (SIGKILL) on destruction, so that nothing lingers. The
+// child inherits the test's other descriptors, among them its DDS domain reservations
+// (dds_domain.hpp).
 
 #include <fcntl.h>
 #include <poll.h>
@@ -10,6 +13,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -21,7 +25,9 @@ namespace teleop::test {
 
 class Subprocess {
  public:
-  explicit Subprocess(std::vector<std::string> argv) {
+  /// Starts `argv` (argv[0] looked up in PATH); throws std::runtime_error if it cannot.
+  explicit Subprocess(std::vector<std::string> argv,
+                      const std::filesystem::path& stdin_file = "/dev/null") {
     int out_pipe[2];
     int err_pipe[2];
     if (pipe2(out_pipe, O_CLOEXEC) != 0 || pipe2(err_pipe, O_CLOEXEC) != 0) {
@@ -29,6 +35,7 @@ class Subprocess {
     }
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, stdin_file.c_str(), O_RDONLY, 0);
     posix_spawn_file_actions_adddup2(&actions, out_pipe[1], STDOUT_FILENO);
     posix_spawn_file_actions_adddup2(&actions, err_pipe[1], STDERR_FILENO);
     std::vector<char*> args;
@@ -61,6 +68,15 @@ class Subprocess {
     if (exited_) return;
     ::kill(pid_, SIGKILL);
     Wait(std::chrono::seconds{10});
+  }
+
+  /// SIGTERM, a wait of up to `grace` for the child to end by itself, then SIGKILL. Its exit
+  /// code (or 128 + signal).
+  int Stop(std::chrono::milliseconds grace) {
+    if (!exited_) ::kill(pid_, SIGTERM);
+    if (const std::optional<int> code = Wait(grace)) return *code;
+    Kill();
+    return code_;
   }
 
   /// Waits up to `timeout` for the child to exit; returns its exit code (or 128 + signal), or
