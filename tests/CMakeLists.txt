@@ -1,19 +1,14 @@
 # Tests mirror the source tree: tests/<folder>/ holds the tests of <folder>/.
-# teleop_add_gtest(NAME SOURCES a.cpp ... LIBS teleop::x ... [ONE_CASE_AT_A_TIME]): one
-# GoogleTest executable, its cases registered with CTest one by one. CTest runs cases in
-# parallel; ONE_CASE_AT_A_TIME locks them against each other, for executables whose cases share
-# a DDS domain (a parallel case's processes would read and answer each other's samples).
+# teleop_add_gtest(NAME SOURCES a.cpp ... LIBS teleop::x ...): one GoogleTest executable, its
+# cases registered with CTest one by one. CTest runs cases in parallel; a case that uses DDS
+# reserves its domains at run time (tests/support/dds_domain.hpp), so no two share one.
 include(GoogleTest)
 function(teleop_add_gtest name)
-  cmake_parse_arguments(ARG "ONE_CASE_AT_A_TIME" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   teleop_set_warnings(${name})
-  set(properties TIMEOUT 300)
-  if(ARG_ONE_CASE_AT_A_TIME)
-    list(APPEND properties RESOURCE_LOCK ${name})
-  endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
 # teleop_add_benchmark(NAME SOURCES a.cpp ... LIBS ...): a Google Benchmark executable, built

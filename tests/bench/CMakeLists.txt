@@ -19,8 +19,8 @@ teleop_set_warnings(platform_loop_bench)
 # loop are compiled in from their folders.
 add_executable(e2e_latency_bench e2e_latency_bench.cpp ${PROJECT_SOURCE_DIR}/slave/src/dds_link.cpp)
 target_include_directories(e2e_latency_bench PRIVATE
-  ${PROJECT_SOURCE_DIR}/slave/src ${PROJECT_SOURCE_DIR}/master/src ${PROJECT_SOURCE_DIR}/tests/dds)
-target_link_libraries(e2e_latency_bench PRIVATE teleop::master_lib teleop::cueing
+  ${PROJECT_SOURCE_DIR}/slave/src ${PROJECT_SOURCE_DIR}/master/src)
+target_link_libraries(e2e_latency_bench PRIVATE teleop::test_subprocess teleop::master_lib teleop::cueing
   teleop::slave_lib teleop::vehicle_sim teleop::vehicle teleop::can teleop::core teleop::dds
   teleop::idl fastrtps Threads::Threads)
 target_compile_definitions(e2e_latency_bench PRIVATE
@@ -28,9 +28,11 @@ target_compile_definitions(e2e_latency_bench PRIVATE
 teleop_set_warnings(e2e_latency_bench)
 if(TELEOP_BUILD_TESTS)
   # A smoke run, not a speed test: every matched sample's stages are non-negative, every cycle
-  # that used a vehicle state traces back to one IMU frame, and enough samples match.
+  # that used a vehicle state traces back to one IMU frame, and enough samples match. On a
+  # domain from the allocator (tests/support/dds_domains.sh), held by the exec'd bench.
   add_test(NAME e2e_latency_bench_smoke
-    COMMAND e2e_latency_bench --samples 200 --bare-round-trips 200 --domain 204 --check)
+    COMMAND bash -c "source \"$0\" && teleop_reserve_dds_domain domain && exec \"$1\" --samples 200 --bare-round-trips 200 --domain \"$domain\" --check"
+      ${PROJECT_SOURCE_DIR}/tests/support/dds_domains.sh $<TARGET_FILE:e2e_latency_bench>)
   set_tests_properties(e2e_latency_bench_smoke PROPERTIES TIMEOUT 120)
 endif()
 # Not a Google Benchmark: the cost of DDS Security (one-way latency off / sign-only /

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <vector>
 
+#include "dds_domain.hpp"
 #include "sample_messages.hpp"
 #include "subprocess.hpp"
 #include "teleop/dds/participant.hpp"
@@ -67,8 +68,9 @@ TEST(QosEvents, DeadlineAndLivelinessFireWhenThePublisherIsKilled) {
   LoadProfilesFile(DefaultProfilesPath());
   eprosima::fastdds::dds::DataReaderQos profile_qos;
   // Any participant's subscriber reads the same process-wide profiles.
+  const test::DdsDomain domain;
   ParticipantOptions options;
-  options.domain_id = 130;
+  options.domain_id = domain.Id();
   options.name = "events-reader";
   Participant participant{options};
   auto* subscriber =
@@ -87,7 +89,7 @@ TEST(QosEvents, DeadlineAndLivelinessFireWhenThePublisherIsKilled) {
   Reader<m::VehicleState> reader{participant, reader_options};
 
   test::Subprocess publisher{{TELEOP_TEST_PUBLISHER, "--topic", "vehicle_state", "--domain",
-                              "130", "--rate", "100"}};
+                              domain.Arg(), "--rate", "100"}};
   ASSERT_TRUE(publisher.WaitForOutput("ready", 10s)) << publisher.Err();
   ASSERT_TRUE(test::WaitFor([&] { return reader.Status().accepted >= 20; }, 10s));
   // A loaded host may delay a 100 Hz sample past the 50 ms deadline while the publisher
@@ -123,8 +125,9 @@ TEST(QosEvents, DeadlineAndLivelinessFireWhenThePublisherIsKilled) {
 
 TEST(QosEvents, IncompatibleQosIsReportedOnBothSides) {
   LoadProfilesFile(TELEOP_TEST_PROFILES);
+  const test::DdsDomain domain;
   ParticipantOptions options;
-  options.domain_id = 131;
+  options.domain_id = domain.Id();
   options.name = "incompatible-reader";
   Participant subscriber{options};
   options.name = "incompatible-writer";

@@ -4,6 +4,7 @@
 
 #include <chrono>
 
+#include "dds_domain.hpp"
 #include "subprocess.hpp"
 #include "teleop/dds/health_publisher.hpp"
 #include "teleop/dds/reader.hpp"
@@ -15,8 +16,9 @@ using namespace std::chrono_literals;
 namespace m = teleop::messages;
 
 TEST(HealthPublisher, LateJoinerSeesTheLastStateAndChangesArriveAtOnce) {
+  const test::DdsDomain domain;
   ParticipantOptions options;
-  options.domain_id = 134;
+  options.domain_id = domain.Id();
   options.name = "health-writer";
   Participant publisher_participant{options};
   HealthPublisherOptions health_options;

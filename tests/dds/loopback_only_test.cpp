@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "dds_domain.hpp"
 #include "subprocess.hpp"
 
 namespace teleop::dds {
@@ -70,6 +71,7 @@ std::uint64_t NonLoopbackPackets(const Namespace& ns) {
 }
 
 TEST(LoopbackOnly, DefaultParticipantsSendNothingOffLoopback) {
+  const test::DdsDomain domain;
   if (geteuid() != 0) GTEST_SKIP() << "needs root for ip netns (network namespaces)";
   Namespace ns;
   if (!ns.Ok()) GTEST_SKIP() << "ip netns add failed: no network namespace support here";
@@ -96,16 +98,16 @@ TEST(LoopbackOnly, DefaultParticipantsSendNothingOffLoopback) {
   ASSERT_EQ(NonLoopbackPackets(ns), 0U);
 
   test::Subprocess publisher{ns.In({TELEOP_TEST_PUBLISHER, "--topic", "vehicle_state",
-                                    "--domain", "140", "--rate", "50"})};
+                                    "--domain", domain.Arg(), "--rate", "50"})};
   ASSERT_TRUE(publisher.WaitForOutput("ready", 10s)) << publisher.Err();
   {
-    test::Subprocess echo{ns.In({TELEOP_SPY, "--domain", "140", "echo", "vehicle_state",
+    test::Subprocess echo{ns.In({TELEOP_SPY, "--domain", domain.Arg(), "echo", "vehicle_state",
                                  "--json", "--count", "20", "--timeout", "10"})};
     const auto code = echo.Wait(30s);
     ASSERT_EQ(code.value_or(-1), 0) << echo.Err();
   }
   {
-    test::Subprocess spy{ns.In({TELEOP_SPY, "--domain", "140", "participants", "--json"})};
+    test::Subprocess spy{ns.In({TELEOP_SPY, "--domain", domain.Arg(), "participants", "--json"})};
     ASSERT_EQ(spy.Wait(30s).value_or(-1), 0) << spy.Err();
     const auto participants = nlohmann::json::parse(spy.Out());
     bool found = false;
@@ -131,6 +133,7 @@ TEST(LoopbackOnly, DefaultParticipantsSendNothingOffLoopback) {
 // talk with the `lan` profile's transport, its interface and peers given on the command line
 // (lan-insecure: the secured lan profile is tested in tests/system/security_test.sh).
 TEST(LanProfile, TwoHostsTalkOverTheChosenInterface) {
+  const test::DdsDomain domain;
   if (geteuid() != 0) GTEST_SKIP() << "needs root for ip netns (network namespaces)";
   Namespace vehicle{"_a"};
   Namespace simulator{"_b"};
@@ -156,10 +159,10 @@ TEST(LanProfile, TwoHostsTalkOverTheChosenInterface) {
   ASSERT_TRUE(test::WaitFor([&] { return up(vehicle, "va") && up(simulator, "vb"); }, 10s));
 
   test::Subprocess publisher{vehicle.In({TELEOP_TEST_PUBLISHER, "--topic", "vehicle_state",
-                                         "--domain", "141", "--rate", "50", "--profile", "lan-insecure",
+                                         "--domain", domain.Arg(), "--rate", "50", "--profile", "lan-insecure",
                                          "--interface", "10.213.8.1", "--peer", "10.213.8.2"})};
   ASSERT_TRUE(publisher.WaitForOutput("ready", 10s)) << publisher.Err();
-  test::Subprocess echo{simulator.In({TELEOP_SPY, "--domain", "141", "--profile", "lan-insecure",
+  test::Subprocess echo{simulator.In({TELEOP_SPY, "--domain", domain.Arg(), "--profile", "lan-insecure",
                                       "--interface", "10.213.8.2", "--peer", "10.213.8.1",
                                       "echo", "vehicle_state", "--json", "--count", "10",
                                       "--timeout", "15"})};

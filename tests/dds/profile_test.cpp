@@ -19,6 +19,7 @@
 #include <memory>
 #include <string>
 
+#include "dds_domain.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/dds/topics.hpp"
 
@@ -45,13 +46,14 @@ std::string SetupMessage(const ParticipantOptions& options) {
 }
 
 TEST(Profiles, BrokenFileIsAStartupErrorNamingTheFile) {
+  const test::DdsDomain domain;
   const auto path = WriteTemp("broken.xml",
                               "<?xml version=\"1.0\"?>\n<dds><profiles>\n"
                               "<participant profile_name=\"loopback\"><rtps>"
                               "<interfaceWhitelist/></rtps></participant>\n");
   ParticipantOptions options;
   options.profiles_file = path;
-  options.domain_id = 132;
+  options.domain_id = domain.Id();
   const std::string message = SetupMessage(options);
   EXPECT_NE(message.find(path.string()), std::string::npos) << message;
   EXPECT_NE(message.find("not a valid"), std::string::npos) << message;
@@ -67,18 +69,20 @@ TEST(Profiles, MissingFileIsAStartupError) {
 }
 
 TEST(Profiles, UnknownProfileIsAStartupError) {
+  const test::DdsDomain domain;
   ParticipantOptions options;
   options.profile = "no-such-profile";
-  options.domain_id = 132;
+  options.domain_id = domain.Id();
   const std::string message = SetupMessage(options);
   EXPECT_NE(message.find("no participant profile \"no-such-profile\""), std::string::npos)
       << message;
 }
 
 TEST(Profiles, AnInterfaceAddressThatIsNotHereIsAStartupError) {
+  const test::DdsDomain domain;
   ParticipantOptions options;
   options.interface_address = "198.51.100.77";  // TEST-NET-2: not an address of this host
-  options.domain_id = 132;
+  options.domain_id = domain.Id();
   std::string message = SetupMessage(options);
   EXPECT_NE(message.find("not the address of an interface of this host"), std::string::npos)
       << message;
@@ -90,13 +94,14 @@ TEST(Profiles, AnInterfaceAddressThatIsNotHereIsAStartupError) {
 // --discovery-server replaces the discovery-client profile's server address; a malformed one,
 // or one given to a profile that has no server, is a startup error.
 TEST(Profiles, TheDiscoveryServerAddressCanBeGivenAtStartup) {
+  const test::DdsDomain domain;
   ParticipantOptions options;
   // Without security: these are the address overrides alone (tests/dds/security_test.cpp
   // has the credentials).
   options.profile = "discovery-client-insecure";
   options.interface_address = "127.0.0.1";  // the LAN transport, here on loopback
   options.discovery_server = "127.0.0.1:11899";
-  options.domain_id = 132;
+  options.domain_id = domain.Id();
   {
     Participant participant{options};
     fdds::DomainParticipantQos qos = participant.Native().get_qos();
@@ -151,6 +156,7 @@ TEST(Profiles, TheDefaultProfileIsLoopbackOnly) {
 }
 
 TEST(Profiles, DeploymentProfilesParseAndEveryTopicHasItsQos) {
+  const test::DdsDomain domain;
   const ParticipantOptions defaults;
   LoadProfilesFile(defaults.profiles_file);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -161,7 +167,7 @@ TEST(Profiles, DeploymentProfilesParseAndEveryTopicHasItsQos) {
   }
   // The QoS lookups need a participant; the loopback one is harmless.
   ParticipantOptions options;
-  options.domain_id = 133;
+  options.domain_id = domain.Id();
   Participant participant{options};
   auto* publisher = participant.Native().create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   auto* subscriber = participant.Native().create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "dds_domain.hpp"
 #include "sample_messages.hpp"
 #include "subprocess.hpp"
 #include "teleop/dds/participant.hpp"
@@ -36,9 +37,9 @@ TYPED_TEST_SUITE(RoundTripTest, MessageTypes);
 
 TYPED_TEST(RoundTripTest, EveryFieldArrivesUnchanged) {
   using Msg = TypeParam;
-  const auto domain = static_cast<std::uint32_t>(110 + static_cast<int>(TopicOf<Msg>::kId));
-  Participant publisher{Loopback(domain, "roundtrip-writer")};
-  Participant subscriber{Loopback(domain, "roundtrip-reader")};
+  const test::DdsDomain domain;
+  Participant publisher{Loopback(domain.Id(), "roundtrip-writer")};
+  Participant subscriber{Loopback(domain.Id(), "roundtrip-reader")};
   ReaderOptions reader_options;
   reader_options.max_age = 0ns;  // the sample's stamp is fixed in the past on purpose
   Reader<Msg> reader{subscriber, reader_options};

@@ -7,11 +7,15 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 
+#include "dds_domain.hpp"
+#include "subprocess.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/dds/reader.hpp"
 #include "teleop/dds/writer.hpp"
@@ -22,9 +26,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Runs `command` through bash; its exit code, or -1 if it has not ended within a minute.
 int Shell(const std::string& command) {
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  test::Subprocess shell{{"bash", "-c", command}};
+  return shell.Wait(std::chrono::minutes{1}).value_or(-1);
 }
 
 // One site and a second, unrelated one, made once for all tests of this file.
@@ -34,10 +39,16 @@ class Security : public ::testing::Test {
     char pattern[] = "/tmp/teleop_security_test.XXXXXX";
     ASSERT_NE(mkdtemp(pattern), nullptr);
     root_ = pattern;
-    ASSERT_EQ(Shell(Tool(site()) + " init --domain 150 > " + (root_ / "pki.log").string()), 0);
-    ASSERT_EQ(Shell(Tool(other()) + " init --domain 150 > /dev/null"), 0);
+    domain_ = std::make_unique<test::DdsDomain>();
+    ASSERT_EQ(Shell(Tool(site()) + " init --domain " + domain_->Arg() + " > " +
+                    (root_ / "pki.log").string()),
+              0);
+    ASSERT_EQ(Shell(Tool(other()) + " init --domain " + domain_->Arg() + " > /dev/null"), 0);
   }
-  static void TearDownTestSuite() { fs::remove_all(root_); }
+  static void TearDownTestSuite() {
+    fs::remove_all(root_);
+    domain_.reset();
+  }
 
   static std::string Tool(const fs::path& dir) {
     return std::string{TELEOP_PKI_TOOL} + " --dir " + dir.string();
@@ -58,7 +69,7 @@ class Security : public ::testing::Test {
     options.profile = "lan";
     options.interface_address = "127.0.0.1";
     options.initial_peers = {"127.0.0.1"};
-    options.domain_id = 150;
+    options.domain_id = domain_->Id();
     options.name = "teleop-master";
     options.partition = "vehicle_1";
     options.security_dir = dir;
@@ -75,6 +86,8 @@ class Security : public ::testing::Test {
   }
 
   static inline fs::path root_;
+  // The sites' domain, for the whole suite (each case runs in a process of its own).
+  static inline std::unique_ptr<test::DdsDomain> domain_;
 };
 
 #define EXPECT_CONTAINS(text, part) \
@@ -180,9 +193,10 @@ TEST_F(Security, ACertificateOfAnotherCaIsAStartupError) {
 }
 
 TEST_F(Security, AnotherDomainIsAStartupError) {
+  const test::DdsDomain another;
   ParticipantOptions options = Secured(site() / "master");
-  options.domain_id = 151;
-  EXPECT_CONTAINS(SetupMessage(options), "no rule for domain 151");
+  options.domain_id = another.Id();
+  EXPECT_CONTAINS(SetupMessage(options), "no rule for domain " + another.Arg());
 }
 
 TEST_F(Security, ARevokedCertificateIsAStartupError) {

@@ -1,6 +1,6 @@
 // The participant's own threads (receive, events) run at ParticipantOptions::thread_priority
 // under SCHED_FIFO, and the creating thread gets its own scheduling back. Read from
-// /proc/self/task/*/stat, as `ps -L -o rtprio,policy` would. Domain 86.
+// /proc/self/task/*/stat, as `ps -L -o rtprio,policy` would.
 
 #include <sched.h>
 #include <unistd.h>
@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dds_domain.hpp"
 #include "teleop/dds/participant.hpp"
 
 namespace teleop::dds {
@@ -56,10 +57,11 @@ bool MayUseFifo() {
 }
 
 TEST(ParticipantThreads, RunAtTheGivenFifoPriorityAndTheCreatorGetsItsOwnBack) {
+  const test::DdsDomain domain;
   if (!MayUseFifo()) GTEST_SKIP() << "this process may not use SCHED_FIFO";
   const std::set<std::string> before = Threads();
   ParticipantOptions options;
-  options.domain_id = 86;
+  options.domain_id = domain.Id();
   options.name = "thread-priority-test";
   options.thread_priority = 37;
   const Participant participant{options};
@@ -77,9 +79,10 @@ TEST(ParticipantThreads, RunAtTheGivenFifoPriorityAndTheCreatorGetsItsOwnBack) {
 }
 
 TEST(ParticipantThreads, NoPriorityLeavesThemAsTheCreator) {
+  const test::DdsDomain domain;
   const std::set<std::string> before = Threads();
   ParticipantOptions options;
-  options.domain_id = 86;
+  options.domain_id = domain.Id();
   options.name = "thread-priority-test";
   const Participant participant{options};
   for (const std::string& tid : Threads()) {

@@ -40,7 +40,7 @@ target_compile_definitions(master_operator_input_tests PRIVATE
 # The live master (`drive`): its core with a test publisher of vehicle state, and the binary.
 # DDS on the loopback profile, one domain per case: 176-182, 211-213, 226, 40-42, 62 and 75.
 teleop_add_gtest(master_drive_tests SOURCES drive_test.cpp drive_platform_word_test.cpp
-  LIBS teleop::master_lib teleop::dds teleop_test_process nlohmann_json::nlohmann_json)
+  LIBS teleop::master_lib teleop::dds teleop_test_dds_programs nlohmann_json::nlohmann_json)
 target_include_directories(master_drive_tests PRIVATE ${PROJECT_SOURCE_DIR}/master/src)
 target_compile_definitions(master_drive_tests PRIVATE
   TELEOP_DEFAULT_PLATFORM_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml"
@@ -70,8 +70,8 @@ target_include_directories(master_estop_tests PRIVATE ${PROJECT_SOURCE_DIR}/mast
 
 # teleop-estop as a process: its buttons (a FIFO for the evdev node) and its word on the
 # topic. DDS on the loopback profile, domain 183.
-teleop_add_gtest(master_estop_station_tests ONE_CASE_AT_A_TIME SOURCES estop_station_test.cpp
-  LIBS teleop::dds teleop_test_process)
+teleop_add_gtest(master_estop_station_tests SOURCES estop_station_test.cpp
+  LIBS teleop::dds teleop_test_dds_programs)
 target_compile_definitions(master_estop_station_tests PRIVATE
   TELEOP_ESTOP_BINARY="$<TARGET_FILE:teleop-estop>")
 add_dependencies(master_estop_station_tests teleop-estop)

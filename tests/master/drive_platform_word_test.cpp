@@ -2,7 +2,7 @@
 // `engage`, `park` and `status` over the control channel against the real process on the
 // simulated plant; drive on IIO potentiometers (a fake sysfs tree) homes from their readings
 // and refuses to engage once a fault latched; a bad hardware.yaml is bad setup. DDS on the
-// loopback profile, domains 40-42; every wait has a deadline.
+// loopback profile, domains from the allocator; every wait has a deadline.
 
 #include <signal.h>
 #include <unistd.h>
@@ -20,6 +20,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dds_domain.hpp"
 #include "drive_process_support.hpp"
 #include "fake_iio_sysfs.hpp"
 #include "sample_messages.hpp"
@@ -115,13 +116,14 @@ class Watch {
 // cue (it tilts); `park` brings it home; engaged again, SIGTERM parks it before the process
 // exits 0, and the log says so.
 TEST(DrivePlatformWord, ThePlatformMovesOnlyOnTheOperatorsWord) {
+  const test::DdsDomain domain;
   const PlatformConfig config = LoadPlatformConfig(TELEOP_DEFAULT_PLATFORM_CONFIG);
   const std::string socket = SocketPath("drive-word");
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--config",
-                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "40", "--vehicle-id",
+                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", domain.Arg(), "--vehicle-id",
                           std::to_string(kVehicleId), "--platform-id", std::to_string(kPlatformId),
                           "--ideal-sensors", "--control-socket", socket}};
-  Watch watch{40};
+  Watch watch{domain.Id()};
   ASSERT_TRUE(drive.WaitForOutput("parked until the operator's word", 40s)) << drive.Out()
                                                                            << drive.Err();
   std::optional<kinematics::PoseVector> rest;
@@ -251,6 +253,7 @@ fs::path WriteIioHardware(const fs::path& dir, const fs::path& sysfs_root) {
 // potentiometer pose is that pose and the encoder pose starts there; as the readings stay put
 // while the drives move, a fault latches and parks, and `engage` is refused naming it.
 TEST(DrivePlatformWord, OnIioPotentiometersItHomesFromTheirReadings) {
+  const test::DdsDomain domain;
   const PlatformConfig config = LoadPlatformConfig(TELEOP_DEFAULT_PLATFORM_CONFIG);
   hw::test_support::FakeIio iio;
   const hw::test_support::TempDir dir;
@@ -268,10 +271,10 @@ TEST(DrivePlatformWord, OnIioPotentiometersItHomesFromTheirReadings) {
   const std::string socket = SocketPath("drive-iio");
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--config",
                           TELEOP_DEFAULT_PLATFORM_CONFIG, "--hardware", hardware.string(),
-                          "--domain", "41", "--vehicle-id", std::to_string(kVehicleId),
+                          "--domain", domain.Arg(), "--vehicle-id", std::to_string(kVehicleId),
                           "--platform-id", std::to_string(kPlatformId), "--control-socket",
                           socket}};
-  Watch watch{41};
+  Watch watch{domain.Id()};
   ASSERT_TRUE(drive.WaitForOutput("parked until the operator's word", 40s)) << drive.Out()
                                                                            << drive.Err();
   const Answer engage = Send("engage", socket);
@@ -310,6 +313,7 @@ TEST(DrivePlatformWord, OnIioPotentiometersItHomesFromTheirReadings) {
 // A bad hardware.yaml for drive is bad setup (exit 2) naming the file, the line and the key,
 // before anything moves.
 TEST(DrivePlatformWord, ABadHardwareFileIsBadSetupNamingFileLineAndKey) {
+  const test::DdsDomain domain;
   const hw::test_support::FakeIio iio;
   const hw::test_support::TempDir dir;
   const fs::path good = WriteIioHardware(dir.path(), iio.root());
@@ -338,7 +342,7 @@ TEST(DrivePlatformWord, ABadHardwareFileIsBadSetupNamingFileLineAndKey) {
     std::ofstream{path} << yaml;
     test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
                             TELEOP_DEFAULT_PLATFORM_CONFIG, "--hardware", path.string(),
-                            "--domain", "42", "--control-socket", "none"}};
+                            "--domain", domain.Arg(), "--control-socket", "none"}};
     const std::optional<int> code = drive.Wait(30s);
     ASSERT_TRUE(code.has_value()) << c.key;
     EXPECT_EQ(*code, 2) << c.key << drive.Out() << drive.Err();
@@ -353,7 +357,7 @@ TEST(DrivePlatformWord, ABadHardwareFileIsBadSetupNamingFileLineAndKey) {
   }
   // Real potentiometers have no ideal setting.
   test::Subprocess ideal{{TELEOP_MASTER_BINARY, "drive", "--engage", "--hardware", good.string(),
-                          "--ideal-sensors", "--domain", "42", "--control-socket", "none"}};
+                          "--ideal-sensors", "--domain", domain.Arg(), "--control-socket", "none"}};
   EXPECT_EQ(ideal.Wait(30s).value_or(-1), 2) << ideal.Err();
   EXPECT_NE(ideal.Err().find("--ideal-sensors is a setting of the simulated potentiometers"),
             std::string::npos)

@@ -1,6 +1,6 @@
 // `teleop-master drive` as a child process with a test publisher of vehicle state, and its
-// core's setup errors. Every participant uses the loopback profile, each
-// test its own domain id; every wait has a deadline.
+// core's setup errors. Every participant uses the loopback profile, each test its own domain
+// from the allocator; every wait has a deadline.
 
 #include <pthread.h>
 #include <sched.h>
@@ -24,6 +24,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "dds_domain.hpp"
 #include "drive_command.hpp"
 #include "drive_process_support.hpp"
 #include "fake_input_device.hpp"
@@ -76,14 +77,14 @@ using drive_test::RotationFrom_rad;
 // platform engages and tilts (nose up, left side up); when the vehicle goes quiet the cue
 // washes out to home while the platform stays engaged; SIGTERM parks it and it exits 0.
 TEST(DriveProcess, CuesMoveThePlatformAndWashOutWhenTheVehicleStops) {
+  const test::DdsDomain domain;
   const PlatformConfig config = LoadPlatformConfig(TELEOP_DEFAULT_PLATFORM_CONFIG);
-  constexpr std::uint32_t kDomain = 176;
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
-                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", std::to_string(kDomain),
+                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", domain.Arg(),
                           "--vehicle-id", std::to_string(kVehicleId), "--platform-id",
                           std::to_string(kPlatformId)}};
 
-  dds::Participant participant{Loopback(kDomain, "drive-test")};
+  dds::Participant participant{Loopback(domain.Id(), "drive-test")};
   dds::Writer<m::VehicleState> vehicle_writer{participant};
   dds::ReaderOptions reader_options;
   reader_options.key = kPlatformId;
@@ -158,9 +159,10 @@ TEST(DriveProcess, CuesMoveThePlatformAndWashOutWhenTheVehicleStops) {
 }
 
 TEST(DriveCore, AMissingProfilesFileIsASetupError) {
+  const test::DdsDomain domain;
   const PlatformConfig config = LoadPlatformConfig(TELEOP_DEFAULT_PLATFORM_CONFIG);
   DriveOptions options;
-  options.domain_id = 177;
+  options.domain_id = domain.Id();
   options.profiles_file = "/nonexistent/teleop_profiles.xml";
   const std::atomic<bool> stop{false};
   std::ostringstream log;
@@ -168,8 +170,9 @@ TEST(DriveCore, AMissingProfilesFileIsASetupError) {
 }
 
 TEST(DriveBinary, ExitsZeroAfterTheDuration) {
+  const test::DdsDomain domain;
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
-                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "178", "--duration", "3"}};
+                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", domain.Arg(), "--duration", "3"}};
   const std::optional<int> code = drive.Wait(60s);
   ASSERT_TRUE(code.has_value()) << drive.Out() << drive.Err();
   EXPECT_EQ(*code, 0) << drive.Out() << drive.Err();
@@ -178,7 +181,8 @@ TEST(DriveBinary, ExitsZeroAfterTheDuration) {
 }
 
 TEST(DriveBinary, PublishesTheScriptedDriversControlsWhileEngaged) {
-  dds::Participant participant{Loopback(181, "drive-driver-test")};
+  const test::DdsDomain domain;
+  dds::Participant participant{Loopback(domain.Id(), "drive-driver-test")};
   dds::ReaderOptions reader_options;
   reader_options.key = 1;  // the drive's default vehicle id
   dds::Reader<m::DriverControls> controls_reader{participant, reader_options};
@@ -187,7 +191,7 @@ TEST(DriveBinary, PublishesTheScriptedDriversControlsWhileEngaged) {
        "scenarios" / "demo.yaml")
           .string();
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
-                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "181", "--duration", "4",
+                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", domain.Arg(), "--duration", "4",
                           "--driver-scenario", scenario}};
   // The timeline's first event enables the dead-man with the brake on and the gear in drive.
   std::uint64_t received = 0;
@@ -219,8 +223,9 @@ TEST(DriveBinary, PublishesTheScriptedDriversControlsWhileEngaged) {
 }
 
 TEST(DriveBinary, StopsCleanlyOnSigterm) {
+  const test::DdsDomain domain;
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
-                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "179"}};
+                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", domain.Arg()}};
   ASSERT_TRUE(drive.WaitForOutput("teleop-master drive: engaged", 40s)) << drive.Out()
                                                                          << drive.Err();
   ASSERT_EQ(::kill(drive.Pid(), SIGTERM), 0);
@@ -232,8 +237,9 @@ TEST(DriveBinary, StopsCleanlyOnSigterm) {
 }
 
 TEST(DriveBinary, AMissingProfilesFileExitsNonZeroWithAClearMessage) {
+  const test::DdsDomain domain;
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
-                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "180", "--duration", "1",
+                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", domain.Arg(), "--duration", "1",
                           "--profiles-file", "/nonexistent/teleop_profiles.xml"}};
   const std::optional<int> code = drive.Wait(30s);
   ASSERT_TRUE(code.has_value());
@@ -287,14 +293,14 @@ bool FifoPermitted(int priority) {
 // another process, when that process is killed (SIGKILL), the master logs the vehicle lost,
 // stops its operator, parks and exits 3; master_summary.json says "vehicle_lost".
 TEST(DriveProcess, ParksAndExitsThreeWhenTheVehicleIsLost) {
-  constexpr std::uint32_t kDomain = 211;
+  const test::DdsDomain domain;
   const RunFolder out{"vehicle_lost"};
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
-                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", std::to_string(kDomain),
+                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", domain.Arg(),
                           "--vehicle-id", std::to_string(kVehicleId), "--driver-scenario",
                           DemoScenario(), "--out", out.str()}};  // the default 2 s bound
   test::Subprocess vehicle{{TELEOP_TEST_PUBLISHER, "--topic", "vehicle_state", "--domain",
-                            std::to_string(kDomain), "--key", std::to_string(kVehicleId),
+                            domain.Arg(), "--key", std::to_string(kVehicleId),
                             "--rate", "100"}};
   ASSERT_TRUE(drive.WaitForOutput("teleop-master drive: engaged", 40s))
       << drive.Out() << drive.Err();
@@ -348,9 +354,10 @@ TEST(DriveProcess, ParksAndExitsThreeWhenTheVehicleIsLost) {
 // short the vehicle-loss bound; after the duration it parks, exits 0 and leaves its run
 // folder: the CSV, the summary and the three plots.
 TEST(DriveBinary, WritesTheRunFolderAndWaitsEngagedWithoutAVehicle) {
+  const test::DdsDomain domain;
   const RunFolder out{"run_folder"};
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
-                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "212", "--duration", "4",
+                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", domain.Arg(), "--duration", "4",
                           "--park-after-vehicle-loss", "0.5", "--out", out.str()}};
   const std::optional<int> code = drive.Wait(60s);
   ASSERT_TRUE(code.has_value()) << drive.Out() << drive.Err();
@@ -383,6 +390,7 @@ TEST(DriveBinary, WritesTheRunFolderAndWaitsEngagedWithoutAVehicle) {
 // An unwritable run folder and an out-of-range vehicle-loss bound are bad setup: exit 2 with a
 // message naming it, before the platform moves (no mode is logged).
 TEST(DriveBinary, AnUnwritableRunFolderFailsBeforeAnythingMoves) {
+  const test::DdsDomain domain;
   const RunFolder out{"setup_errors"};
   std::filesystem::create_directories(out.path());
   std::ofstream{out.path() / "a_file"} << "x";
@@ -397,7 +405,7 @@ TEST(DriveBinary, AnUnwritableRunFolderFailsBeforeAnythingMoves) {
   };
   for (const Case& c : cases) {
     std::vector<std::string> argv{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
-                                  TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "213",
+                                  TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", domain.Arg(),
                                   "--duration", "1"};
     argv.insert(argv.end(), c.arguments.begin(), c.arguments.end());
     test::Subprocess drive{argv};
@@ -414,12 +422,13 @@ TEST(DriveBinary, AnUnwritableRunFolderFailsBeforeAnythingMoves) {
 // drives, writes the CSV, the summary and the plot script and names the folder; a
 // second drive with the same --out keeps the first folder and writes a new one beside it.
 TEST(DriveBinary, AMissingGnuplotSkipsThePlotsAndARestartKeepsThePreviousFolder) {
+  const test::DdsDomain domain;
   const RunFolder out{"no_gnuplot"};
   std::filesystem::create_directories(out.path());
   const std::string run = (out.path() / "run").string();
   const auto drive_once = [&] {
     test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--config",
-                            TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "62", "--duration", "1",
+                            TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", domain.Arg(), "--duration", "1",
                             "--control-socket", (out.path() / "master.sock").string(), "--out",
                             run, "--gnuplot", "/nonexistent/gnuplot"}};
     const std::optional<int> code = drive.Wait(60s);
@@ -476,6 +485,7 @@ TEST(DriveBinary, HelpDocumentsTheExitStatuses) {
 // writer closes: end of file, as an unplugged wheel gives ENODEV) the samples become the safe
 // stop at once and the master says so.
 TEST(DriveBinary, TheOperatorsWheelDrivesAndItsUnplugIsTheSafeStop) {
+  const test::DdsDomain domain;
   const hw::test_support::TempDir dir;
   hw::test_support::FakeDevice wheel{dir.path() / "event-wheel"};
   const std::filesystem::path mapping = dir.path() / "operator.yaml";
@@ -497,13 +507,13 @@ TEST(DriveBinary, TheOperatorsWheelDrivesAndItsUnplugIsTheSafeStop) {
                             "  gear_down: {device: 1, code: 292}\n"
                             "reopen_interval_s: 0.5\n";
 
-  dds::Participant participant{Loopback(226, "drive-evdev-test")};
+  dds::Participant participant{Loopback(domain.Id(), "drive-evdev-test")};
   dds::ReaderOptions reader_options;
   reader_options.key = 1;
   dds::Reader<m::DriverControls> controls_reader{participant, reader_options};
   dds::Reader<m::Health> health_reader{participant, reader_options};
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
-                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "226", "--duration", "30",
+                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", domain.Arg(), "--duration", "30",
                           "--operator-input", mapping.string()}};
   // Once the platform follows, the operator holds the dead-man, half brake, and steers half
   // right (raw -500 of -1000: the mapping is not inverted, so raw max is full left).
@@ -562,14 +572,15 @@ TEST(DriveBinary, TheOperatorsWheelDrivesAndItsUnplugIsTheSafeStop) {
 
 // Both operators at once is a setup error (exit 2), as is a mapping that does not load.
 TEST(DriveBinary, AnOperatorInputThatCannotBeUsedIsASetupError) {
+  const test::DdsDomain domain;
   test::Subprocess both{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
-                         TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "75", "--duration", "1",
+                         TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", domain.Arg(), "--duration", "1",
                          "--operator-input", TELEOP_DEFAULT_PLATFORM_CONFIG, "--driver-scenario",
                          TELEOP_DEFAULT_PLATFORM_CONFIG}};
   EXPECT_EQ(both.Wait(30s).value_or(-1), 2) << both.Err();
   EXPECT_NE(both.Err().find("give one"), std::string::npos) << both.Err();
   test::Subprocess missing{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
-                            TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "75", "--duration", "1",
+                            TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", domain.Arg(), "--duration", "1",
                             "--operator-input", "/nonexistent/operator.yaml"}};
   EXPECT_EQ(missing.Wait(30s).value_or(-1), 2) << missing.Err();
   EXPECT_NE(missing.Err().find("/nonexistent/operator.yaml"), std::string::npos)
@@ -592,11 +603,11 @@ using drive_test::TerminalResult;
 // engaged; `estop release` clears both; `reset` then sets reset_request for 0.5 s (about fifty
 // 100 Hz samples). With the drive gone, a command is a clear error with exit 3.
 TEST(DriveBinary, TheTerminalsEmergencyStopAndResetReachTheVehicleTopics) {
-  constexpr std::uint32_t kDomain = 182;
+  const test::DdsDomain domain;
   const std::string socket = (std::filesystem::temp_directory_path() /
                               ("teleop-drive-estop-" + std::to_string(::getpid()) + ".sock"))
                                  .string();
-  dds::Participant participant{Loopback(kDomain, "drive-estop-test")};
+  dds::Participant participant{Loopback(domain.Id(), "drive-estop-test")};
   dds::ReaderOptions options;
   options.key = 1;  // the drive's default vehicle id
   options.queue_capacity = 1024;
@@ -607,7 +618,7 @@ TEST(DriveBinary, TheTerminalsEmergencyStopAndResetReachTheVehicleTopics) {
            .parent_path() / "tests" / "system" / "drive_rearm.yaml")
           .string();
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
-                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", std::to_string(kDomain),
+                          TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", domain.Arg(),
                           "--duration", "40", "--driver-scenario", scenario,
                           "--control-socket", socket}};
   ASSERT_TRUE(drive.WaitForOutput("teleop-master drive: engaged", 40s)) << drive.Out()

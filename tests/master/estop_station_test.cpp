@@ -1,7 +1,7 @@
 // teleop-estop as a process: its word on the emergency-stop topic (station NAME, keyed by the
 // vehicle id) from its mapped evdev buttons (a FIFO stands in for the node, as in
 // operator_input_test.cpp), and the fail-safe of a lost button device. DDS on the loopback
-// profile, domain 183.
+// profile, on a domain of the test's own from the allocator.
 
 #include <linux/input.h>
 #include <signal.h>
@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dds_domain.hpp"
 #include "fake_input_device.hpp"
 #include "subprocess.hpp"
 #include "teleop/dds/participant.hpp"
@@ -28,15 +29,18 @@ namespace m = teleop::messages;
 using hw::test_support::FakeDevice;
 using hw::test_support::TempDir;
 
-constexpr std::uint32_t kDomain = 183;
 constexpr std::uint32_t kVehicleId = 4;
 
+// The station's word as this test's reader sees it, on the test's own domain.
 class StationWord {
  public:
-  // Each test has a station name of its own: CTest runs the tests of this file side by side
-  // on one domain.
   explicit StationWord(std::string station)
-      : station_{std::move(station)}, participant_{Options()}, reader_{participant_, ReaderOptions()} {}
+      : station_{std::move(station)},
+        participant_{Options(domain_.Id())},
+        reader_{participant_, ReaderOptions()} {}
+
+  // The domain, for the station's `--domain`.
+  [[nodiscard]] std::string Domain() const { return domain_.Arg(); }
 
   // Takes samples until `done` holds for the station's latest word, bounded.
   bool Until(const std::function<bool(const m::EmergencyStop&)>& done, test::Subprocess& station) {
@@ -59,9 +63,9 @@ class StationWord {
   int count = 0;
 
  private:
-  static dds::ParticipantOptions Options() {
+  static dds::ParticipantOptions Options(std::uint32_t domain) {
     dds::ParticipantOptions options;
-    options.domain_id = kDomain;
+    options.domain_id = domain;
     options.name = "estop-station-test";
     return options;
   }
@@ -71,6 +75,7 @@ class StationWord {
     options.queue_capacity = 256;
     return options;
   }
+  test::DdsDomain domain_;
   std::string station_;
   dds::Participant participant_;
   dds::Reader<m::EmergencyStop> reader_;
@@ -84,7 +89,7 @@ TEST(EstopStation, ItsButtonsEngageAndReleaseAndALostDeviceEngages) {
   FakeDevice device{dir.path() / "event0"};
   const std::string node = device.path().string();
   StationWord word{"bench-buttons"};
-  test::Subprocess station{{TELEOP_ESTOP_BINARY, "--domain", std::to_string(kDomain),
+  test::Subprocess station{{TELEOP_ESTOP_BINARY, "--domain", word.Domain(),
                             "--vehicle-id", std::to_string(kVehicleId), "--station",
                             "bench-buttons", "--start-released", "--engage-button", node + ":" +
                             std::to_string(KEY_SPACE), "--release-button",
@@ -129,7 +134,7 @@ TEST(EstopStation, ItsButtonsEngageAndReleaseAndALostDeviceEngages) {
 // the master is bad setup (exit 2).
 TEST(EstopStation, StartsEngagedAndRefusesABadSetup) {
   StationWord word{"bench-engaged"};
-  test::Subprocess station{{TELEOP_ESTOP_BINARY, "--domain", std::to_string(kDomain),
+  test::Subprocess station{{TELEOP_ESTOP_BINARY, "--domain", word.Domain(),
                             "--vehicle-id", std::to_string(kVehicleId), "--station",
                             "bench-engaged"}};
   EXPECT_TRUE(word.Until([](const m::EmergencyStop& s) { return s.engaged; }, station))
@@ -141,7 +146,7 @@ TEST(EstopStation, StartsEngagedAndRefusesABadSetup) {
        {std::vector<std::string>{"--station", "master"},
         std::vector<std::string>{"--engage-button", "/dev/input/event0"},
         std::vector<std::string>{"--release-button", "/dev/input/event0:99999"}}) {
-    std::vector<std::string> argv{TELEOP_ESTOP_BINARY, "--domain", std::to_string(kDomain)};
+    std::vector<std::string> argv{TELEOP_ESTOP_BINARY, "--domain", word.Domain()};
     argv.insert(argv.end(), bad.begin(), bad.end());
     test::Subprocess setup{argv};
     EXPECT_EQ(setup.Wait(20s).value_or(-1), 2) << bad[0] << " " << bad[1] << setup.Err();

@@ -30,9 +30,9 @@ teleop_add_gtest(slave_loop_no_allocation_tests
 target_compile_definitions(slave_loop_no_allocation_tests PRIVATE
   TELEOP_SLAVE_YAML="${PROJECT_SOURCE_DIR}/deploy/config/slave.yaml")
 # The real teleop-slave binary over loopback DDS, as a child process.
-teleop_add_gtest(slave_dds_tests ONE_CASE_AT_A_TIME
+teleop_add_gtest(slave_dds_tests
   SOURCES slave_dds_test.cpp
-  LIBS teleop::dds teleop::messages)
+  LIBS teleop::dds teleop::messages teleop::test_subprocess teleop::test_dds_domain)
 target_compile_definitions(slave_dds_tests PRIVATE
   TELEOP_SLAVE_BINARY="$<TARGET_FILE:teleop-slave>"
   TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -45,7 +45,7 @@ add_test(NAME slave.scenario_options
 # teleop-slave --summary through the real binary (its simulated vehicle, no DDS).
 teleop_add_gtest(slave_summary_tests
   SOURCES slave_summary_test.cpp
-  LIBS teleop::can nlohmann_json::nlohmann_json)
+  LIBS teleop::can nlohmann_json::nlohmann_json teleop::test_subprocess)
 target_compile_definitions(slave_summary_tests PRIVATE
   TELEOP_SLAVE_BINARY="$<TARGET_FILE:teleop-slave>")
 add_dependencies(slave_summary_tests teleop-slave)

@@ -2,10 +2,6 @@
 // participant per process), driven by driver controls published from this test on the
 // loopback profile, watched through its vehicle state.
 
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -14,62 +10,27 @@
 
 #include <gtest/gtest.h>
 
+#include "dds_domain.hpp"
+#include "subprocess.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/dds/reader.hpp"
 #include "teleop/dds/writer.hpp"
 #include "teleop/messages/driver_controls.hpp"
 #include "teleop/messages/vehicle_state.hpp"
 
-extern char** environ;
-
 namespace teleop {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr std::uint32_t kDomain = 73;
 constexpr std::uint32_t kVehicle = 1;
 
-// The slave as a child process; SIGTERM and a wait on destruction, so that nothing lingers.
-class SlaveProcess {
- public:
-  explicit SlaveProcess(double duration_s) {
-    std::vector<std::string> args{TELEOP_SLAVE_BINARY, "--sim", "--dds", "--domain",
-                                  std::to_string(kDomain), "--scenario",
-                                  std::string{TELEOP_SOURCE_DIR} + "/deploy/scenarios/slave_drive.yaml",
-                                  "--duration", std::to_string(duration_s), "--priority", "0"};
-    std::vector<char*> argv;
-    for (std::string& arg : args) argv.push_back(arg.data());
-    argv.push_back(nullptr);
-    spawned_ = ::posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ) == 0;
-  }
-  ~SlaveProcess() {
-    if (spawned_) {
-      ::kill(pid_, SIGTERM);
-      int status = 0;
-      ::waitpid(pid_, &status, 0);
-    }
-  }
-  SlaveProcess(const SlaveProcess&) = delete;
-  SlaveProcess& operator=(const SlaveProcess&) = delete;
-  [[nodiscard]] bool spawned() const { return spawned_; }
-  // Waits for the process to end by itself within `limit`; its exit status, or -1.
-  int WaitForExit(std::chrono::seconds limit) {
-    const auto give_up = Clock::now() + limit;
-    while (Clock::now() < give_up) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        spawned_ = false;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds{20});
-    }
-    return -1;
-  }
-
- private:
-  pid_t pid_ = 0;
-  bool spawned_ = false;
-};
+// The slave as a child process on `domain`, for `duration_s`.
+test::Subprocess StartSlave(const test::DdsDomain& domain, double duration_s) {
+  return test::Subprocess{{TELEOP_SLAVE_BINARY, "--sim", "--dds", "--domain", domain.Arg(),
+                           "--scenario",
+                           std::string{TELEOP_SOURCE_DIR} + "/deploy/scenarios/slave_drive.yaml",
+                           "--duration", std::to_string(duration_s), "--priority", "0"}};
+}
 
 messages::DriverControls Controls(double throttle, double brake) {
   messages::DriverControls controls;
@@ -82,8 +43,9 @@ messages::DriverControls Controls(double throttle, double brake) {
 }
 
 TEST(SlaveOverDds, DrivesOnTheMastersControlsAndStopsWhenTheyCease) {
+  const test::DdsDomain domain;
   dds::ParticipantOptions options;
-  options.domain_id = kDomain;
+  options.domain_id = domain.Id();
   options.name = "slave-dds-test";
   dds::Participant participant(options);  // the loopback profile
   dds::Writer<messages::DriverControls> controls_writer(participant);
@@ -91,12 +53,13 @@ TEST(SlaveOverDds, DrivesOnTheMastersControlsAndStopsWhenTheyCease) {
   reader_options.key = kVehicle;
   dds::Reader<messages::VehicleState> state_reader(participant, reader_options);
 
-  SlaveProcess slave(30.0);
-  ASSERT_TRUE(slave.spawned());
+  test::Subprocess slave = StartSlave(domain, 30.0);
   messages::VehicleState state;
   dds::Received<messages::VehicleState> received;
+  // The latest vehicle state; the slave's log read on the way, so that its pipe never fills.
   const auto take_state = [&] {
     if (state_reader.TryTakeLatest(received)) state = received.message;
+    slave.Drain(std::chrono::milliseconds{0});
   };
 
   // Safe first command (enabled, no throttle, brake pressed) until the slave arms, then
@@ -137,12 +100,13 @@ TEST(SlaveOverDds, DrivesOnTheMastersControlsAndStopsWhenTheyCease) {
   }
   EXPECT_TRUE(stopping_seen);
   EXPECT_LT(std::abs(state.speed_mps), 0.05);
+  EXPECT_EQ(slave.Stop(std::chrono::seconds{10}), 0) << slave.Err();
 }
 
 TEST(SlaveOverDds, EndsByItselfAfterItsDuration) {
-  SlaveProcess slave(2.0);
-  ASSERT_TRUE(slave.spawned());
-  EXPECT_EQ(slave.WaitForExit(std::chrono::seconds{20}), 0);
+  const test::DdsDomain domain;
+  test::Subprocess slave = StartSlave(domain, 2.0);
+  EXPECT_EQ(slave.Wait(std::chrono::seconds{20}), 0) << slave.Out() << slave.Err();
 }
 
 }  // namespace

@@ -5,11 +5,10 @@
 // and a fault stop are named as such. Also the run's logs: the CSV's wall-clock column, the
 // bus in candump's log format (--can-log), and a restart that keeps the previous run's files.
 
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <cmath>
 #include <cstdio>
+#include <iostream>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -23,9 +22,8 @@
 #include <regex>
 #include <set>
 
+#include "subprocess.hpp"
 #include "teleop/can/vehicle_protocol.hpp"
-
-extern char** environ;
 
 namespace {
 
@@ -43,16 +41,13 @@ timeline:
   event_3: {time_s: 7.5, emergency_stop: true}
 )";
 
-// Runs the binary to its end; its exit status, or -1.
+// Runs the binary to its end, within two minutes; its exit status, or -1. Its output goes to
+// the test's.
 int RunSlave(std::vector<std::string> args) {
-  std::vector<char*> argv;
-  for (std::string& arg : args) argv.push_back(arg.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (::posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  int status = 0;
-  if (::waitpid(pid, &status, 0) != pid) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  teleop::test::Subprocess slave{std::move(args)};
+  const std::optional<int> code = slave.Wait(std::chrono::minutes{2});
+  std::cout << slave.Out() << slave.Err();
+  return code.value_or(-1);
 }
 
 // A fresh folder for the test `name` holding the scenario above as summary.yaml.

@@ -1,12 +1,12 @@
 # Tests of teleop-spy: the spy and a publisher process, loopback profile, own domain ids.
-teleop_add_gtest(spy_test ONE_CASE_AT_A_TIME SOURCES spy_test.cpp
-  LIBS teleop::dds teleop_test_process nlohmann_json::nlohmann_json)
+teleop_add_gtest(spy_test SOURCES spy_test.cpp
+  LIBS teleop::dds teleop_test_dds_programs nlohmann_json::nlohmann_json)
 add_dependencies(spy_test teleop-spy teleop_dds_test_publisher)
 
 teleop_add_gtest(spy_stream_stats_test SOURCES stream_stats_test.cpp LIBS teleop_spy_lib)
 
-teleop_add_gtest(spy_record_replay_test ONE_CASE_AT_A_TIME SOURCES record_replay_test.cpp
-  LIBS teleop::mcap teleop_test_process teleop::test_scratch_dir)
+teleop_add_gtest(spy_record_replay_test SOURCES record_replay_test.cpp
+  LIBS teleop::mcap teleop_test_dds_programs teleop::test_scratch_dir)
 add_dependencies(spy_record_replay_test teleop-spy teleop_dds_test_publisher)
 teleop_add_gtest(spy_recording_test SOURCES recording_test.cpp
   LIBS teleop_spy_lib teleop::mcap teleop::idl teleop::test_scratch_dir)

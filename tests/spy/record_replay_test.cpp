@@ -2,7 +2,7 @@
 // replays into a fresh recorder with the same samples per topic and the recorded timing; a
 // recorder ends on SIGINT with a complete file, and one killed outright leaves a file whose
 // intact part replays; files are never overwritten; rotation splits into numbered files.
-// Domains 52-59.
+// Each test on domains of its own from the allocator.
 
 #include <gtest/gtest.h>
 
@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "dds_domain.hpp"
 #include "scratch_dir.hpp"
 #include "subprocess.hpp"
 #include "teleop/mcap/reader.hpp"
@@ -54,10 +55,11 @@ Recorded ReadRecording(const fs::path& path) {
 
 class RecordReplayTest : public ::testing::Test {
  protected:
-
-  void Publish(const std::string& domain, const std::string& topic, const std::string& rate) {
+  // A publisher of `topic` at `rate` Hz on the test's domain.
+  void Publish(const std::string& topic, const std::string& rate) {
     publishers_.emplace_back(std::make_unique<test::Subprocess>(std::vector<std::string>{
-        TELEOP_TEST_PUBLISHER, "--topic", topic, "--domain", domain, "--rate", rate, "--key", "4"}));
+        TELEOP_TEST_PUBLISHER, "--topic", topic, "--domain", domain_.Arg(), "--rate", rate,
+        "--key", "4"}));
     ASSERT_TRUE(publishers_.back()->WaitForOutput("ready", 10s)) << publishers_.back()->Err();
   }
   static std::unique_ptr<test::Subprocess> Spy(std::vector<std::string> args) {
@@ -81,15 +83,18 @@ class RecordReplayTest : public ::testing::Test {
   }
 
   test::ScratchDir dir_{"teleop_record_replay"};
+  // The test's domain; declared before the publishers, so that it outlives them.
+  const test::DdsDomain domain_;
   std::vector<std::unique_ptr<test::Subprocess>> publishers_;
 };
 
 TEST_F(RecordReplayTest, ReplayRepeatsEverySampleWithItsTiming) {
-  ASSERT_NO_FATAL_FAILURE(Publish("52", "vehicle_state", "100"));
-  ASSERT_NO_FATAL_FAILURE(Publish("52", "ranges", "50"));
-  ASSERT_NO_FATAL_FAILURE(Publish("52", "health", "5"));
+  const test::DdsDomain replay_domain;
+  ASSERT_NO_FATAL_FAILURE(Publish("vehicle_state", "100"));
+  ASSERT_NO_FATAL_FAILURE(Publish("ranges", "50"));
+  ASSERT_NO_FATAL_FAILURE(Publish("health", "5"));
   const auto original = dir_ / "original.mcap";
-  auto record = Spy({"--domain", "52", "record", original.string(), "--duration", "3"});
+  auto record = Spy({"--domain", domain_.Arg(), "record", original.string(), "--duration", "3"});
   ASSERT_EQ(Finish(*record), 0) << record->Err();
   publishers_.clear();
 
@@ -97,8 +102,8 @@ TEST_F(RecordReplayTest, ReplayRepeatsEverySampleWithItsTiming) {
   const auto replayed = dir_ / "replayed.mcap";
   // SCHED_FIFO where permitted (a warning where not): the timing measured is then the
   // replay's, not the machine's load.
-  auto again = Spy({"--domain", "53", "record", replayed.string(), "--priority", "10"});
-  auto replay = Spy({"--domain", "53", "--wait", "10", "replay", original.string(), "--priority", "10"});
+  auto again = Spy({"--domain", replay_domain.Arg(), "record", replayed.string(), "--priority", "10"});
+  auto replay = Spy({"--domain", replay_domain.Arg(), "--wait", "10", "replay", original.string(), "--priority", "10"});
   ASSERT_EQ(Finish(*replay), 0) << replay->Err();
   // A last sample may still be in flight: the counts below are compared loosely.
   ::kill(again->Pid(), SIGINT);
@@ -159,9 +164,10 @@ TEST_F(RecordReplayTest, ReplayRepeatsEverySampleWithItsTiming) {
 // What a master's reader makes of a looped replay: every sample valid, the second pass too
 // (its new writers number afresh).
 TEST_F(RecordReplayTest, ALoopedReplayStaysValidForTheContractsReaders) {
-  ASSERT_NO_FATAL_FAILURE(Publish("58", "vehicle_state", "100"));
+  const test::DdsDomain replay_domain;
+  ASSERT_NO_FATAL_FAILURE(Publish("vehicle_state", "100"));
   const auto path = dir_ / "loop.mcap";
-  auto record = Spy({"--domain", "58", "record", path.string(), "--duration", "1.5",
+  auto record = Spy({"--domain", domain_.Arg(), "record", path.string(), "--duration", "1.5",
                      "--topics", "vehicle_state"});
   ASSERT_EQ(Finish(*record), 0) << record->Err();
   publishers_.clear();
@@ -169,9 +175,9 @@ TEST_F(RecordReplayTest, ALoopedReplayStaysValidForTheContractsReaders) {
   ASSERT_GT(recorded, 50U);
 
   const std::size_t wanted = recorded + recorded / 2;
-  auto echo = Spy({"--domain", "59", "echo", "vehicle_state", "--json", "--count",
+  auto echo = Spy({"--domain", replay_domain.Arg(), "echo", "vehicle_state", "--json", "--count",
                    std::to_string(wanted), "--timeout", "30"});
-  auto replay = Spy({"--domain", "59", "--wait", "10", "replay", path.string(), "--loop", "--rate", "2"});
+  auto replay = Spy({"--domain", replay_domain.Arg(), "--wait", "10", "replay", path.string(), "--loop", "--rate", "2"});
   ASSERT_EQ(Finish(*echo), 0) << echo->Err();
   ::kill(replay->Pid(), SIGINT);
   EXPECT_EQ(Finish(*replay), 0) << replay->Err();
@@ -196,7 +202,7 @@ TEST_F(RecordReplayTest, ALoopedReplayStaysValidForTheContractsReaders) {
 TEST_F(RecordReplayTest, NeverOverwritesARecording) {
   const auto path = dir_ / "exists.mcap";
   { std::ofstream{path} << "precious"; }
-  auto record = Spy({"--domain", "54", "record", path.string(), "--duration", "1"});
+  auto record = Spy({"--domain", domain_.Arg(), "record", path.string(), "--duration", "1"});
   EXPECT_EQ(Finish(*record), 1);
   EXPECT_NE(record->Err().find("refusing to overwrite"), std::string::npos) << record->Err();
   std::ifstream in{path};
@@ -206,9 +212,9 @@ TEST_F(RecordReplayTest, NeverOverwritesARecording) {
 }
 
 TEST_F(RecordReplayTest, AKilledRecordersFileReplaysWhatIsIntact) {
-  ASSERT_NO_FATAL_FAILURE(Publish("55", "vehicle_state", "200"));
+  ASSERT_NO_FATAL_FAILURE(Publish("vehicle_state", "200"));
   const auto path = dir_ / "killed.mcap";
-  auto record = Spy({"--domain", "55", "record", path.string()});
+  auto record = Spy({"--domain", domain_.Arg(), "record", path.string()});
   ASSERT_TRUE(WaitForData(path)) << record->Err();
   record->Kill();  // SIGKILL: no summary, perhaps half a chunk
   publishers_.clear();
@@ -218,7 +224,7 @@ TEST_F(RecordReplayTest, AKilledRecordersFileReplaysWhatIsIntact) {
   const auto count = intact.by_topic.begin()->second.size();
   EXPECT_GT(count, 0U);
 
-  auto replay = Spy({"--domain", "56", "--wait", "0", "replay", path.string(), "--rate", "50"});
+  auto replay = Spy({"--domain", domain_.Arg(), "--wait", "0", "replay", path.string(), "--rate", "50"});
   EXPECT_EQ(Finish(*replay), 0) << replay->Err();
   EXPECT_NE(replay->Err().find("is truncated"), std::string::npos) << replay->Err();
   EXPECT_NE(replay->Out().find("replayed " + std::to_string(count) + " messages"), std::string::npos)
@@ -226,9 +232,9 @@ TEST_F(RecordReplayTest, AKilledRecordersFileReplaysWhatIsIntact) {
 }
 
 TEST_F(RecordReplayTest, SigtermEndsWithACompleteFile) {
-  ASSERT_NO_FATAL_FAILURE(Publish("54", "vehicle_state", "100"));
+  ASSERT_NO_FATAL_FAILURE(Publish("vehicle_state", "100"));
   const auto path = dir_ / "terminated.mcap";
-  auto record = Spy({"--domain", "54", "record", path.string()});
+  auto record = Spy({"--domain", domain_.Arg(), "record", path.string()});
   ASSERT_TRUE(WaitForData(path)) << record->Err();
   ::kill(record->Pid(), SIGTERM);
   EXPECT_EQ(Finish(*record), 0) << record->Err();
@@ -248,7 +254,7 @@ TEST_F(RecordReplayTest, ACorruptFileIsAnErrorNamingTheOffset) {
     std::ofstream out{path, std::ios::binary};
     out << "\x89MCAP0\r\n" << std::string(40, '\x01');
   }
-  auto replay = Spy({"--domain", "56", "replay", path.string()});
+  auto replay = Spy({"--domain", domain_.Arg(), "replay", path.string()});
   EXPECT_EQ(Finish(*replay), 1);
   EXPECT_NE(replay->Err().find("offset"), std::string::npos) << replay->Err();
 }
@@ -262,15 +268,15 @@ TEST_F(RecordReplayTest, BytesThatAreNotASampleOfTheTopicAreNotSent) {
     const std::vector<std::uint8_t> garbage{0x00, 0x01, 0x00, 0x00, 0x07};  // a short body
     for (std::uint64_t i = 0; i < 5; ++i) writer.WriteMessage(channel, 0, 1000 + i, 0, garbage);
   }
-  auto replay = Spy({"--domain", "56", "--wait", "0", "replay", path.string()});
+  auto replay = Spy({"--domain", domain_.Arg(), "--wait", "0", "replay", path.string()});
   EXPECT_EQ(Finish(*replay), 1) << replay->Err();
   EXPECT_NE(replay->Out().find("5 not sent"), std::string::npos) << replay->Out();
 }
 
 TEST_F(RecordReplayTest, SplittingWritesNumberedCompleteFiles) {
-  ASSERT_NO_FATAL_FAILURE(Publish("57", "vehicle_state", "100"));
+  ASSERT_NO_FATAL_FAILURE(Publish("vehicle_state", "100"));
   const auto path = dir_ / "drive.mcap";
-  auto record = Spy({"--domain", "57", "record", path.string(), "--split-duration", "1",
+  auto record = Spy({"--domain", domain_.Arg(), "record", path.string(), "--split-duration", "1",
                      "--duration", "3.5", "--compression", "lz4"});
   ASSERT_EQ(Finish(*record), 0) << record->Err();
   EXPECT_FALSE(fs::exists(path));

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "dds_domain.hpp"
 #include "subprocess.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/dds/reader.hpp"
@@ -33,10 +34,10 @@ std::vector<json> JsonLines(const std::string& text) {
 
 class SpyTest : public ::testing::Test {
  protected:
-  // A vehicle_state publisher at 50 Hz on `domain`.
-  void StartPublisher(const std::string& domain) {
+  // A vehicle_state publisher at 50 Hz on the test's domain.
+  void StartPublisher() {
     publisher_.emplace(std::vector<std::string>{TELEOP_TEST_PUBLISHER, "--topic",
-                                                "vehicle_state", "--domain", domain, "--rate",
+                                                "vehicle_state", "--domain", domain_.Arg(), "--rate",
                                                 "50", "--key", "4"});
     ASSERT_TRUE(publisher_->WaitForOutput("ready", 10s)) << publisher_->Err();
   }
@@ -50,13 +51,15 @@ class SpyTest : public ::testing::Test {
     return code.value_or(-1);
   }
 
+  // The test's own domain; declared first, so that it outlives the publisher.
+  const test::DdsDomain domain_;
   std::optional<test::Subprocess> publisher_;
 };
 
 TEST_F(SpyTest, TopicsShowsThePublisherItsTypeKeyAndQos) {
-  ASSERT_NO_FATAL_FAILURE(StartPublisher("160"));
+  ASSERT_NO_FATAL_FAILURE(StartPublisher());
   std::string out, err;
-  ASSERT_EQ(Spy({"--domain", "160", "topics", "--json"}, out, err), 0) << err;
+  ASSERT_EQ(Spy({"--domain", domain_.Arg(), "topics", "--json"}, out, err), 0) << err;
   const json topics = json::parse(out);
   const json* vehicle_state = nullptr;
   for (const auto& t : topics) {
@@ -73,15 +76,15 @@ TEST_F(SpyTest, TopicsShowsThePublisherItsTypeKeyAndQos) {
   EXPECT_DOUBLE_EQ(writer["qos"]["liveliness_lease_s"].get<double>(), 0.5);
   EXPECT_TRUE((*vehicle_state)["mismatches"].empty());
 
-  ASSERT_EQ(Spy({"--domain", "160", "participants"}, out, err), 0) << err;
+  ASSERT_EQ(Spy({"--domain", domain_.Arg(), "participants"}, out, err), 0) << err;
   EXPECT_NE(out.find("teleop-test-publisher"), std::string::npos) << out;
   EXPECT_NE(out.find("teleop/vehicle_state"), std::string::npos) << out;
 }
 
 TEST_F(SpyTest, EchoPrintsOneParsableJsonObjectPerSample) {
-  ASSERT_NO_FATAL_FAILURE(StartPublisher("161"));
+  ASSERT_NO_FATAL_FAILURE(StartPublisher());
   std::string out, err;
-  ASSERT_EQ(Spy({"--domain", "161", "echo", "vehicle_state", "--json", "--count", "5",
+  ASSERT_EQ(Spy({"--domain", domain_.Arg(), "echo", "vehicle_state", "--json", "--count", "5",
                  "--key", "4", "--timeout", "10"},
                 out, err),
             0)
@@ -104,9 +107,9 @@ TEST_F(SpyTest, EchoPrintsOneParsableJsonObjectPerSample) {
 }
 
 TEST_F(SpyTest, HzReportsTheRateWithinTenPercent) {
-  ASSERT_NO_FATAL_FAILURE(StartPublisher("162"));
+  ASSERT_NO_FATAL_FAILURE(StartPublisher());
   std::string out, err;
-  ASSERT_EQ(Spy({"--domain", "162", "hz", "vehicle_state", "--json", "--duration", "5.5",
+  ASSERT_EQ(Spy({"--domain", domain_.Arg(), "hz", "vehicle_state", "--json", "--duration", "5.5",
                  "--window", "2"},
                 out, err),
             0)
@@ -119,7 +122,7 @@ TEST_F(SpyTest, HzReportsTheRateWithinTenPercent) {
   EXPECT_EQ(last["reorderings"], 0);
   EXPECT_LE(last["gaps"].get<int>(), 2) << "loopback should lose (almost) nothing";
 
-  ASSERT_EQ(Spy({"--domain", "162", "latency", "vehicle_state", "--json", "--duration", "3.5",
+  ASSERT_EQ(Spy({"--domain", domain_.Arg(), "latency", "vehicle_state", "--json", "--duration", "3.5",
                  "--window", "1.5"},
                 out, err),
             0)
@@ -133,17 +136,17 @@ TEST_F(SpyTest, HzReportsTheRateWithinTenPercent) {
 TEST_F(SpyTest, TopicsReportsAQosMismatch) {
   // A writer that offers no deadline, and a reader (this test) that asks for 50 ms.
   test::Subprocess publisher{{TELEOP_TEST_PUBLISHER, "--topic", "vehicle_state", "--domain",
-                              "164", "--rate", "20", "--writer-profile",
+                              domain_.Arg(), "--rate", "20", "--writer-profile",
                               "test.vehicle_state.writer.no_deadline", "--extra-profiles",
                               TELEOP_TEST_PROFILES}};
   ASSERT_TRUE(publisher.WaitForOutput("ready", 10s)) << publisher.Err();
   dds::ParticipantOptions options;
-  options.domain_id = 164;
+  options.domain_id = domain_.Id();
   options.name = "mismatched-reader";
   dds::Participant participant{options};
   dds::Reader<messages::VehicleState> reader{participant};
   std::string out, err;
-  ASSERT_EQ(Spy({"--domain", "164", "topics", "--json"}, out, err), 0) << err;
+  ASSERT_EQ(Spy({"--domain", domain_.Arg(), "topics", "--json"}, out, err), 0) << err;
   bool deadline_mismatch = false;
   for (const auto& t : json::parse(out)) {
     for (const auto& mismatch : t["mismatches"]) {
@@ -152,7 +155,7 @@ TEST_F(SpyTest, TopicsReportsAQosMismatch) {
     }
   }
   EXPECT_TRUE(deadline_mismatch) << out;
-  ASSERT_EQ(Spy({"--domain", "164", "topics"}, out, err), 0) << err;
+  ASSERT_EQ(Spy({"--domain", domain_.Arg(), "topics"}, out, err), 0) << err;
   EXPECT_NE(out.find("QoS MISMATCH DEADLINE"), std::string::npos) << out;
 }
 
@@ -160,25 +163,25 @@ TEST_F(SpyTest, TopicsWarnsOfASecondWriterOfDriverControls) {
   std::vector<std::unique_ptr<test::Subprocess>> writers;
   for (int i = 0; i < 2; ++i) {
     writers.push_back(std::make_unique<test::Subprocess>(std::vector<std::string>{
-        TELEOP_TEST_PUBLISHER, "--topic", "driver_controls", "--domain", "165", "--rate", "20"}));
+        TELEOP_TEST_PUBLISHER, "--topic", "driver_controls", "--domain", domain_.Arg(), "--rate", "20"}));
     ASSERT_TRUE(writers.back()->WaitForOutput("ready", 10s)) << writers.back()->Err();
   }
   std::string out, err;
   // Discovery of both writers may take a moment; the spy waits for the domain to settle.
-  ASSERT_EQ(Spy({"--domain", "165", "topics"}, out, err), 0) << err;
+  ASSERT_EQ(Spy({"--domain", domain_.Arg(), "topics"}, out, err), 0) << err;
   EXPECT_NE(out.find("WARNING 2 writers of driver controls"), std::string::npos) << out;
 }
 
 TEST_F(SpyTest, SaysClearlyWhenNothingIsFound) {
   std::string out, err;
-  EXPECT_EQ(Spy({"--domain", "163", "--wait", "1", "topics"}, out, err), 1);
-  EXPECT_NE(err.find("no topics found on domain 163"), std::string::npos) << err;
-  EXPECT_EQ(Spy({"--domain", "163", "--wait", "1", "echo", "vehicle_state", "--timeout", "2"},
+  EXPECT_EQ(Spy({"--domain", domain_.Arg(), "--wait", "1", "topics"}, out, err), 1);
+  EXPECT_NE(err.find("no topics found on domain " + domain_.Arg()), std::string::npos) << err;
+  EXPECT_EQ(Spy({"--domain", domain_.Arg(), "--wait", "1", "echo", "vehicle_state", "--timeout", "2"},
                 out, err),
             3);
-  EXPECT_NE(err.find("no writer of teleop/vehicle_state on domain 163"), std::string::npos)
+  EXPECT_NE(err.find("no writer of teleop/vehicle_state on domain " + domain_.Arg()), std::string::npos)
       << err;
-  EXPECT_EQ(Spy({"--domain", "163", "echo", "no_such_topic"}, out, err), 2);
+  EXPECT_EQ(Spy({"--domain", domain_.Arg(), "echo", "no_such_topic"}, out, err), 2);
   EXPECT_NE(err.find("unknown topic"), std::string::npos) << err;
 }
 
