@@ -1,17 +1,21 @@
 #!/usr/bin/env bash
-# deploy/demo-drive.sh into a temporary run folder on DDS domain 216 (loopback profile), then:
+# deploy/demo-drive.sh into a temporary run folder on a DDS domain from the allocator
+# (tests/support/dds_domains.sh; loopback profile), then:
 # both summaries parse and carry their keys, the vehicle drove and stopped, the platform
 # parked, and the run folder holds the CSV logs and the plots.
 # Usage: demo_drive_test.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
 src=$1 build=$2
 fail() { echo "FAIL: $*" >&2; exit 1; }
+# shellcheck source=../support/dds_domains.sh
+source "$(dirname "$0")/../support/dds_domains.sh"
+teleop_reserve_dds_domain domain
 command -v jq > /dev/null || fail "jq is not installed (deploy/install-deps.sh)"
 run=$(mktemp -d)
 trap 'rm -rf "$run"' EXIT
 
 status=0
-"$src/deploy/demo-drive.sh" "$build" "$run" "$src/deploy/scenarios/demo.yaml" 216 \
+"$src/deploy/demo-drive.sh" "$build" "$run" "$src/deploy/scenarios/demo.yaml" "$domain" \
   > "$run/demo.out" 2>&1 || status=$?
 cat "$run/demo.out"
 [[ $status -eq 0 ]] || fail "demo-drive.sh exited $status"

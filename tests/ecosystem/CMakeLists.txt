@@ -6,7 +6,7 @@ find_program(NODE_EXECUTABLE node REQUIRED)
 set(run_dir "${CMAKE_CURRENT_BINARY_DIR}/run")
 add_test(NAME ecosystem_mcap_recording
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/record_fixture.sh" $<TARGET_FILE:teleop-spy>
-          $<TARGET_FILE:teleop_dds_test_publisher> "${run_dir}" 50)
+          $<TARGET_FILE:teleop_dds_test_publisher> "${run_dir}")
 set_tests_properties(ecosystem_mcap_recording PROPERTIES
   FIXTURES_SETUP ecosystem_recording TIMEOUT 120)
 

@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # Records a short run for check_mcap.mjs: test publishers of every topic (two keys on one of
 # them), two recorders (zstd, all topics; lz4, vehicle state) and teleop-spy echo of the same
-# run, all on the loopback profile.
-#   record_fixture.sh SPY PUBLISHER RUN_DIR DOMAIN
+# run, all on the loopback profile, on a DDS domain from the allocator.
+#   record_fixture.sh SPY PUBLISHER RUN_DIR
 set -euo pipefail
-spy="$1" publisher="$2" run_dir="$3" domain="$4"
+spy="$1" publisher="$2" run_dir="$3"
+# shellcheck source=../support/dds_domains.sh
+source "$(dirname "$0")/../support/dds_domains.sh"
+teleop_reserve_dds_domain domain
 rm -rf "$run_dir"
 mkdir -p "$run_dir"
 pids=()

@@ -5,5 +5,5 @@
 # Longer soaks are run on purpose: deploy/soak.sh 60.
 add_test(NAME soak.three_minutes
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/three_minutes_test.sh ${PROJECT_SOURCE_DIR}
-    ${PROJECT_BINARY_DIR} 185)
+    ${PROJECT_BINARY_DIR})
 set_tests_properties(soak.three_minutes PROPERTIES TIMEOUT 300 LABELS soak RUN_SERIAL TRUE)

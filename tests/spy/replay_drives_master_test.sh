@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # A master driven by a recorded vehicle: the simulated slave and a master drive are recorded
 # (the vehicle's topics only), then the recording is replayed to a master with no slave; that
-# master must receive the vehicle state and turn it into motion cues. Domain 51, loopback.
+# master must receive the vehicle state and turn it into motion cues. Loopback, on a domain
+# from the allocator (tests/support/dds_domains.sh).
 #   replay_drives_master_test.sh BUILD_DIR SCENARIO RUN_DIR
 set -euo pipefail
 bin="$1" scenario="$2" run="$3"
-domain=51
+# shellcheck source=../support/dds_domains.sh
+source "$(dirname "$0")/../support/dds_domains.sh"
+teleop_reserve_dds_domain domain
 rm -rf "$run"
 mkdir -p "$run"
 fail() { echo "FAIL: $*" >&2; exit 1; }

@@ -6,30 +6,31 @@
 set(TELEOP_SYSTEM_SCENARIO ${CMAKE_CURRENT_SOURCE_DIR}/drive_rearm.yaml)
 set(TELEOP_SYSTEM_BINARIES $<TARGET_FILE:teleop-master> $<TARGET_FILE:teleop-slave>)
 
-# teleop_add_system_test(NAME SCRIPT DOMAIN TIMEOUT [MODE]): one script with its own domain.
-function(teleop_add_system_test name script domain timeout)
+# teleop_add_system_test(NAME SCRIPT TIMEOUT [MODE]): one script; it reserves its DDS domain
+# itself (lib.sh, tests/support/dds_domains.sh).
+function(teleop_add_system_test name script timeout)
   add_test(NAME ${name}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${ARGN} ${TELEOP_SYSTEM_BINARIES}
-      ${TELEOP_SYSTEM_SCENARIO} ${domain})
+      ${TELEOP_SYSTEM_SCENARIO})
   set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout} SKIP_RETURN_CODE 77
     LABELS system)
 endfunction()
 
-teleop_add_system_test(system.kill_master kill_master_test.sh 220 90)
-teleop_add_system_test(system.kill_slave kill_slave_test.sh 221 90)
-teleop_add_system_test(system.operator_unplug operator_unplug_test.sh 227 90)
-teleop_add_system_test(system.two_hosts_loss two_hosts_test.sh 222 120 loss)
-teleop_add_system_test(system.two_hosts_cut two_hosts_test.sh 223 150 cut)
-teleop_add_system_test(system.two_hosts_discovery two_hosts_test.sh 224 120 discovery)
+teleop_add_system_test(system.kill_master kill_master_test.sh 90)
+teleop_add_system_test(system.kill_slave kill_slave_test.sh 90)
+teleop_add_system_test(system.operator_unplug operator_unplug_test.sh 90)
+teleop_add_system_test(system.two_hosts_loss two_hosts_test.sh 120 loss)
+teleop_add_system_test(system.two_hosts_cut two_hosts_test.sh 150 cut)
+teleop_add_system_test(system.two_hosts_discovery two_hosts_test.sh 120 discovery)
 # 30 ms delay and 10 % loss each way through tc netem in a user-mode Linux guest that bridges
 # the two hosts (this machine's kernel has no netem); skipped where linux.uml is missing.
-teleop_add_system_test(system.two_hosts_netem two_hosts_test.sh 225 180 netem)
+teleop_add_system_test(system.two_hosts_netem two_hosts_test.sh 180 netem)
 set_tests_properties(system.two_hosts_netem PROPERTIES LABELS "system;uml")
 # DDS Security across the two hosts: the wire shows no plain text of the unsecured run; no
 # intruder (no credentials, another CA, the spy's identity, another vehicle's simulator)
 # moves a vehicle.
-teleop_add_system_test(system.security_wire security_test.sh 228 150 wire)
-teleop_add_system_test(system.security_intruders security_test.sh 229 240 intruders)
+teleop_add_system_test(system.security_wire security_test.sh 150 wire)
+teleop_add_system_test(system.security_intruders security_test.sh 240 intruders)
 set_tests_properties(system.security_wire system.security_intruders PROPERTIES
   LABELS "system;security" ENVIRONMENT "TELEOP_SPY=$<TARGET_FILE:teleop-spy>")
 
@@ -38,27 +39,20 @@ set_tests_properties(system.security_wire system.security_intruders PROPERTIES
 add_executable(teleop_test_hostile_writer hostile_writer.cpp)
 target_link_libraries(teleop_test_hostile_writer PRIVATE teleop::dds)
 teleop_set_warnings(teleop_test_hostile_writer)
-set(hostile_domain 102)  # 102..112
 foreach(case alone takeover max_sequence bad_values estop_nan estop_stale estop_foreign
         sigstop_slave sigstop_master clock_ahead clock_behind)
-  teleop_add_system_test(system.hostile.${case} hostile_test.sh ${hostile_domain} 120 ${case})
+  teleop_add_system_test(system.hostile.${case} hostile_test.sh 120 ${case})
   set_tests_properties(system.hostile.${case} PROPERTIES
     ENVIRONMENT "TELEOP_HOSTILE=$<TARGET_FILE:teleop_test_hostile_writer>"
     LABELS "system;hostile")
-  math(EXPR hostile_domain "${hostile_domain} + 1")
 endforeach()
 
 # The emergency stop across processes: the master's, a station's (teleop-estop), a slave that
-# starts under an engaged stop, and the master's verdict on a stalled slave. Domains 190-193
-# (Fast DDS's default port mapping, 7400 + 250 x domain, allows domains 0..232 only).
-set(TELEOP_ESTOP_CASES master station late_slave stall two_stations)
-foreach(case IN LISTS TELEOP_ESTOP_CASES)
-  list(FIND TELEOP_ESTOP_CASES ${case} index)
-  math(EXPR domain "190 + ${index}")
+# starts under an engaged stop, and the master's verdict on a stalled slave.
+foreach(case master station late_slave stall two_stations)
   add_test(NAME system.estop_${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/estop_test.sh ${case} $<TARGET_FILE:teleop-master>
-      $<TARGET_FILE:teleop-slave> $<TARGET_FILE:teleop-estop> ${CMAKE_CURRENT_SOURCE_DIR}
-      ${domain})
+      $<TARGET_FILE:teleop-slave> $<TARGET_FILE:teleop-estop> ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(system.estop_${case} PROPERTIES TIMEOUT 150 SKIP_RETURN_CODE 77
     LABELS system)
 endforeach()
@@ -68,20 +62,18 @@ endforeach()
 # more with `--repeat until-fail:5`), not by deploy/test.sh: one loaded drive in eight still
 # ends in a false link-loss stop.
 foreach(run 1 2)
-  math(EXPR domain "83 + ${run}")
   add_test(NAME load.demo_drive_${run}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/load_test.sh ${TELEOP_SYSTEM_BINARIES}
-      ${PROJECT_SOURCE_DIR}/deploy/scenarios/demo.yaml ${domain})
+      ${PROJECT_SOURCE_DIR}/deploy/scenarios/demo.yaml)
   set_tests_properties(load.demo_drive_${run} PROPERTIES TIMEOUT 180 LABELS "system;load"
     RUN_SERIAL TRUE ENVIRONMENT "TELEOP_SPY=$<TARGET_FILE:teleop-spy>")
 endforeach()
 
 # Every output of every binary against /dev/full and a 64 KiB tmpfs in a private mount
-# namespace: the message names the file, the exit status is the documented one. Domains
-# 171-172.
+# namespace: the message names the file, the exit status is the documented one.
 add_test(NAME system.outputs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/outputs_test.sh $<TARGET_FILE:teleop-master>
     $<TARGET_FILE:teleop-slave> $<TARGET_FILE:teleop-spy> $<TARGET_FILE:teleop-can-dbc>
-    ${PROJECT_SOURCE_DIR} 171)
+    ${PROJECT_SOURCE_DIR})
 set_tests_properties(system.outputs PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77
   LABELS "system;hostile")

@@ -3,7 +3,7 @@
 # loopback DDS. What the vehicle did is read from the slave's cycle log (--log) and summary
 # (--summary); what the master made of it from its log, its last line, its exit status and
 # master_summary.json.
-#   estop_test.sh MODE TELEOP_MASTER TELEOP_SLAVE TELEOP_ESTOP SCENARIO_DIR DOMAIN
+#   estop_test.sh MODE TELEOP_MASTER TELEOP_SLAVE TELEOP_ESTOP SCENARIO_DIR
 # MODE:
 #   master      the scripted operator's emergency stop (estop_rearm.yaml) reaches the slave on
 #               the topic (estop_remote) and in the driver controls (estop_command); released
@@ -19,8 +19,9 @@
 #   stall       SIGSTOP of the slave for 2 s: the master says the vehicle state is missing,
 #               then logs the loop_stall stop, and exits 4.
 set -u
-mode=$1 master=$2 slave=$3 estop=$4 scenarios=$5 domain=$6
+mode=$1 master=$2 slave=$3 estop=$4 scenarios=$5
 source "$(dirname "$0")/lib.sh"
+teleop_reserve_dds_domain domain || exit 1
 
 socket=$work/master.sock
 

@@ -4,7 +4,7 @@
 # participant that no one authorised (tests/system/hostile_writer.cpp) writing on the same
 # domain. Each case asserts what the vehicle did: its speed, mode and stop cause from the
 # slave's cycle log and summary.
-#   hostile_test.sh CASE TELEOP_MASTER TELEOP_SLAVE SCENARIO DOMAIN   (TELEOP_HOSTILE: the tool)
+#   hostile_test.sh CASE TELEOP_MASTER TELEOP_SLAVE SCENARIO   (TELEOP_HOSTILE: the tool)
 # (A station's stop, and a slave that starts under one, are tests/system/estop_test.sh's, with
 # the real teleop-estop.) Cases:
 #   alone         a stranger arms and drives the slave before the master: the first safe
@@ -24,9 +24,10 @@
 #                 the master's CLOCK_REALTIME 2 s ahead / behind the slave's (faketime):
 #                 commands are judged by the slave's own clock and the vehicle drives
 set -u
-case_name=$1 master=$2 slave=$3 scenario=$4 domain=$5
+case_name=$1 master=$2 slave=$3 scenario=$4
 hostile=${TELEOP_HOSTILE:?TELEOP_HOSTILE names the hostile writer}
 source "$(dirname "$0")/lib.sh"
+teleop_reserve_dds_domain domain || exit 1
 
 # The slave's loop at its default SCHED_FIFO priority, as its unit runs it: a stall of the
 # loop stops the vehicle, and a loaded test host must not starve it into one.

@@ -2,10 +2,11 @@
 # Master and slave as separate processes on loopback DDS: the operator's commands reach the
 # vehicle's actuators; SIGKILL of the master makes the slave stop the vehicle within its
 # link-loss time (slave.yaml: 0.1 s) plus the controlled stop, and it stays stopped.
-#   kill_master_test.sh TELEOP_MASTER TELEOP_SLAVE SCENARIO DOMAIN
+#   kill_master_test.sh TELEOP_MASTER TELEOP_SLAVE SCENARIO
 set -u
-master=$1 slave=$2 scenario=$3 domain=$4
+master=$1 slave=$2 scenario=$3
 source "$(dirname "$0")/lib.sh"
+teleop_reserve_dds_domain domain || exit 1
 
 start slave "$slave" --sim --dds --domain "$domain" --scenario "$scenario" --duration 60 \
   --priority 0 --log "$work/slave.csv"

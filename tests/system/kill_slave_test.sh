@@ -2,10 +2,11 @@
 # Master and slave as separate processes on loopback DDS: SIGKILL of the slave makes the
 # master wash its cue out (no vehicle state is fresh any more) and park the platform, ending
 # its drive as "vehicle lost" (exit status 3).
-#   kill_slave_test.sh TELEOP_MASTER TELEOP_SLAVE SCENARIO DOMAIN
+#   kill_slave_test.sh TELEOP_MASTER TELEOP_SLAVE SCENARIO
 set -u
-master=$1 slave=$2 scenario=$3 domain=$4
+master=$1 slave=$2 scenario=$3
 source "$(dirname "$0")/lib.sh"
+teleop_reserve_dds_domain domain || exit 1
 
 start slave "$slave" --sim --dds --domain "$domain" --scenario "$scenario" --duration 60 \
   --priority 0

@@ -1,7 +1,10 @@
 # Shared by the system tests (tests/system): master, slave and tools as separate processes.
-# They source it; it sources tests/uml/lib.sh for fail.
+# They source it; it sources tests/uml/lib.sh for fail and tests/support/dds_domains.sh.
 # shellcheck source=../uml/lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/../uml/lib.sh"
+# Their DDS domains come from the allocator: teleop_reserve_dds_domain VAR.
+# shellcheck source=../support/dds_domains.sh
+source "$(dirname "${BASH_SOURCE[0]}")/../support/dds_domains.sh"
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/teleop-system.XXXXXX")
 started_pids=()

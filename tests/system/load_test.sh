@@ -5,12 +5,13 @@
 # it stop (the obstacle, the emergency stop): no link-loss or loop-stall stop, no latched
 # fault; the master's platform ends parked without a fault. The loops run at their shipped
 # SCHED_FIFO priorities where this host grants them (as the systemd units do), as the demo.
-#   load_test.sh TELEOP_MASTER TELEOP_SLAVE SCENARIO DOMAIN     (TELEOP_SPY: the spy binary)
+#   load_test.sh TELEOP_MASTER TELEOP_SLAVE SCENARIO     (TELEOP_SPY: the spy binary)
 # Prints the stops, the loops' overruns and the cue age; bounded: the hogs end with the drive.
 set -u
-master=$1 slave=$2 scenario=$3 domain=$4
+master=$1 slave=$2 scenario=$3
 spy=${TELEOP_SPY:?TELEOP_SPY names teleop-spy}
 source "$(dirname "$0")/lib.sh"
+teleop_reserve_dds_domain domain || exit 1
 command -v jq > /dev/null || fail "jq is not installed (deploy/install-deps.sh)"
 
 scenario_s=$(awk '/^duration_s:/ {print $2; exit}' "$scenario")

@@ -5,10 +5,11 @@
 # throttle; then the wheel is unplugged while the vehicle moves: the master publishes the safe
 # stop at once and the vehicle stops (dead-man released); plugged back in, nothing moves
 # until the operator presses the dead-man again.
-#   operator_unplug_test.sh TELEOP_MASTER TELEOP_SLAVE SCENARIO DOMAIN
+#   operator_unplug_test.sh TELEOP_MASTER TELEOP_SLAVE SCENARIO
 set -u
-master=$1 slave=$2 scenario=$3 domain=$4
+master=$1 slave=$2 scenario=$3
 source "$(dirname "$0")/lib.sh"
+teleop_reserve_dds_domain domain || exit 1
 
 wheel=$work/event-wheel
 mkfifo "$wheel" || fail "mkfifo"

@@ -4,9 +4,9 @@
 # that the exit status is the documented one (docs/exit-statuses.md): 6 for an output that
 # failed while written, 2 for one that cannot be created before the run starts.
 #
-#   outputs_test.sh MASTER SLAVE SPY CAN_DBC SOURCE_DIR DOMAIN
-# DOMAIN and DOMAIN+1 are used (the drive, the slave that the spy reads). Needs root for the
-# mount namespace (exit 77, skipped, without it).
+#   outputs_test.sh MASTER SLAVE SPY CAN_DBC SOURCE_DIR
+# Two DDS domains from the allocator (the drive's, the slave's that the spy reads). Needs root
+# for the mount namespace (exit 77, skipped, without it).
 set -uo pipefail
 
 if [[ -z ${TELEOP_OUTPUTS_NAMESPACE:-} ]]; then
@@ -14,9 +14,11 @@ if [[ -z ${TELEOP_OUTPUTS_NAMESPACE:-} ]]; then
   TELEOP_OUTPUTS_NAMESPACE=1 exec unshare -m --propagation private bash "$0" "$@"
 fi
 
-master=$1 slave=$2 spy=$3 dbc=$4 src=$5 domain=$6
+master=$1 slave=$2 spy=$3 dbc=$4 src=$5
 # shellcheck source=lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+teleop_reserve_dds_domain domain || exit 1
+teleop_reserve_dds_domain spy_domain || exit 1
 scenario=$src/deploy/scenarios/demo.yaml
 full=$work/full
 mkdir -p "$full"
@@ -101,7 +103,6 @@ expect pki_full 6 "teleop-pki: error: writing under $full/site failed" \
 
 # The spy against a slave that publishes its vehicle state: echo to a full standard output
 # stops at once, a recording on a full file system ends with exit 6 naming it.
-spy_domain=$((domain + 1))
 start slave_dds "$slave" --sim --dds --domain "$spy_domain" --scenario "$scenario" --duration 20 --priority 0
 expect spy_echo_stdout 6 "writing standard output failed: No space left on device" \
   bash -c '"$1" --domain "$2" echo vehicle_state --duration 10 --timeout 8 > /dev/full' _ "$spy" "$spy_domain"

@@ -2,7 +2,7 @@
 # DDS Security between two "hosts" (network namespaces joined by a veth pair, both ends inside
 # namespaces), with the secured lan profile and a site PKI made by deploy/security/teleop-pki.sh
 # in the test's temporary folder.
-#   TELEOP_SPY=teleop-spy security_test.sh MODE TELEOP_MASTER TELEOP_SLAVE SCENARIO DOMAIN
+#   TELEOP_SPY=teleop-spy security_test.sh MODE TELEOP_MASTER TELEOP_SLAVE SCENARIO
 # MODE:
 #   wire       the same drive unsecured (lan-insecure) and secured, each captured on the
 #              master's end of the veth: the unsecured capture shows the participant names,
@@ -20,9 +20,10 @@
 #              vehicle 2 still stands.
 # Exit status: 0 pass, 1 fail, 77 skip (not root, no namespaces).
 set -u
-mode=$1 master=$2 slave=$3 scenario=$4 domain=$5
+mode=$1 master=$2 slave=$3 scenario=$4
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/lib.sh"
+teleop_reserve_dds_domain domain || exit 1
 spy=${TELEOP_SPY:-}
 [[ -x $spy ]] || fail "TELEOP_SPY does not name the teleop-spy executable"
 pki_tool=$here/../../deploy/security/teleop-pki.sh

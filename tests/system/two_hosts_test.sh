@@ -4,7 +4,7 @@
 # (the lan and discovery-client profiles have no shared memory, which ignores namespaces),
 # with DDS Security: a site PKI made by deploy/security/teleop-pki.sh in the test's temporary
 # folder, each process with its role's identity, in vehicle 1's partition.
-#   two_hosts_test.sh MODE TELEOP_MASTER TELEOP_SLAVE SCENARIO DOMAIN
+#   two_hosts_test.sh MODE TELEOP_MASTER TELEOP_SLAVE SCENARIO
 # MODE:
 #   loss       nftables drops 10 % of the UDP datagrams leaving each host: the vehicle keeps
 #              driving (no link-loss stop) and the platform keeps getting its cues.
@@ -22,8 +22,9 @@
 #              refuses the secured discovery-client profile).
 # Exit status: 0 pass, 1 fail, 77 skip (not root, no namespaces, no user-mode Linux).
 set -u
-mode=$1 master=$2 slave=$3 scenario=$4 domain=$5
+mode=$1 master=$2 slave=$3 scenario=$4
 source "$(dirname "$0")/lib.sh"
+teleop_reserve_dds_domain domain || exit 1
 
 [[ $(id -u) -eq 0 ]] || { echo "SKIP: needs root for ip netns"; exit 77; }
 m=teleop_m_$$ v=teleop_v_$$ r=teleop_r_$$

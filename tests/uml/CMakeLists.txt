@@ -85,7 +85,9 @@ set_tests_properties(uml.slave_vehicle PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 36
 # deploy/can/can-up.sh with the real kernel and ip (vcan; the bitrate path is tested with a
 # fake ip in tests/deploy), then teleop-slave as a real vehicle runs it (--can --dds, no
 # scenario) until SIGTERM, and as an unprivileged user with its unit's real-time limits. Its DDS
-# participant is on the guest's own loopback (domain 210).
+# participant is on the guest's own loopback, on a fixed domain (210): the guest has its own
+# kernel and network, so no test on the host shares it and it needs no domain from the
+# allocator (tests/support/dds_domain.hpp).
 teleop_add_uml_test(uml.can_up TIMEOUT 180
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can_up_test.sh ${PROJECT_SOURCE_DIR}/deploy/can/can-up.sh
     $<TARGET_FILE:teleop-slave> 210 ${PROJECT_SOURCE_DIR}/deploy/systemd/teleop-slave@.service.in)

@@ -5,11 +5,12 @@
 # teleop-slave.
 # or, on a domain secured by DDS Security (a site made by teleop-pki.sh, on 127.0.0.1), the view
 # with the spy's identity reading a publisher with the slave's.
-# Usage: view_test.sh protocol|page|secured SOURCE_DIR BUILD_DIR DOMAIN WS_PORT HTTP_PORT OUT_DIR
+# Usage: view_test.sh protocol|page|secured SOURCE_DIR BUILD_DIR WS_PORT HTTP_PORT OUT_DIR
 set -euo pipefail
-mode=$1 src=$2 build=$3 domain=$4 ws_port=$5 http_port=$6 out=$7
+mode=$1 src=$2 build=$3 ws_port=$4 http_port=$5 out=$6
 # shellcheck source=../../system/lib.sh
 source "$src/tests/system/lib.sh"
+teleop_reserve_dds_domain domain
 web=$src/spy/view/web
 [[ -d $web/node_modules/@foxglove/ws-protocol ]] ||
   fail "the npm packages of $web are missing: run deploy/install-deps.sh (npm ci there)"
