@@ -5,13 +5,13 @@ target_compile_definitions(master_config_tests PRIVATE
   TELEOP_DEFAULT_HARDWARE_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/hardware.yaml")
 
 teleop_add_gtest(master_cli_tests SOURCES kinematics_cli_test.cpp
-  LIBS nlohmann_json::nlohmann_json)
+  LIBS nlohmann_json::nlohmann_json teleop::test_subprocess)
 target_compile_definitions(master_cli_tests PRIVATE
   TELEOP_MASTER_BINARY="$<TARGET_FILE:teleop-master>")
 add_dependencies(master_cli_tests teleop-master)
 
 teleop_add_gtest(dynamics_cli_tests SOURCES dynamics_cli_test.cpp
-  LIBS teleop::master_lib nlohmann_json::nlohmann_json)
+  LIBS teleop::master_lib nlohmann_json::nlohmann_json teleop::test_subprocess)
 target_include_directories(dynamics_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/master/src)
 target_compile_definitions(dynamics_cli_tests PRIVATE
   TELEOP_TEST_PLATFORM_YAML="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml"

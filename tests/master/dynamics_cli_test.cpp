@@ -4,14 +4,15 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <sys/wait.h>
 #include <unistd.h>
 #include <vector>
 
@@ -21,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analyze_command.hpp"
+#include "subprocess.hpp"
 #include "dynamics_command.hpp"
 #include "teleop/dynamics/inverse_dynamics.hpp"
 #include "teleop/kinematics/inverse_kinematics.hpp"
@@ -335,26 +337,19 @@ TEST_F(AnalyzeCommandTest, UnknownMotionIsASetupError) {
   EXPECT_THROW(Run(options, status), std::invalid_argument);
 }
 
-// Runs `teleop-master <arguments>` through the shell with `input` on stdin.
+// Runs `teleop-master <arguments>` through the shell (for its quoting and redirections) with
+// `input` on stdin, within two minutes; its exit status (-1 if it did not end), and in
+// `output` its standard output followed by its standard error.
 int RunBinary(const std::string& arguments, const std::string& input, std::string& output) {
   const std::filesystem::path in_path = std::filesystem::temp_directory_path() /
                                         ("teleop-dyn-in-" + std::to_string(::getpid()));
   std::ofstream(in_path) << input;
-  const std::string command = std::string{TELEOP_MASTER_BINARY} + " " + arguments + " < " +
-                              in_path.string() + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) {
-    ADD_FAILURE() << "cannot run " << command;
-    return -1;
-  }
-  output.clear();
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr) {
-    output += buffer.data();
-  }
-  const int status = ::pclose(pipe);
+  test::Subprocess shell{{"bash", "-c", std::string{TELEOP_MASTER_BINARY} + " " + arguments},
+                         in_path};
+  const std::optional<int> status = shell.Wait(std::chrono::minutes{2});
+  output = shell.Out() + shell.Err();
   std::filesystem::remove(in_path);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return status.value_or(-1);
 }
 
 TEST(DynamicsBinary, KinematicsDynamicsAnswersLineByLine) {

@@ -1,19 +1,22 @@
-// Runs the real `teleop-master kinematics ...` binary as a user would, through a shell pipe.
+// Runs the real `teleop-master kinematics ...` binary as a user would, JSON lines on its stdin.
 
-#include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include "subprocess.hpp"
 
 namespace {
 
@@ -23,37 +26,25 @@ struct RunResult {
   std::string stderr_text;
 };
 
-// Runs the master with `arguments`, feeding `input` on stdin.
+// Runs the master with `arguments` (words separated by spaces), feeding `input` on stdin,
+// within two minutes (exit status -1 if it did not end).
 RunResult RunMaster(const std::string& arguments, const std::string& input) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /
                                     ("teleop-cli-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto in_path = dir / "in.jsonl";
-  const auto err_path = dir / "err.txt";
   std::ofstream(in_path) << input;
-  const std::string command = std::string{TELEOP_MASTER_BINARY} + " " + arguments + " < " +
-                              in_path.string() + " 2> " + err_path.string();
+  std::vector<std::string> argv{TELEOP_MASTER_BINARY};
+  std::istringstream words{arguments};
+  for (std::string word; words >> word;) argv.push_back(word);
+  teleop::test::Subprocess master{argv, in_path};
   RunResult result;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) {
-    ADD_FAILURE() << "cannot run " << command;
-    return result;
-  }
-  std::string out;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr) {
-    out += buffer.data();
-  }
-  const int status = ::pclose(pipe);
-  result.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::istringstream lines(out);
+  result.exit_status = master.Wait(std::chrono::minutes{2}).value_or(-1);
+  std::istringstream lines(master.Out());
   for (std::string line; std::getline(lines, line);) {
     result.lines.push_back(line);
   }
-  std::ifstream err(err_path);
-  std::ostringstream err_text;
-  err_text << err.rdbuf();
-  result.stderr_text = err_text.str();
+  result.stderr_text = master.Err();
   std::filesystem::remove_all(dir);
   return result;
 }
