@@ -6,6 +6,7 @@ add_library(teleop_core
   src/wall_clock.cpp
   src/demand.cpp
   src/periodic_loop.cpp
+  src/quantile.cpp
   src/version.cpp
   src/wakeup.cpp
   src/realtime_priority.cpp

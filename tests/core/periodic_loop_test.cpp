@@ -32,30 +32,41 @@ TEST(PeriodicLoop, RunsOnAbsoluteDeadlinesOnePeriodApart) {
   std::vector<double> deadlines_s;
   deadlines_s.reserve(kCycles + 10);
   std::atomic<int> count{0};
+  PeriodicLoop* running = nullptr;
+  // The overruns counted when the last recorded cycle starts: those of the cycles before it,
+  // which are the ones that can have moved a recorded deadline.
+  std::atomic<std::uint64_t> overruns_before_last{0};
   PeriodicLoop loop(milliseconds{1}, [&](double now_s) {
     if (count.load() < kCycles) {
       deadlines_s.push_back(now_s);  // reserved: no allocation
+      if (count.load() == kCycles - 1) {
+        overruns_before_last.store(running->Statistics().overruns);
+      }
       count.fetch_add(1);
     }
   }, 0, false);
+  running = &loop;
   loop.Start();
   ASSERT_TRUE(WaitFor([&] { return count.load() >= kCycles; }));
   loop.Stop();
   const LoopStatistics statistics = loop.Statistics();
   EXPECT_GE(statistics.cycles, static_cast<std::uint64_t>(kCycles));
   // Deadlines are a fixed grid: each one a whole number of periods after the first, and a
-  // period after the previous unless the loop overran and skipped deadlines.
-  std::uint64_t skipped = 0;
+  // period after the previous unless that cycle overran: then two or more, once per overrun.
+  std::uint64_t skips = 0;
   for (std::size_t i = 1; i < deadlines_s.size(); ++i) {
     const double periods = (deadlines_s[i] - deadlines_s[i - 1]) / 1e-3;
     EXPECT_NEAR(periods, std::round(periods), 1e-6) << i;
     EXPECT_GE(std::round(periods), 1.0) << i;
-    skipped += static_cast<std::uint64_t>(std::round(periods)) - 1;
+    if (std::round(periods) > 1.0) ++skips;
   }
-  EXPECT_LE(skipped, statistics.overruns * 1000);  // skips come only from counted overruns
+  EXPECT_EQ(skips, overruns_before_last.load());
+  // Quantiles of one histogram, bounded by the exact extremes.
   EXPECT_LE(statistics.cycle_min_s, statistics.cycle_median_s);
-  EXPECT_LE(statistics.cycle_median_s, statistics.cycle_p99_s + 1e-6);
-  EXPECT_LE(statistics.cycle_p99_s, statistics.cycle_max_s + 1e-6);
+  EXPECT_LE(statistics.cycle_median_s, statistics.cycle_p99_s);
+  EXPECT_LE(statistics.cycle_p99_s, statistics.cycle_max_s);
+  EXPECT_LE(statistics.start_lateness_median_s, statistics.start_lateness_p99_s);
+  EXPECT_LE(statistics.start_lateness_p99_s, statistics.start_lateness_max_s);
 }
 
 TEST(PeriodicLoop, CountsAnOverrunAndSkipsTheMissedDeadlines) {

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "teleop/core/demand.hpp"
+#include "teleop/core/quantile.hpp"
 #include "teleop/core/realtime_priority.hpp"
 
 namespace teleop {
@@ -86,25 +87,9 @@ void PeriodicLoop::Stop() {
   }
 }
 
-void PeriodicLoop::Record(Histogram& histogram, std::int64_t duration_ns) {
-  const auto bin = static_cast<std::size_t>(std::clamp<std::int64_t>(
-      duration_ns / 1000, 0, static_cast<std::int64_t>(kBins) - 1));
-  histogram[bin].fetch_add(1, std::memory_order_relaxed);
-}
-
-double PeriodicLoop::Quantile(const Histogram& histogram, std::uint64_t count, double q) {
-  if (count == 0) {
-    return 0.0;
-  }
-  const auto target = static_cast<std::uint64_t>(q * static_cast<double>(count - 1));
-  std::uint64_t seen = 0;
-  for (std::size_t bin = 0; bin < kBins; ++bin) {
-    seen += histogram[bin].load(std::memory_order_relaxed);
-    if (seen > target) {
-      return (static_cast<double>(bin) + 0.5) * 1e-6;  // the bin's centre
-    }
-  }
-  return static_cast<double>(kBins) * 1e-6;
+void PeriodicLoop::Record(Histogram& histogram, std::int64_t duration_ns) noexcept {
+  histogram[HistogramBin(static_cast<double>(duration_ns) * 1e-9, kBin_s, kBins)].fetch_add(
+      1, std::memory_order_relaxed);
 }
 
 bool PeriodicLoop::WaitForDeadline(std::int64_t deadline_ns) {
@@ -182,11 +167,14 @@ LoopStatistics PeriodicLoop::Statistics() const {
   }
   statistics.cycle_min_s = static_cast<double>(cycle_min_ns_.load()) * 1e-9;
   statistics.cycle_max_s = static_cast<double>(cycle_max_ns_.load()) * 1e-9;
-  statistics.cycle_median_s = Quantile(cycle_histogram_, statistics.cycles, 0.5);
-  statistics.cycle_p99_s = Quantile(cycle_histogram_, statistics.cycles, 0.99);
-  statistics.start_lateness_median_s = Quantile(lateness_histogram_, statistics.cycles, 0.5);
-  statistics.start_lateness_p99_s = Quantile(lateness_histogram_, statistics.cycles, 0.99);
   statistics.start_lateness_max_s = static_cast<double>(lateness_max_ns_.load()) * 1e-9;
+  statistics.cycle_median_s =
+      HistogramQuantile(cycle_histogram_, kBin_s, statistics.cycle_max_s, 0.5);
+  statistics.cycle_p99_s = HistogramQuantile(cycle_histogram_, kBin_s, statistics.cycle_max_s, 0.99);
+  statistics.start_lateness_median_s =
+      HistogramQuantile(lateness_histogram_, kBin_s, statistics.start_lateness_max_s, 0.5);
+  statistics.start_lateness_p99_s =
+      HistogramQuantile(lateness_histogram_, kBin_s, statistics.start_lateness_max_s, 0.99);
   return statistics;
 }
 

@@ -26,7 +26,9 @@
 namespace teleop {
 
 /// What the loop measured so far. Cycle times are the cycle function's own duration; the
-/// period jitter is how late each cycle started against its deadline.
+/// period jitter is how late each cycle started against its deadline. Medians and p99 are
+/// nearest-rank quantiles of 1 us histograms (teleop/core/quantile.hpp): the upper edge of
+/// the quantile's bin, at most the maximum.
 struct LoopStatistics {
   std::uint64_t cycles = 0;
   std::uint64_t overruns = 0;  ///< cycles that ended after the next deadline
@@ -86,13 +88,13 @@ class PeriodicLoop {
  private:
   // Histogram bins of 1 us up to 20 ms; the last bin collects anything longer.
   static constexpr std::size_t kBins = 20000;
+  static constexpr double kBin_s = 1e-6;
   using Histogram = std::array<std::atomic<std::uint32_t>, kBins>;
 
   void Run();
   // Until the cycle is due; false when Stop() ended the wait.
   bool WaitForDeadline(std::int64_t deadline_ns);
-  static void Record(Histogram& histogram, std::int64_t duration_ns);
-  static double Quantile(const Histogram& histogram, std::uint64_t count, double q);
+  static void Record(Histogram& histogram, std::int64_t duration_ns) noexcept;
 
   std::chrono::nanoseconds period_;
   std::function<void(double)> cycle_;
