@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include "teleop/core/quantile.hpp"
 #include "teleop/cueing/cue_sources.hpp"
 #include "teleop/kinematics/hexapod.hpp"
 #include "teleop/master/platform_setup.hpp"
@@ -59,21 +60,7 @@ double RotationErrorRms_rad(const DriveTotals& totals) noexcept {
 }
 
 double CueAgeQuantile_s(const DriveTotals& totals, double q) noexcept {
-  if (totals.cue_cycles == 0) {
-    return 0.0;
-  }
-  const double clamped = std::clamp(q, 0.0, 1.0);
-  const auto target =
-      static_cast<std::uint64_t>(clamped * static_cast<double>(totals.cue_cycles - 1));
-  std::uint64_t seen = 0;
-  for (std::size_t bin = 0; bin < kCueAgeBins; ++bin) {
-    seen += totals.cue_age_histogram[bin];
-    if (seen > target) {
-      // The bin's centre, but never above the largest age seen (the last bin is open).
-      return std::min((static_cast<double>(bin) + 0.5) * kCueAgeBin_s, totals.cue_age_max_s);
-    }
-  }
-  return totals.cue_age_max_s;
+  return HistogramQuantile(totals.cue_age_histogram, kCueAgeBin_s, totals.cue_age_max_s, q);
 }
 
 namespace {
@@ -197,11 +184,7 @@ void DriveLoop::CommitCueAges() noexcept {
     const double age_s = pending_ages_s_[i];
     ++totals_.cue_cycles;
     totals_.cue_age_max_s = std::max(totals_.cue_age_max_s, age_s);
-    const double bin = std::floor(age_s / kCueAgeBin_s);
-    const std::size_t index =
-        bin >= static_cast<double>(kCueAgeBins - 1) ? kCueAgeBins - 1
-                                                    : static_cast<std::size_t>(std::max(bin, 0.0));
-    ++totals_.cue_age_histogram[index];
+    ++totals_.cue_age_histogram[HistogramBin(age_s, kCueAgeBin_s, kCueAgeBins)];
   }
   pending_count_ = 0;
 }

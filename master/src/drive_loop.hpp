@@ -97,8 +97,9 @@ struct DriveTotals {
 /// RMS of the sums over the engaged cycles (0 when there were none). Not for the loop thread.
 [[nodiscard]] double TranslationErrorRms_m(const DriveTotals& totals) noexcept;
 [[nodiscard]] double RotationErrorRms_rad(const DriveTotals& totals) noexcept;
-/// The `q` quantile (0..1) of the cue age (s): the centre of its histogram bin, 0 when no
-/// cycle had a cue. Not for the loop thread: it scans the histogram.
+/// The `q` quantile (0..1) of the cue age (s), nearest rank over the histogram
+/// (teleop/core/quantile.hpp: the upper edge of the quantile's bin, at most the largest age);
+/// 0 when no cycle had a cue. Not for the loop thread: it scans the histogram.
 [[nodiscard]] double CueAgeQuantile_s(const DriveTotals& totals, double q) noexcept;
 
 /// Everything the loop thread owns. Built before the loop starts (not real-time).

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "step_log.hpp"
+#include "teleop/core/quantile.hpp"
 
 namespace teleop::slave {
 namespace {
@@ -79,30 +80,16 @@ std::string WriterIdText(const WriterId& writer) {
 
 void LatencyHistogram::Add(double latency_s) noexcept {
   const double s = std::isfinite(latency_s) && latency_s > 0.0 ? latency_s : 0.0;
-  const double bin = std::floor(s / kBin_s);
-  const std::size_t index =
-      bin < static_cast<double>(kBins - 1) ? static_cast<std::size_t>(bin) : kBins - 1;
-  ++counts_[index];
+  ++counts_[HistogramBin(s, kBin_s, kBins)];
   ++count_;
   max_s_ = std::max(max_s_, s);
 }
 
 LatencyStats LatencyHistogram::Stats() const noexcept {
   LatencyStats stats;
-  if (count_ == 0) return stats;
-  const auto quantile_ms = [this](double p) {
-    const auto rank = static_cast<std::uint64_t>(
-        std::max(1.0, std::ceil(p * static_cast<double>(count_))));
-    std::uint64_t seen = 0;
-    for (std::size_t bin = 0; bin < kBins; ++bin) {
-      seen += counts_[bin];
-      if (seen >= rank) return std::min(static_cast<double>(bin + 1) * kBin_s, max_s_) * 1e3;
-    }
-    return max_s_ * 1e3;
-  };
   stats.count = count_;
-  stats.p50_ms = quantile_ms(0.50);
-  stats.p99_ms = quantile_ms(0.99);
+  stats.p50_ms = HistogramQuantile(counts_, kBin_s, max_s_, 0.50) * 1e3;
+  stats.p99_ms = HistogramQuantile(counts_, kBin_s, max_s_, 0.99) * 1e3;
   stats.max_ms = max_s_ * 1e3;
   return stats;
 }

@@ -37,7 +37,7 @@ struct LatencyStats {
 
 /// Latencies in constant memory, however long the run: a histogram of 10 us bins up to 1 s
 /// (a longer latency counts in the last bin; the maximum is kept exactly). Its percentiles
-/// are the upper edge of the bin that holds the nearest rank, at most the maximum.
+/// are nearest-rank histogram quantiles (teleop/core/quantile.hpp).
 class LatencyHistogram {
  public:
   static constexpr double kBin_s = 10e-6;

@@ -1,7 +1,8 @@
 #include "stream_stats.hpp"
 
 #include <algorithm>
-#include <cmath>
+
+#include "teleop/core/quantile.hpp"
 
 namespace teleop::spy {
 
@@ -33,13 +34,8 @@ StreamReport StreamStats::TakeReport(double window_s) {
   report.rate_hz = window_s > 0.0 ? static_cast<double>(window_count_) / window_s : 0.0;
   if (!latencies_ms_.empty()) {
     std::sort(latencies_ms_.begin(), latencies_ms_.end());
-    const auto at = [&](double q) {
-      const auto index = static_cast<std::size_t>(
-          std::ceil(q * static_cast<double>(latencies_ms_.size())) - 1.0);
-      return latencies_ms_[std::min(index, latencies_ms_.size() - 1)];
-    };
-    report.latency_p50_ms = at(0.50);
-    report.latency_p99_ms = at(0.99);
+    report.latency_p50_ms = QuantileOfSorted(latencies_ms_, 0.50);
+    report.latency_p99_ms = QuantileOfSorted(latencies_ms_, 0.99);
     report.latency_max_ms = latencies_ms_.back();
   }
   latencies_ms_.clear();

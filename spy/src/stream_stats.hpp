@@ -16,7 +16,7 @@ struct StreamReport {
   std::uint64_t gaps = 0;        ///< missing sequence numbers, since start
   std::uint64_t reorderings = 0; ///< samples older than one already seen, since start
   std::uint64_t duplicates = 0;
-  double latency_p50_ms = 0.0;   ///< over the window; source stamp to reception
+  double latency_p50_ms = 0.0;   ///< over the window; source stamp to reception; nearest rank
   double latency_p99_ms = 0.0;
   double latency_max_ms = 0.0;
 };

@@ -1,5 +1,6 @@
 # Benchmarks: one executable per topic.
-teleop_add_benchmark(dds_bench SOURCES dds_bench.cpp LIBS teleop::dds teleop::idl fastrtps Threads::Threads)
+teleop_add_benchmark(dds_bench SOURCES dds_bench.cpp LIBS teleop::core teleop::dds teleop::idl fastrtps
+  Threads::Threads)
 teleop_add_benchmark(kinematics_bench SOURCES kinematics_bench.cpp LIBS teleop::kinematics
   teleop::test_thesis_platform teleop::test_allocation_counter)
 teleop_add_benchmark(dynamics_bench SOURCES dynamics_bench.cpp LIBS teleop::dynamics teleop::master_lib
@@ -37,7 +38,7 @@ endif()
 # encrypted, discovery time), with site PKIs made by deploy/security/teleop-pki.sh.
 add_executable(security_bench security_bench.cpp)
 target_include_directories(security_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/dds)
-target_link_libraries(security_bench PRIVATE teleop::dds fastrtps Threads::Threads)
+target_link_libraries(security_bench PRIVATE teleop::core teleop::dds fastrtps Threads::Threads)
 target_compile_definitions(security_bench PRIVATE
   TELEOP_PKI_TOOL="${PROJECT_SOURCE_DIR}/deploy/security/teleop-pki.sh")
 teleop_set_warnings(security_bench)

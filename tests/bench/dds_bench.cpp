@@ -39,6 +39,7 @@
 
 #include "../../common/dds/src/wire.hpp"  // private: only to fill the bare sample alike
 #include "bare_dds.hpp"
+#include "teleop/core/quantile.hpp"
 #include "../dds/sample_messages.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/dds/reader.hpp"
@@ -220,13 +221,6 @@ class BarePath {
   fdds::DataReader* pong_reader_ = nullptr;
 };
 
-double Percentile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const auto index = static_cast<std::size_t>(q * static_cast<double>(values.size() - 1));
-  return values[index];
-}
-
 template <class Msg>
 void Measure(Participants& participants, int round_trips) {
   const tdds::TopicInfo& info = tdds::Info(tdds::TopicOf<Msg>::kId);
@@ -260,10 +254,10 @@ void Measure(Participants& participants, int round_trips) {
       if (auto us = bare.RoundTripUs(wire)) bare_us.push_back(*us); else ++lost_bare;
     }
   }
-  const double w50 = Percentile(wrapper_us, 0.5), b50 = Percentile(bare_us, 0.5);
+  const double w50 = teleop::Quantile(wrapper_us, 0.5), b50 = teleop::Quantile(bare_us, 0.5);
   std::printf("| %-15s | %8.1f | %8.1f | %8.1f | %8.1f | %+6.1f %% | %d/%d |\n",
-              std::string{info.short_name}.c_str(), w50, Percentile(wrapper_us, 0.99), b50,
-              Percentile(bare_us, 0.99), 100.0 * (w50 - b50) / b50, lost_wrapper, lost_bare);
+              std::string{info.short_name}.c_str(), w50, teleop::Quantile(wrapper_us, 0.99), b50,
+              teleop::Quantile(bare_us, 0.99), 100.0 * (w50 - b50) / b50, lost_wrapper, lost_bare);
   std::fflush(stdout);
 }
 

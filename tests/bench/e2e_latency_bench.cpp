@@ -100,6 +100,7 @@
 #include "teleop/core/default_paths.hpp"
 #include "teleop/core/latest_value.hpp"
 #include "teleop/core/periodic_loop.hpp"
+#include "teleop/core/quantile.hpp"
 #include "teleop/core/realtime_priority.hpp"
 #include "teleop/core/wakeup.hpp"
 #include "teleop/dds/clock.hpp"
@@ -659,10 +660,8 @@ struct Figures {
   std::vector<double> us;
   void Add(std::int64_t ns) { us.push_back(1e-3 * static_cast<double>(ns)); }
   [[nodiscard]] double Quantile(double q) const {
-    if (us.empty()) return 0.0;
-    std::vector<double> sorted = us;
-    std::sort(sorted.begin(), sorted.end());
-    return sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))];
+    std::vector<double> copy = us;
+    return teleop::Quantile(copy, q);
   }
   [[nodiscard]] double Min() const { return us.empty() ? 0.0 : *std::min_element(us.begin(), us.end()); }
   [[nodiscard]] double Max() const { return us.empty() ? 0.0 : *std::max_element(us.begin(), us.end()); }

@@ -31,6 +31,7 @@
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include "sample_messages.hpp"
+#include "teleop/core/quantile.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/dds/reader.hpp"
 #include "teleop/dds/writer.hpp"
@@ -122,13 +123,6 @@ void Send(tdds::Writer<Msg>& writer, Series& series, Msg& message) {
   WaitFor([&] { return series.received.load() > before; }, 100ms);
 }
 
-double Percentile(std::vector<double> values, double p) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const auto index = static_cast<std::size_t>(p * static_cast<double>(values.size() - 1) + 0.5);
-  return values[index];
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -197,7 +191,7 @@ int main(int argc, char** argv) {
                                : 10000.0);
         }
         if (ms.empty()) continue;
-        std::printf("  %-17s p50 %7.1f  max %7.1f\n", kModes[m].name, Percentile(ms, 0.5),
+        std::printf("  %-17s p50 %7.1f  max %7.1f\n", kModes[m].name, teleop::Quantile(ms, 0.5),
                     *std::max_element(ms.begin(), ms.end()));
       }
       std::fflush(stdout);
@@ -242,10 +236,10 @@ int main(int argc, char** argv) {
       for (std::size_t m = 0; m < std::size(kModes); ++m) {
         Series& series = std::string{topic} == "driver_controls" ? pairs[m]->controls : pairs[m]->state;
         const std::lock_guard lock{series.mutex};
-        const double p50 = Percentile(series.one_way_us, 0.5);
+        const double p50 = teleop::Quantile(series.one_way_us, 0.5);
         if (m == 0) off_p50 = p50;
         std::printf("  %-16s %-17s %8.1f %8.1f %8.1f %9.1f   (%zu received)\n", topic,
-                    kModes[m].name, p50, Percentile(series.one_way_us, 0.99),
+                    kModes[m].name, p50, teleop::Quantile(series.one_way_us, 0.99),
                     series.one_way_us.empty() ? 0.0
                         : *std::max_element(series.one_way_us.begin(), series.one_way_us.end()),
                     p50 - off_p50, series.one_way_us.size());

@@ -151,14 +151,15 @@ TEST_F(DriveLoopTest, FreshStatesTiltThePlatformThenItWashesOutToHomeWithoutAllo
   }
   EXPECT_LT(snapshot_.commanded_pose[4], -0.05);
   EXPECT_GT(snapshot_.commanded_pose[3], 0.02);
-  // Every state was used for the 10 cycles until the next: ages 2, 3, ... 11 ms, each a tenth
-  // of the cycles; the last state's cycles wait for a newer one (none yet).
+  // Every state was used for the 10 cycles until the next: ages 2, 3, ... 11 ms, 299 cycles
+  // each; the last state's cycles wait for a newer one (none yet). The median is the 1495th
+  // age, 6 ms; the p99 the 2961st, 11 ms, which is the largest: both to one bin.
   {
     const DriveTotals& totals = loop_.totals();
     EXPECT_EQ(totals.cue_cycles, 2990U);
-    EXPECT_NEAR(CueAgeQuantile_s(totals, 0.5), 0.0065, 0.0006);
-    EXPECT_NEAR(CueAgeQuantile_s(totals, 0.99), 0.011, 0.0002);
+    EXPECT_NEAR(CueAgeQuantile_s(totals, 0.5), 0.006, kCueAgeBin_s);
     EXPECT_NEAR(totals.cue_age_max_s, 0.011, 1e-6);
+    EXPECT_EQ(CueAgeQuantile_s(totals, 0.99), totals.cue_age_max_s);
   }
   // The vehicle goes quiet: stale after the 0.1 s bound, then back home, still engaged.
   ASSERT_TRUE(StepUntil([&] { return !snapshot_.cue_fresh; }, 200));
@@ -173,20 +174,18 @@ TEST_F(DriveLoopTest, FreshStatesTiltThePlatformThenItWashesOutToHomeWithoutAllo
   EXPECT_NEAR(loop_.totals().cue_age_max_s, 0.011, 1e-6);
 }
 
-TEST(CueAgeQuantile, IsTheBinCentreOfTheQuantileAndNeverAboveTheMaximum) {
+TEST(CueAgeQuantile, IsTheUpperEdgeOfTheQuantilesBinAndTheMaximumInTheOpenLastBin) {
   auto totals = std::make_unique<DriveTotals>();
   totals->cue_cycles = 100;
   totals->cue_age_histogram[100] = 50;  // 1.00 .. 1.01 ms
   totals->cue_age_histogram[300] = 49;  // 3.00 .. 3.01 ms
   totals->cue_age_histogram[kCueAgeBins - 1] = 1;  // the open last bin: 0.7 s
   totals->cue_age_max_s = 0.7;
-  EXPECT_NEAR(CueAgeQuantile_s(*totals, 0.0), 1.005e-3, 1e-12);
-  EXPECT_NEAR(CueAgeQuantile_s(*totals, 0.5), 1.005e-3, 1e-12);  // index 49 of 0..99
-  EXPECT_NEAR(CueAgeQuantile_s(*totals, 0.51), 3.005e-3, 1e-12);  // index 50
-  EXPECT_NEAR(CueAgeQuantile_s(*totals, 0.98), 3.005e-3, 1e-12);
-  EXPECT_NEAR(CueAgeQuantile_s(*totals, 1.0), 0.499995, 1e-9);  // the open last bin's centre
-  totals->cue_age_max_s = 0.4995;
-  EXPECT_NEAR(CueAgeQuantile_s(*totals, 1.0), 0.4995, 1e-12);  // capped at the maximum
+  EXPECT_NEAR(CueAgeQuantile_s(*totals, 0.0), 1.01e-3, 1e-12);   // rank 1
+  EXPECT_NEAR(CueAgeQuantile_s(*totals, 0.5), 1.01e-3, 1e-12);   // rank 50
+  EXPECT_NEAR(CueAgeQuantile_s(*totals, 0.51), 3.01e-3, 1e-12);  // rank 51
+  EXPECT_NEAR(CueAgeQuantile_s(*totals, 0.99), 3.01e-3, 1e-12);  // rank 99
+  EXPECT_EQ(CueAgeQuantile_s(*totals, 1.0), 0.7);                 // rank 100, the last bin
 }
 
 TEST_F(DriveLoopTest, AStateTooLongInTransitIsNoCue) {

@@ -23,6 +23,18 @@ TEST(StreamStats, CountsGapsReorderingsDuplicatesAndRate) {
   EXPECT_DOUBLE_EQ(r.latency_max_ms, 2.0);
 }
 
+TEST(StreamStats, LatencyQuantilesAreTheNearestRankSamples) {
+  StreamStats stats;
+  // Latencies 100, 99, ..., 1 ms: the median is the 50th smallest, the p99 the 99th.
+  for (std::uint64_t i = 0; i < 100; ++i) {
+    stats.Add(1, i + 1, 0, (100 - i) * 1'000'000);
+  }
+  const StreamReport r = stats.TakeReport(1.0);
+  EXPECT_DOUBLE_EQ(r.latency_p50_ms, 50.0);
+  EXPECT_DOUBLE_EQ(r.latency_p99_ms, 99.0);
+  EXPECT_DOUBLE_EQ(r.latency_max_ms, 100.0);
+}
+
 TEST(StreamStats, KeysAreSeparateStreamsAndWindowsReset) {
   StreamStats stats;
   stats.Add(1, 10, 0, 1'000'000);
