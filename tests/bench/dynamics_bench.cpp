@@ -7,7 +7,6 @@
 // be 0).
 // Run: dynamics_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>

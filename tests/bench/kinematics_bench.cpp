@@ -7,7 +7,6 @@
 // solve, counted by replacing the global operator new; must be 0).
 // Run: kinematics_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>

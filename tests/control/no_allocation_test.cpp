@@ -2,11 +2,8 @@
 // This binary replaces the global operator new with a counting one, and each test counts the
 // allocations made while a loop of cycles runs (Drake's LimitMalloc, in miniature).
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <new>
-#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -15,17 +12,8 @@
 #include "teleop/control/motion_limiter.hpp"
 #include "teleop/control/pid.hpp"
 
-
 namespace teleop::control {
 namespace {
-
-// The counter itself works (else the tests below would pass for nothing).
-TEST(NoAllocation, CounterSeesAnAllocation) {
-  const long before = teleop::testing::AllocationCount();
-  std::vector<double> buffer(100, 1.0);
-  EXPECT_GT(teleop::testing::AllocationCount() - before, 0);
-  EXPECT_EQ(buffer[99], 1.0);
-}
 
 TEST(NoAllocation, PidUpdateDoesNotAllocate) {
   PidGains gains;

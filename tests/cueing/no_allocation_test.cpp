@@ -1,11 +1,8 @@
 // The per-cycle functions must not allocate (DESIGN: pure math, no allocation per cycle).
 // This binary replaces the global operator new with a counting one.
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <new>
-#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -15,16 +12,8 @@
 #include "teleop/cueing/ride_cue.hpp"
 #include "teleop/cueing/washout.hpp"
 
-
 namespace teleop::cueing {
 namespace {
-
-TEST(NoAllocation, CounterSeesAnAllocation) {
-  const long before = teleop::testing::AllocationCount();
-  std::vector<double> buffer(100, 1.0);
-  EXPECT_GT(teleop::testing::AllocationCount() - before, 0);
-  EXPECT_EQ(buffer[99], 1.0);
-}
 
 TEST(NoAllocation, CueingCyclesDoNotAllocate) {
   const Washout washout = MakeWashout(WashoutConfig{});

@@ -1,10 +1,6 @@
 // SolveInverseDynamics must not allocate: it runs in the 1 kHz loop. Global operator new is
 // replaced in this test executable (teleop::test_allocation_counter) to count allocations.
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"
@@ -12,7 +8,6 @@
 #include "dynamics_test_support.hpp"
 #include "teleop/dynamics/inverse_dynamics.hpp"
 #include "teleop/dynamics/pose_rates.hpp"
-
 
 namespace teleop::dynamics {
 namespace {

@@ -16,3 +16,8 @@ add_library(teleop_test_thesis_platform INTERFACE)
 add_library(teleop::test_thesis_platform ALIAS teleop_test_thesis_platform)
 target_include_directories(teleop_test_thesis_platform INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(teleop_test_thesis_platform INTERFACE teleop::kinematics)
+
+if(TELEOP_BUILD_TESTS)
+  teleop_add_gtest(support_tests SOURCES allocation_counter_test.cpp
+    LIBS teleop::test_allocation_counter)
+endif()

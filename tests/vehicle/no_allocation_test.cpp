@@ -2,11 +2,8 @@
 // allocation per cycle). This binary replaces the global operator new with a counting one and
 // counts the allocations made while the vehicle, its sensors and a script run.
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <new>
-#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -18,16 +15,8 @@
 #include "teleop/vehicle/scenario.hpp"
 #include "teleop/vehicle/vehicle_model.hpp"
 
-
 namespace teleop::vehicle {
 namespace {
-
-TEST(NoAllocation, CounterSeesAnAllocation) {
-  const long before = teleop::testing::AllocationCount();
-  std::vector<double> buffer(100, 1.0);
-  EXPECT_GT(teleop::testing::AllocationCount() - before, 0);
-  EXPECT_EQ(buffer[99], 1.0);
-}
 
 TEST(NoAllocation, VehicleSensorsAndScriptDoNotAllocate) {
   const VehicleModel model;
