@@ -8,7 +8,7 @@ teleop_add_gtest(can_tests
     error_frame_test.cpp
     dbc_writer_test.cpp
     candump_log_test.cpp
-  LIBS teleop::can teleop::test_allocation_counter)
+  LIBS teleop::can teleop::test_allocation_counter teleop::test_scratch_dir)
 target_compile_definitions(can_tests PRIVATE
   TELEOP_VEHICLE_DBC="${PROJECT_SOURCE_DIR}/deploy/can/vehicle.dbc")
 

@@ -1,6 +1,7 @@
 // candump's log format, line by line, and the log written through a LoggingCanPort. The
 // expected lines are candump's (can-utils 2020.11, `candump -l`); tests/uml/candump_log_test.sh
 // checks the same lines against candump itself on vcan.
+#include "scratch_dir.hpp"
 #include "teleop/can/candump_log.hpp"
 
 #include <gtest/gtest.h>
@@ -78,11 +79,8 @@ nanoseconds FixedClock() noexcept { return nanoseconds{1'700'000'000'250'000'000
 
 class CandumpLogFile : public ::testing::Test {
  protected:
-  std::filesystem::path dir_ = std::filesystem::temp_directory_path() /
-                               ("teleop-candump-" + std::to_string(::getpid()) + "-" +
-                                ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  void SetUp() override { std::filesystem::create_directories(dir_); }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
+  test::ScratchDir scratch_{"teleop_candump"};
+  const std::filesystem::path dir_ = scratch_.Path();
   std::vector<std::string> Lines(const std::filesystem::path& path) {
     std::ifstream file(path);
     std::vector<std::string> lines;

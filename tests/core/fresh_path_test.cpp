@@ -1,4 +1,5 @@
 // A restart never overwrites the previous run's files or folder.
+#include "scratch_dir.hpp"
 #include "teleop/core/fresh_path.hpp"
 
 #include <gtest/gtest.h>
@@ -14,14 +15,11 @@ namespace fs = std::filesystem;
 
 class FreshPathTest : public ::testing::Test {
  protected:
-  fs::path dir_ = fs::temp_directory_path() /
-                  ("teleop-fresh-" + std::to_string(::getpid()) + "-" +
-                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  test::ScratchDir scratch_{"teleop_fresh"};
+  const fs::path dir_ = scratch_.Path();
   // 2026-12-18 17:16:50 UTC.
   std::chrono::system_clock::time_point now_ =
       std::chrono::system_clock::from_time_t(1797614210);
-  void SetUp() override { fs::create_directories(dir_); }
-  void TearDown() override { fs::remove_all(dir_); }
   void Touch(const fs::path& path) { std::ofstream(path) << "x"; }
 };
 

@@ -1,4 +1,5 @@
 // Every output reports its failures with its path: on create, on write and on close.
+#include "scratch_dir.hpp"
 #include "teleop/core/output_file.hpp"
 
 #include <gtest/gtest.h>
@@ -16,11 +17,8 @@ namespace fs = std::filesystem;
 
 class OutputFileTest : public ::testing::Test {
  protected:
-  fs::path dir_ = fs::temp_directory_path() /
-                  ("teleop-output-" + std::to_string(::getpid()) + "-" +
-                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  void SetUp() override { fs::create_directories(dir_); }
-  void TearDown() override { fs::remove_all(dir_); }
+  test::ScratchDir scratch_{"teleop_output"};
+  const fs::path dir_ = scratch_.Path();
   static std::string Read(const fs::path& path) {
     std::ifstream file(path);
     std::ostringstream text;

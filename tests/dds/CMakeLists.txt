@@ -20,14 +20,14 @@ target_compile_definitions(teleop_test_process INTERFACE ${dds_test_definitions}
 teleop_add_gtest(dds_events_test SOURCES events_test.cpp
   LIBS teleop::dds teleop_test_process fastrtps fastcdr)
 add_dependencies(dds_events_test teleop_dds_test_publisher)
-teleop_add_gtest(dds_profile_test ONE_CASE_AT_A_TIME SOURCES profile_test.cpp LIBS teleop::dds fastrtps fastcdr)
+teleop_add_gtest(dds_profile_test ONE_CASE_AT_A_TIME SOURCES profile_test.cpp LIBS teleop::dds fastrtps fastcdr teleop::test_scratch_dir)
 teleop_add_gtest(dds_loopback_only_test SOURCES loopback_only_test.cpp
   LIBS teleop::dds teleop_test_process nlohmann_json::nlohmann_json)
 add_dependencies(dds_loopback_only_test teleop_dds_test_publisher teleop-spy)
 teleop_add_gtest(dds_health_publisher_test SOURCES health_publisher_test.cpp
   LIBS teleop::dds teleop_test_process)
 # DDS Security: the credentials checks, with a site made by deploy/security/teleop-pki.sh.
-teleop_add_gtest(dds_security_test ONE_CASE_AT_A_TIME SOURCES security_test.cpp LIBS teleop::dds)
+teleop_add_gtest(dds_security_test ONE_CASE_AT_A_TIME SOURCES security_test.cpp LIBS teleop::dds teleop::test_scratch_dir)
 target_compile_definitions(dds_security_test PRIVATE
   TELEOP_PKI_TOOL="${PROJECT_SOURCE_DIR}/deploy/security/teleop-pki.sh")
 # Field by field, the wire -> message checks (the private conversions, without DDS).

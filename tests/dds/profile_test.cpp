@@ -19,6 +19,7 @@
 #include <memory>
 #include <string>
 
+#include "scratch_dir.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/dds/topics.hpp"
 
@@ -27,13 +28,6 @@ namespace {
 
 namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
-
-std::filesystem::path WriteTemp(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("teleop_dds_" + std::to_string(getpid()) + "_" + name);
-  std::ofstream{path} << text;
-  return path;
-}
 
 std::string SetupMessage(const ParticipantOptions& options) {
   try {
@@ -45,17 +39,17 @@ std::string SetupMessage(const ParticipantOptions& options) {
 }
 
 TEST(Profiles, BrokenFileIsAStartupErrorNamingTheFile) {
-  const auto path = WriteTemp("broken.xml",
-                              "<?xml version=\"1.0\"?>\n<dds><profiles>\n"
-                              "<participant profile_name=\"loopback\"><rtps>"
-                              "<interfaceWhitelist/></rtps></participant>\n");
+  const test::ScratchDir dir{"teleop_dds_profile"};
+  const auto path = dir / "broken.xml";
+  std::ofstream{path} << "<?xml version=\"1.0\"?>\n<dds><profiles>\n"
+                         "<participant profile_name=\"loopback\"><rtps>"
+                         "<interfaceWhitelist/></rtps></participant>\n";
   ParticipantOptions options;
   options.profiles_file = path;
   options.domain_id = 132;
   const std::string message = SetupMessage(options);
   EXPECT_NE(message.find(path.string()), std::string::npos) << message;
   EXPECT_NE(message.find("not a valid"), std::string::npos) << message;
-  std::filesystem::remove(path);
 }
 
 TEST(Profiles, MissingFileIsAStartupError) {

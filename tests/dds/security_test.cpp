@@ -10,8 +10,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 
+#include "scratch_dir.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/dds/reader.hpp"
 #include "teleop/dds/writer.hpp"
@@ -31,13 +33,12 @@ int Shell(const std::string& command) {
 class Security : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    char pattern[] = "/tmp/teleop_security_test.XXXXXX";
-    ASSERT_NE(mkdtemp(pattern), nullptr);
-    root_ = pattern;
+    scratch_ = std::make_unique<test::ScratchDir>("teleop_security_test");
+    root_ = scratch_->Path();
     ASSERT_EQ(Shell(Tool(site()) + " init --domain 150 > " + (root_ / "pki.log").string()), 0);
     ASSERT_EQ(Shell(Tool(other()) + " init --domain 150 > /dev/null"), 0);
   }
-  static void TearDownTestSuite() { fs::remove_all(root_); }
+  static void TearDownTestSuite() { scratch_.reset(); }
 
   static std::string Tool(const fs::path& dir) {
     return std::string{TELEOP_PKI_TOOL} + " --dir " + dir.string();
@@ -74,6 +75,7 @@ class Security : public ::testing::Test {
     }
   }
 
+  static inline std::unique_ptr<test::ScratchDir> scratch_;
   static inline fs::path root_;
 };
 

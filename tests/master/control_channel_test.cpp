@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "scratch_dir.hpp"
 #include "control_channel.hpp"
 
 namespace teleop::master {
@@ -53,13 +54,9 @@ TEST(ControlReply, RoundTripsAndRejectsMalformedAnswers) {
   EXPECT_FALSE(ParseControlReply("maybe").has_value());
 }
 
-std::filesystem::path TempSocket(const char* name) {
-  return std::filesystem::temp_directory_path() /
-         ("teleop-control-" + std::to_string(::getpid()) + "-" + name + ".sock");
-}
-
 TEST(ControlServer, AnswersEachCommandWithTheHandlersWord) {
-  const std::filesystem::path path = TempSocket("answers");
+  const test::ScratchDir folder{"teleop_control"};
+  const std::filesystem::path path = folder / "answers.sock";
   int engaged = 0;
   {
     ControlServer server{path, [&engaged](ControlCommand command)
@@ -87,7 +84,8 @@ TEST(ControlServer, AnswersEachCommandWithTheHandlersWord) {
 }
 
 TEST(ControlServer, NoDriveListeningIsAClearError) {
-  const std::filesystem::path path = TempSocket("nobody");
+  const test::ScratchDir folder{"teleop_control"};
+  const std::filesystem::path path = folder / "nobody.sock";
   const auto answer = SendControlCommand(path, ControlCommand::kEstopEngage);
   ASSERT_FALSE(answer.has_value());
   EXPECT_NE(answer.error().find("no teleop-master drive is running"), std::string::npos)
@@ -95,7 +93,8 @@ TEST(ControlServer, NoDriveListeningIsAClearError) {
 }
 
 TEST(ControlServer, AStaleSocketFileIsReplaced) {
-  const std::filesystem::path path = TempSocket("stale");
+  const test::ScratchDir folder{"teleop_control"};
+  const std::filesystem::path path = folder / "stale.sock";
   // A drive killed by SIGKILL leaves its bound file behind with no one receiving on it.
   const int fd = ::socket(AF_UNIX, SOCK_DGRAM, 0);
   ASSERT_GE(fd, 0);

@@ -20,6 +20,7 @@
 
 #include <gtest/gtest.h>
 
+#include "scratch_dir.hpp"
 #include "drive_process_support.hpp"
 #include "fake_iio_sysfs.hpp"
 #include "sample_messages.hpp"
@@ -45,12 +46,6 @@ constexpr std::uint32_t kVehicleId = 4;
 constexpr std::uint32_t kPlatformId = 6;
 
 using drive_test::Loopback;
-
-std::string SocketPath(const std::string& name) {
-  return (fs::temp_directory_path() /
-          ("teleop-" + name + "-" + std::to_string(::getpid()) + ".sock"))
-      .string();
-}
 
 using Answer = drive_test::TerminalResult;
 Answer Send(const std::string& command, const std::string& socket) {
@@ -116,7 +111,8 @@ class Watch {
 // exits 0, and the log says so.
 TEST(DrivePlatformWord, ThePlatformMovesOnlyOnTheOperatorsWord) {
   const PlatformConfig config = LoadPlatformConfig(TELEOP_DEFAULT_PLATFORM_CONFIG);
-  const std::string socket = SocketPath("drive-word");
+  const test::ScratchDir folder{"teleop_drive_word"};
+  const std::string socket = (folder / "master.sock").string();
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--config",
                           TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "40", "--vehicle-id",
                           std::to_string(kVehicleId), "--platform-id", std::to_string(kPlatformId),
@@ -253,8 +249,8 @@ fs::path WriteIioHardware(const fs::path& dir, const fs::path& sysfs_root) {
 TEST(DrivePlatformWord, OnIioPotentiometersItHomesFromTheirReadings) {
   const PlatformConfig config = LoadPlatformConfig(TELEOP_DEFAULT_PLATFORM_CONFIG);
   hw::test_support::FakeIio iio;
-  const hw::test_support::TempDir dir;
-  const fs::path hardware = WriteIioHardware(dir.path(), iio.root());
+  const test::ScratchDir dir{"teleop_drive_iio"};
+  const fs::path hardware = WriteIioHardware(dir.Path(), iio.root());
   kinematics::PoseVector read_pose = config.home;
   read_pose[2] -= 0.03;
   read_pose[3] += 2.0 * std::numbers::pi / 180.0;
@@ -265,7 +261,8 @@ TEST(DrivePlatformWord, OnIioPotentiometersItHomesFromTheirReadings) {
     const double volts = 0.165 + (lengths.lengths_m[leg] - 0.65) / 0.3 * (3.135 - 0.165);
     iio.SetRaw(leg, std::lround(volts * 1000.0 / 0.8056640625));
   }
-  const std::string socket = SocketPath("drive-iio");
+  const test::ScratchDir folder{"teleop_drive_iio"};
+  const std::string socket = (folder / "master.sock").string();
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--config",
                           TELEOP_DEFAULT_PLATFORM_CONFIG, "--hardware", hardware.string(),
                           "--domain", "41", "--vehicle-id", std::to_string(kVehicleId),
@@ -311,8 +308,8 @@ TEST(DrivePlatformWord, OnIioPotentiometersItHomesFromTheirReadings) {
 // before anything moves.
 TEST(DrivePlatformWord, ABadHardwareFileIsBadSetupNamingFileLineAndKey) {
   const hw::test_support::FakeIio iio;
-  const hw::test_support::TempDir dir;
-  const fs::path good = WriteIioHardware(dir.path(), iio.root());
+  const test::ScratchDir dir{"teleop_drive_iio"};
+  const fs::path good = WriteIioHardware(dir.Path(), iio.root());
   std::stringstream text;
   text << std::ifstream{good}.rdbuf();
   struct Case {
@@ -334,7 +331,7 @@ TEST(DrivePlatformWord, ABadHardwareFileIsBadSetupNamingFileLineAndKey) {
     const std::size_t at = yaml.find(c.from);
     ASSERT_NE(at, std::string::npos) << c.from;
     yaml.replace(at, c.from.size(), c.to);
-    const fs::path path = dir.path() / "bad_hardware.yaml";
+    const fs::path path = dir.Path() / "bad_hardware.yaml";
     std::ofstream{path} << yaml;
     test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
                             TELEOP_DEFAULT_PLATFORM_CONFIG, "--hardware", path.string(),
@@ -359,9 +356,9 @@ TEST(DrivePlatformWord, ABadHardwareFileIsBadSetupNamingFileLineAndKey) {
             std::string::npos)
       << ideal.Err();
   test::Subprocess missing{{TELEOP_MASTER_BINARY, "drive", "--hardware",
-                            (dir.path() / "none.yaml").string(), "--control-socket", "none"}};
+                            (dir.Path() / "none.yaml").string(), "--control-socket", "none"}};
   EXPECT_EQ(missing.Wait(30s).value_or(-1), 2) << missing.Err();
-  EXPECT_NE(missing.Err().find((dir.path() / "none.yaml").string()), std::string::npos)
+  EXPECT_NE(missing.Err().find((dir.Path() / "none.yaml").string()), std::string::npos)
       << missing.Err();
 }
 

@@ -20,26 +20,20 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "scratch_dir.hpp"
 #include "drive_record.hpp"
 #include "teleop/master/platform_config.hpp"
 
 namespace teleop::master {
 namespace {
 
-// A fresh folder under the test's temporary directory, removed afterwards.
+// A fresh folder of the test's own, removed afterwards.
 class DriveRecordTest : public ::testing::Test {
  protected:
-  DriveRecordTest()
-      : root_(std::filesystem::temp_directory_path() /
-              ("drive_record_test_" + std::to_string(::getpid()) + "_" +
-               ::testing::UnitTest::GetInstance()->current_test_info()->name())),
-        config_(LoadPlatformConfig(TELEOP_DEFAULT_PLATFORM_CONFIG)) {
-    std::filesystem::remove_all(root_);
-    std::filesystem::create_directories(root_);
-  }
-  ~DriveRecordTest() override { std::filesystem::remove_all(root_); }
+  DriveRecordTest() : config_(LoadPlatformConfig(TELEOP_DEFAULT_PLATFORM_CONFIG)) {}
 
-  std::filesystem::path root_;
+  test::ScratchDir scratch_{"drive_record_test"};
+  const std::filesystem::path& root_ = scratch_.Path();
   PlatformConfig config_;
   std::ostringstream log_;
 };

@@ -24,6 +24,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "scratch_dir.hpp"
 #include "drive_command.hpp"
 #include "drive_process_support.hpp"
 #include "fake_input_device.hpp"
@@ -243,24 +244,6 @@ TEST(DriveBinary, AMissingProfilesFileExitsNonZeroWithAClearMessage) {
   EXPECT_NE(drive.Err().find("does not exist"), std::string::npos) << drive.Err();
 }
 
-// A run folder of its own under the temporary directory, removed afterwards.
-class RunFolder {
- public:
-  explicit RunFolder(const std::string& name)
-      : path_(std::filesystem::temp_directory_path() /
-              ("drive_test_" + name + "_" + std::to_string(::getpid()))) {
-    std::filesystem::remove_all(path_);
-  }
-  ~RunFolder() { std::filesystem::remove_all(path_); }
-  RunFolder(const RunFolder&) = delete;
-  RunFolder& operator=(const RunFolder&) = delete;
-  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
-  [[nodiscard]] std::string str() const { return path_.string(); }
-
- private:
-  std::filesystem::path path_;
-};
-
 nlohmann::json ReadSummary(const std::filesystem::path& dir) {
   std::ifstream in(dir / "master_summary.json");
   return nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
@@ -288,11 +271,11 @@ bool FifoPermitted(int priority) {
 // stops its operator, parks and exits 3; master_summary.json says "vehicle_lost".
 TEST(DriveProcess, ParksAndExitsThreeWhenTheVehicleIsLost) {
   constexpr std::uint32_t kDomain = 211;
-  const RunFolder out{"vehicle_lost"};
+  const test::ScratchDir out{"drive_test_vehicle_lost"};
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
                           TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", std::to_string(kDomain),
                           "--vehicle-id", std::to_string(kVehicleId), "--driver-scenario",
-                          DemoScenario(), "--out", out.str()}};  // the default 2 s bound
+                          DemoScenario(), "--out", out.Path().string()}};  // the default 2 s bound
   test::Subprocess vehicle{{TELEOP_TEST_PUBLISHER, "--topic", "vehicle_state", "--domain",
                             std::to_string(kDomain), "--key", std::to_string(kVehicleId),
                             "--rate", "100"}};
@@ -318,7 +301,7 @@ TEST(DriveProcess, ParksAndExitsThreeWhenTheVehicleIsLost) {
   // The parking comes after the loss, not before it.
   EXPECT_LT(drive.Out().find("vehicle lost:"), drive.Out().rfind("drive: parked")) << drive.Out();
 
-  const nlohmann::json summary = ReadSummary(out.path());
+  const nlohmann::json summary = ReadSummary(out.Path());
   ASSERT_TRUE(summary.is_object()) << drive.Out() << drive.Err();
   EXPECT_EQ(summary["end_reason"], "vehicle_lost");
   EXPECT_EQ(summary["parked_at_end"], true);
@@ -348,10 +331,10 @@ TEST(DriveProcess, ParksAndExitsThreeWhenTheVehicleIsLost) {
 // short the vehicle-loss bound; after the duration it parks, exits 0 and leaves its run
 // folder: the CSV, the summary and the three plots.
 TEST(DriveBinary, WritesTheRunFolderAndWaitsEngagedWithoutAVehicle) {
-  const RunFolder out{"run_folder"};
+  const test::ScratchDir out{"drive_test_run_folder"};
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
                           TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "212", "--duration", "4",
-                          "--park-after-vehicle-loss", "0.5", "--out", out.str()}};
+                          "--park-after-vehicle-loss", "0.5", "--out", out.Path().string()}};
   const std::optional<int> code = drive.Wait(60s);
   ASSERT_TRUE(code.has_value()) << drive.Out() << drive.Err();
   EXPECT_EQ(*code, 0) << drive.Out() << drive.Err();
@@ -359,9 +342,9 @@ TEST(DriveBinary, WritesTheRunFolderAndWaitsEngagedWithoutAVehicle) {
   EXPECT_NE(drive.Out().find("tracking error (commanded vs encoder pose, engaged)"),
             std::string::npos)
       << drive.Out();
-  EXPECT_NE(drive.Out().find("run folder: " + out.str()), std::string::npos) << drive.Out();
+  EXPECT_NE(drive.Out().find("run folder: " + out.Path().string()), std::string::npos) << drive.Out();
 
-  const nlohmann::json summary = ReadSummary(out.path());
+  const nlohmann::json summary = ReadSummary(out.Path());
   ASSERT_TRUE(summary.is_object()) << drive.Out() << drive.Err();
   EXPECT_EQ(summary["end_reason"], "duration");
   EXPECT_EQ(summary["parked_at_end"], true);
@@ -370,23 +353,23 @@ TEST(DriveBinary, WritesTheRunFolderAndWaitsEngagedWithoutAVehicle) {
   // Engaged at home, the encoders follow to well within a millimetre.
   EXPECT_LT(summary["tracking_error_max_mm"].get<double>(), 1.0);
 
-  std::ifstream csv(out.path() / "platform.csv");
+  std::ifstream csv(out.Path() / "platform.csv");
   const std::string text{std::istreambuf_iterator<char>(csv), std::istreambuf_iterator<char>()};
   EXPECT_EQ(text.rfind("t_s,unix_time_s,mode,latched_faults,cue_fresh,", 0), 0U);
   EXPECT_NE(text.find(",engaged,"), std::string::npos);
   EXPECT_GT(std::count(text.begin(), text.end(), '\n'), 50);
   for (const char* png : {"cue_and_pose.png", "leg_lengths.png", "tracking_error.png"}) {
-    EXPECT_TRUE(std::filesystem::exists(out.path() / png)) << png;
+    EXPECT_TRUE(std::filesystem::exists(out.Path() / png)) << png;
   }
 }
 
 // An unwritable run folder and an out-of-range vehicle-loss bound are bad setup: exit 2 with a
 // message naming it, before the platform moves (no mode is logged).
 TEST(DriveBinary, AnUnwritableRunFolderFailsBeforeAnythingMoves) {
-  const RunFolder out{"setup_errors"};
-  std::filesystem::create_directories(out.path());
-  std::ofstream{out.path() / "a_file"} << "x";
-  const std::string unwritable = (out.path() / "a_file" / "run").string();
+  const test::ScratchDir out{"drive_test_setup_errors"};
+  std::filesystem::create_directories(out.Path());
+  std::ofstream{out.Path() / "a_file"} << "x";
+  const std::string unwritable = (out.Path() / "a_file" / "run").string();
   struct Case {
     std::vector<std::string> arguments;
     std::string message;
@@ -407,20 +390,20 @@ TEST(DriveBinary, AnUnwritableRunFolderFailsBeforeAnythingMoves) {
     EXPECT_NE(drive.Err().find(c.message), std::string::npos) << drive.Err();
     EXPECT_EQ(drive.Out().find("homing"), std::string::npos) << drive.Out();
   }
-  EXPECT_FALSE(std::filesystem::exists(out.path() / "run"));
+  EXPECT_FALSE(std::filesystem::exists(out.Path() / "run"));
 }
 
 // Without gnuplot a drive still records: it says at the start that the plots will be skipped,
 // drives, writes the CSV, the summary and the plot script and names the folder; a
 // second drive with the same --out keeps the first folder and writes a new one beside it.
 TEST(DriveBinary, AMissingGnuplotSkipsThePlotsAndARestartKeepsThePreviousFolder) {
-  const RunFolder out{"no_gnuplot"};
-  std::filesystem::create_directories(out.path());
-  const std::string run = (out.path() / "run").string();
+  const test::ScratchDir out{"drive_test_no_gnuplot"};
+  std::filesystem::create_directories(out.Path());
+  const std::string run = (out.Path() / "run").string();
   const auto drive_once = [&] {
     test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--config",
                             TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "62", "--duration", "1",
-                            "--control-socket", (out.path() / "master.sock").string(), "--out",
+                            "--control-socket", (out.Path() / "master.sock").string(), "--out",
                             run, "--gnuplot", "/nonexistent/gnuplot"}};
     const std::optional<int> code = drive.Wait(60s);
     EXPECT_TRUE(code.has_value()) << drive.Out() << drive.Err();
@@ -441,17 +424,17 @@ TEST(DriveBinary, AMissingGnuplotSkipsThePlotsAndARestartKeepsThePreviousFolder)
             std::string::npos)
       << first;
   for (const char* file : {"platform.csv", "master_summary.json", "plots.gp"}) {
-    EXPECT_TRUE(std::filesystem::exists(out.path() / "run" / file)) << file;
+    EXPECT_TRUE(std::filesystem::exists(out.Path() / "run" / file)) << file;
   }
-  EXPECT_FALSE(std::filesystem::exists(out.path() / "run" / "leg_lengths.png"));
-  const auto first_csv_size = std::filesystem::file_size(out.path() / "run" / "platform.csv");
+  EXPECT_FALSE(std::filesystem::exists(out.Path() / "run" / "leg_lengths.png"));
+  const auto first_csv_size = std::filesystem::file_size(out.Path() / "run" / "platform.csv");
 
   const std::string second = drive_once();
   EXPECT_NE(second.find("run folder " + run + " exists: writing " + run + "-"), std::string::npos)
       << second;
-  EXPECT_EQ(std::filesystem::file_size(out.path() / "run" / "platform.csv"), first_csv_size);
+  EXPECT_EQ(std::filesystem::file_size(out.Path() / "run" / "platform.csv"), first_csv_size);
   int folders = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(out.path())) {
+  for (const auto& entry : std::filesystem::directory_iterator(out.Path())) {
     if (entry.is_directory() && entry.path().filename().string().rfind("run", 0) == 0) {
       ++folders;
       EXPECT_TRUE(std::filesystem::exists(entry.path() / "master_summary.json")) << entry.path();
@@ -476,9 +459,9 @@ TEST(DriveBinary, HelpDocumentsTheExitStatuses) {
 // writer closes: end of file, as an unplugged wheel gives ENODEV) the samples become the safe
 // stop at once and the master says so.
 TEST(DriveBinary, TheOperatorsWheelDrivesAndItsUnplugIsTheSafeStop) {
-  const hw::test_support::TempDir dir;
-  hw::test_support::FakeDevice wheel{dir.path() / "event-wheel"};
-  const std::filesystem::path mapping = dir.path() / "operator.yaml";
+  const test::ScratchDir dir{"teleop_drive_input"};
+  hw::test_support::FakeDevice wheel{dir.Path() / "event-wheel"};
+  const std::filesystem::path mapping = dir.Path() / "operator.yaml";
   std::ofstream{mapping} << "devices:\n  device_1: {path: \"" << wheel.path().string()
                          << "\"}\n"
                             "axes:\n"
@@ -593,9 +576,8 @@ using drive_test::TerminalResult;
 // 100 Hz samples). With the drive gone, a command is a clear error with exit 3.
 TEST(DriveBinary, TheTerminalsEmergencyStopAndResetReachTheVehicleTopics) {
   constexpr std::uint32_t kDomain = 182;
-  const std::string socket = (std::filesystem::temp_directory_path() /
-                              ("teleop-drive-estop-" + std::to_string(::getpid()) + ".sock"))
-                                 .string();
+  const test::ScratchDir folder{"teleop_drive_estop"};
+  const std::string socket = (folder / "master.sock").string();
   dds::Participant participant{Loopback(kDomain, "drive-estop-test")};
   dds::ReaderOptions options;
   options.key = 1;  // the drive's default vehicle id

@@ -20,6 +20,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "scratch_dir.hpp"
 #include "analyze_command.hpp"
 #include "dynamics_command.hpp"
 #include "teleop/dynamics/inverse_dynamics.hpp"
@@ -174,16 +175,8 @@ TEST(DynamicsCommand, MalformedLinesGetOneErrorEachAndProcessingGoesOn) {
 
 class AnalyzeCommandTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("teleop-analyze-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
   std::string Run(AnalyzeOptions options, int& status) {
-    options.output_dir = dir_;
+    options.output_dir = dir_.Path();
     std::ostringstream out;
     status = RunAnalyzeCommand(Config(), options, out);
     return out.str();
@@ -205,7 +198,7 @@ class AnalyzeCommandTest : public ::testing::Test {
     return rows;
   }
 
-  std::filesystem::path dir_;
+  test::ScratchDir dir_{"teleop_analyze"};
 };
 
 TEST_F(AnalyzeCommandTest, DrivesThatCannotFollowSayNoInTheStatus) {
@@ -337,8 +330,8 @@ TEST_F(AnalyzeCommandTest, UnknownMotionIsASetupError) {
 
 // Runs `teleop-master <arguments>` through the shell with `input` on stdin.
 int RunBinary(const std::string& arguments, const std::string& input, std::string& output) {
-  const std::filesystem::path in_path = std::filesystem::temp_directory_path() /
-                                        ("teleop-dyn-in-" + std::to_string(::getpid()));
+  const test::ScratchDir dir{"teleop_dyn_in"};
+  const std::filesystem::path in_path = dir / "in.jsonl";
   std::ofstream(in_path) << input;
   const std::string command = std::string{TELEOP_MASTER_BINARY} + " " + arguments + " < " +
                               in_path.string() + " 2>&1";
@@ -353,7 +346,6 @@ int RunBinary(const std::string& arguments, const std::string& input, std::strin
     output += buffer.data();
   }
   const int status = ::pclose(pipe);
-  std::filesystem::remove(in_path);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -375,18 +367,18 @@ TEST(DynamicsBinary, KinematicsDynamicsAnswersLineByLine) {
 TEST_F(AnalyzeCommandTest, BinaryWritesTheTableAndTheCsv) {
   std::string output;
   const int status = RunBinary("analyze --motion y-sine --cycles 0.5 --gnuplot '' --out " +
-                                   dir_.string(),
+                                   dir_.Path().string(),
                                "", output);
   EXPECT_EQ(status, 0) << output;
   EXPECT_NE(output.find("can follow"), std::string::npos) << output;
   EXPECT_TRUE(std::filesystem::exists(dir_ / "summary.csv"));
   EXPECT_TRUE(std::filesystem::exists(dir_ / "y-sine.csv"));
-  EXPECT_EQ(RunBinary("analyze --motion figure-eight --out " + dir_.string(), "", output), 2)
+  EXPECT_EQ(RunBinary("analyze --motion figure-eight --out " + dir_.Path().string(), "", output), 2)
       << output;
   EXPECT_NE(output.find("unknown motion"), std::string::npos) << output;
   // The table on a full standard output is lost: the output status (the message, on a
   // standard error that RunBinary sends the same way, is asserted by tests/system/outputs_test.sh).
-  EXPECT_EQ(RunBinary("analyze --motion y-sine --cycles 0.5 --gnuplot '' --out " + dir_.string() +
+  EXPECT_EQ(RunBinary("analyze --motion y-sine --cycles 0.5 --gnuplot '' --out " + dir_.Path().string() +
                           " > /dev/full",
                       "", output),
             6)

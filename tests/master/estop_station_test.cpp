@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "scratch_dir.hpp"
 #include "fake_input_device.hpp"
 #include "subprocess.hpp"
 #include "teleop/dds/participant.hpp"
@@ -26,7 +27,6 @@ namespace {
 using namespace std::chrono_literals;
 namespace m = teleop::messages;
 using hw::test_support::FakeDevice;
-using hw::test_support::TempDir;
 
 constexpr std::uint32_t kDomain = 183;
 constexpr std::uint32_t kVehicleId = 4;
@@ -80,8 +80,8 @@ class StationWord {
 // of the engage button engages its stop on the topic, the release button releases it, and the
 // device unplugged engages it again and refuses a release until the device is back.
 TEST(EstopStation, ItsButtonsEngageAndReleaseAndALostDeviceEngages) {
-  const TempDir dir;
-  FakeDevice device{dir.path() / "event0"};
+  const test::ScratchDir dir{"teleop_estop_station"};
+  FakeDevice device{dir.Path() / "event0"};
   const std::string node = device.path().string();
   StationWord word{"bench-buttons"};
   test::Subprocess station{{TELEOP_ESTOP_BINARY, "--domain", std::to_string(kDomain),

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <string>
 
+#include "scratch_dir.hpp"
 #include "fake_input_device.hpp"
 
 namespace teleop::master::hw::test_support {
@@ -29,16 +30,16 @@ class FakeIio {
       SetRaw(i, 2048);
     }
   }
-  [[nodiscard]] fs::path root() const { return dir_.path(); }
+  [[nodiscard]] fs::path root() const { return dir_.Path(); }
   [[nodiscard]] fs::path Device(int i) const {
-    return dir_.path() / ("iio:device" + std::to_string(i));
+    return dir_.Path() / ("iio:device" + std::to_string(i));
   }
   void SetRaw(int i, long raw, const std::string& channel = "in_voltage_raw") const {
     WriteFile(Device(i) / channel, std::to_string(raw) + "\n");
   }
 
  private:
-  TempDir dir_;
+  test::ScratchDir dir_{"teleop_iio"};
 };
 
 }  // namespace teleop::master::hw::test_support

@@ -1,5 +1,5 @@
 #pragma once
-// For the tests of the operator's evdev input: a private temporary directory, and a FIFO that
+// For the tests of the operator's evdev input: a FIFO that
 // stands in for an /dev/input/event* node (EvdevOperatorInput opens it by path and reads
 // `struct input_event` records from it as from a real node; with the raw ranges given in the
 // mapping it needs no ioctl).
@@ -19,30 +19,11 @@
 #include <system_error>
 #include <utility>
 
+#include "scratch_dir.hpp"
+
 namespace teleop::master::hw::test_support {
 
 namespace fs = std::filesystem;
-
-// A private directory for the FIFOs of one test.
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "teleop_opi_XXXXXX").string();
-    const char* made = ::mkdtemp(pattern.data());
-    if (made == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = made;
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  [[nodiscard]] const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 // The writing end of a FIFO that stands in for an evdev node. It is opened O_RDWR so that it
 // never blocks and the reader never sees end of file until Unplug() closes it.

@@ -15,6 +15,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "scratch_dir.hpp"
+
 namespace {
 
 struct RunResult {
@@ -25,9 +27,7 @@ struct RunResult {
 
 // Runs the master with `arguments`, feeding `input` on stdin.
 RunResult RunMaster(const std::string& arguments, const std::string& input) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("teleop-cli-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const teleop::test::ScratchDir dir{"teleop_cli"};
   const auto in_path = dir / "in.jsonl";
   const auto err_path = dir / "err.txt";
   std::ofstream(in_path) << input;
@@ -54,7 +54,6 @@ RunResult RunMaster(const std::string& arguments, const std::string& input) {
   std::ostringstream err_text;
   err_text << err.rdbuf();
   result.stderr_text = err_text.str();
-  std::filesystem::remove_all(dir);
   return result;
 }
 

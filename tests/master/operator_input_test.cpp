@@ -22,6 +22,7 @@
 #include <string>
 #include <utility>
 
+#include "scratch_dir.hpp"
 #include "allocation_counter.hpp"
 #include "fake_input_device.hpp"
 
@@ -35,7 +36,6 @@ namespace {
 namespace fs = std::filesystem;
 using messages::Gear;
 using test_support::FakeDevice;
-using test_support::TempDir;
 
 constexpr std::uint16_t kEnableButton = BTN_TRIGGER;
 constexpr std::uint16_t kStopButton = BTN_THUMB;
@@ -72,7 +72,7 @@ std::string OneDeviceYaml(const fs::path& path, const std::string& extra_buttons
 
 class EvdevTest : public ::testing::Test {
  protected:
-  EvdevTest() : device_{dir_.path() / "event0"} {}
+  EvdevTest() : device_{dir_.Path() / "event0"} {}
 
   EvdevOperatorInput MakeInput(const std::string& extra_buttons = "") {
     return EvdevOperatorInput{ParseOperatorInputConfig(OneDeviceYaml(device_.path(), extra_buttons),
@@ -85,7 +85,7 @@ class EvdevTest : public ::testing::Test {
     return result.value_or(messages::DriverControls{});
   }
 
-  TempDir dir_;
+  test::ScratchDir dir_{"teleop_opi"};
   FakeDevice device_;
   double now_s_ = 100.0;
 };
@@ -369,8 +369,8 @@ TEST_F(EvdevTest, PollAllocatesNothingWhileReadingLosingAndReopeningByPath) {
 }
 
 TEST(EvdevOperatorInput, ANonexistentDeviceIsLostFromTheStartNotAConstructionError) {
-  TempDir dir;
-  const fs::path missing = dir.path() / "no_such_event";
+  test::ScratchDir dir{"teleop_opi"};
+  const fs::path missing = dir.Path() / "no_such_event";
   const OperatorInputConfig config = ParseOperatorInputConfig(OneDeviceYaml(missing), "t.yaml");
   EvdevOperatorInput input{config, 0.0};
   const InputResult result = input.Poll(0.01);
@@ -384,8 +384,8 @@ TEST(EvdevOperatorInput, ANonexistentDeviceIsLostFromTheStartNotAConstructionErr
 
 TEST(EvdevOperatorInput, AReadErrorIsDeviceLost) {
   // A directory opens read-only but every read fails (EISDIR): a device whose reads fail.
-  TempDir dir;
-  const OperatorInputConfig config = ParseOperatorInputConfig(OneDeviceYaml(dir.path()), "t.yaml");
+  test::ScratchDir dir{"teleop_opi"};
+  const OperatorInputConfig config = ParseOperatorInputConfig(OneDeviceYaml(dir.Path()), "t.yaml");
   EvdevOperatorInput input{config, 0.0};
   ASSERT_TRUE(input.DeviceStatus(0).open);
   EXPECT_FALSE(input.Poll(0.01).has_value());
@@ -394,8 +394,8 @@ TEST(EvdevOperatorInput, AReadErrorIsDeviceLost) {
 }
 
 TEST(EvdevOperatorInput, ARangeLeftToADeviceThatCannotReportItMeansNotOpened) {
-  TempDir dir;
-  FakeDevice device{dir.path() / "event0"};
+  test::ScratchDir dir{"teleop_opi"};
+  FakeDevice device{dir.Path() / "event0"};
   const OperatorInputConfig config =
       ParseOperatorInputConfig(OneDeviceYaml(device.path(), "", ""), "t.yaml");
   EXPECT_FALSE(config.steering.raw_min.has_value());
@@ -405,9 +405,9 @@ TEST(EvdevOperatorInput, ARangeLeftToADeviceThatCannotReportItMeansNotOpened) {
 }
 
 TEST(EvdevOperatorInput, LosingOneOfTwoDevicesLosesTheControls) {
-  TempDir dir;
-  FakeDevice wheel{dir.path() / "event0"};
-  FakeDevice pedals{dir.path() / "event1"};
+  test::ScratchDir dir{"teleop_opi"};
+  FakeDevice wheel{dir.Path() / "event0"};
+  FakeDevice pedals{dir.Path() / "event1"};
   std::string yaml = OneDeviceYaml(wheel.path());
   yaml.replace(yaml.find("axes:"), 0, "  device_2: {path: \"" + pedals.path().string() + "\"}\n");
   const std::string on_wheel = "throttle: {device: 1";
@@ -428,8 +428,8 @@ TEST(EvdevOperatorInput, LosingOneOfTwoDevicesLosesTheControls) {
 }
 
 TEST(EvdevOperatorInput, MovingTransfersTheDevicesAndTheDestructorClosesThem) {
-  TempDir dir;
-  FakeDevice device{dir.path() / "event0"};
+  test::ScratchDir dir{"teleop_opi"};
+  FakeDevice device{dir.Path() / "event0"};
   const OperatorInputConfig config = ParseOperatorInputConfig(OneDeviceYaml(device.path()), "t");
   const auto open_fds = [] {
     std::size_t n = 0;
@@ -465,8 +465,8 @@ TEST(OperatorInputConfig, TheShippedFileLoadsWithoutAnyDevice) {
   EXPECT_DOUBLE_EQ(config.reopen_interval_s, 0.5);
   // By name, in a directory without devices: lost, no exception.
   OperatorInputConfig here = config;
-  TempDir dir;
-  here.search_directory = dir.path();
+  test::ScratchDir dir{"teleop_opi"};
+  here.search_directory = dir.Path();
   EvdevOperatorInput input{here, 0.0};
   EXPECT_FALSE(input.Poll(0.0).has_value());
   EXPECT_EQ(input.DeviceStatus(0).last_errno, ENODEV);

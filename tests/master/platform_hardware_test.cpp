@@ -1,5 +1,6 @@
 // hardware.yaml: the shipped file is the simulated platform; every CANopen setting is checked
 // against its bound with the file, line and key named.
+#include "scratch_dir.hpp"
 #include "teleop/master/platform_hardware.hpp"
 
 #include <unistd.h>
@@ -160,8 +161,8 @@ TEST(PlatformHardwareConfig, TheIioBlockIsRequiredWithIioPotentiometers) {
 }
 
 TEST(PlatformHardwareConfig, AWrongIioFileIsAnErrorNamingThatFileItsLineAndKey) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path();
-  const std::filesystem::path iio = dir / ("teleop_hw_iio_" + std::to_string(::getpid()) + ".yaml");
+  const test::ScratchDir dir{"teleop_hw_iio"};
+  const std::filesystem::path iio = dir / "potentiometers_iio.yaml";
   {
     std::ifstream shipped(ShippedFolder() / "potentiometers_iio.yaml");
     std::ostringstream body;
@@ -174,7 +175,6 @@ TEST(PlatformHardwareConfig, AWrongIioFileIsAnErrorNamingThatFileItsLineAndKey) 
       Mutated("config_file: potentiometers_iio.yaml", "config_file: " + iio.string());
   text.replace(text.find("potentiometers: simulated "), 26, "potentiometers: iio ");
   const ConfigError error = ErrorOf(text);
-  std::filesystem::remove(iio);
   EXPECT_EQ(error.key(), "potentiometers_iio.frozen_min_reads") << error.what();
   EXPECT_NE(std::string(error.what()).find(iio.string()), std::string::npos) << error.what();
   EXPECT_GT(error.line(), 0);

@@ -45,7 +45,7 @@ add_test(NAME slave.scenario_options
 # teleop-slave --summary through the real binary (its simulated vehicle, no DDS).
 teleop_add_gtest(slave_summary_tests
   SOURCES slave_summary_test.cpp
-  LIBS teleop::can nlohmann_json::nlohmann_json)
+  LIBS teleop::can nlohmann_json::nlohmann_json teleop::test_scratch_dir)
 target_compile_definitions(slave_summary_tests PRIVATE
   TELEOP_SLAVE_BINARY="$<TARGET_FILE:teleop-slave>")
 add_dependencies(slave_summary_tests teleop-slave)

@@ -23,6 +23,7 @@
 #include <regex>
 #include <set>
 
+#include "scratch_dir.hpp"
 #include "teleop/can/vehicle_protocol.hpp"
 
 extern char** environ;
@@ -55,19 +56,17 @@ int RunSlave(std::vector<std::string> args) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-// A fresh folder for the test `name` holding the scenario above as summary.yaml.
-std::filesystem::path FolderWithScenario(const std::string& name) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  std::ofstream(dir / "summary.yaml") << kScenario;
-  return dir;
+// `folder`, once it holds the scenario above as summary.yaml.
+const std::filesystem::path& WithScenario(const teleop::test::ScratchDir& folder) {
+  std::ofstream(folder / "summary.yaml") << kScenario;
+  return folder.Path();
 }
 
 // Runs the scenario for 4.5 s with the extra options (a link loss, a fault) and returns the
 // --summary JSON; `name` keeps the test's files apart.
 nlohmann::json SummaryOfShortRun(const std::string& name, std::vector<std::string> extra) {
-  const std::filesystem::path dir = FolderWithScenario(name);
+  const teleop::test::ScratchDir folder{name};
+  const std::filesystem::path dir = WithScenario(folder);
   const std::filesystem::path scenario = dir / "summary.yaml";
   const std::filesystem::path json = dir / "slave_summary.json";
   std::vector<std::string> args{TELEOP_SLAVE_BINARY, "--sim", "--scenario", scenario.string(),
@@ -77,7 +76,6 @@ nlohmann::json SummaryOfShortRun(const std::string& name, std::vector<std::strin
   EXPECT_EQ(RunSlave(args), 0);
   std::ifstream json_in(json);
   nlohmann::json summary = json_in.good() ? nlohmann::json::parse(json_in) : nlohmann::json{};
-  std::filesystem::remove_all(dir);
   return summary;
 }
 
@@ -90,7 +88,8 @@ std::vector<std::string> SplitCsv(const std::string& line) {
 }
 
 TEST(SlaveSummary, NamesTheObstacleAndTheEmergencyStopAndIntegratesTheSpeed) {
-  const std::filesystem::path dir = FolderWithScenario("slave_summary_test");
+  const teleop::test::ScratchDir folder{"slave_summary_test"};
+  const std::filesystem::path dir = WithScenario(folder);
   const std::filesystem::path scenario = dir / "summary.yaml";
   const std::filesystem::path csv = dir / "slave.csv";
   const std::filesystem::path json = dir / "slave_summary.json";
@@ -158,7 +157,6 @@ TEST(SlaveSummary, NamesTheObstacleAndTheEmergencyStopAndIntegratesTheSpeed) {
   EXPECT_EQ(latency["to_can_command_frame"]["samples"], latency["commands_accepted"]);
   EXPECT_GE(latency["to_can_command_frame"]["p50_ms"].get<double>(),
             latency["to_applying_cycle"]["p50_ms"].get<double>());
-  std::filesystem::remove_all(dir);
 }
 
 // The same drive, but the scripted driver falls silent at 3 s while the vehicle moves: one
@@ -241,7 +239,8 @@ std::size_t LineCount(const std::filesystem::path& path) {
 }
 
 TEST(SlaveLogs, TheCanLogHoldsEveryFrameInCandumpsFormatAndTheCsvTheWallClock) {
-  const std::filesystem::path dir = FolderWithScenario("slave_logs_test");
+  const teleop::test::ScratchDir folder{"slave_logs_test"};
+  const std::filesystem::path dir = WithScenario(folder);
   const std::filesystem::path scenario = dir / "summary.yaml";
   const std::filesystem::path csv = dir / "slave.csv";
   const std::filesystem::path can_log = dir / "bus.log";
@@ -329,7 +328,6 @@ TEST(SlaveLogs, TheCanLogHoldsEveryFrameInCandumpsFormatAndTheCsvTheWallClock) {
   }
   EXPECT_EQ(csv_files, 2U);
   EXPECT_EQ(log_files, 2U);
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
@@ -339,7 +337,8 @@ namespace {
 // A CAN log or CSV that cannot be created (a missing folder, a folder given as the file) is bad
 // setup: exit 2 before the run.
 TEST(SlaveLogs, AnOutputThatCannotBeCreatedIsASetupError) {
-  const std::filesystem::path dir = FolderWithScenario("slave_logs_setup_test");
+  const teleop::test::ScratchDir folder{"slave_logs_setup_test"};
+  const std::filesystem::path dir = WithScenario(folder);
   const std::string scenario = (dir / "summary.yaml").string();
   for (const std::vector<std::string>& output :
        {std::vector<std::string>{"--can-log", (dir / "missing" / "bus.log").string()},
@@ -351,7 +350,6 @@ TEST(SlaveLogs, AnOutputThatCannotBeCreatedIsASetupError) {
     EXPECT_EQ(RunSlave(args), 2) << output[0] << " " << output[1];
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "missing"));
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

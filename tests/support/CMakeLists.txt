@@ -11,6 +11,12 @@ add_library(teleop_test_scratch_dir INTERFACE)
 add_library(teleop::test_scratch_dir ALIAS teleop_test_scratch_dir)
 target_include_directories(teleop_test_scratch_dir INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
+# The ConfigError of a load, and what every configuration loader promises of it (header-only).
+add_library(teleop_test_config_error INTERFACE)
+add_library(teleop::test_config_error ALIAS teleop_test_config_error)
+target_include_directories(teleop_test_config_error INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(teleop_test_config_error INTERFACE teleop::core)
+
 # The thesis platform from its reference numbers, for tests of the math alone (header-only).
 add_library(teleop_test_thesis_platform INTERFACE)
 add_library(teleop::test_thesis_platform ALIAS teleop_test_thesis_platform)

@@ -1,25 +1,26 @@
 #pragma once
-// A folder of the running test's own under the system's temporary directory, named after the
-// process and the test so that tests running side by side never share one; emptied when made
-// and removed when destroyed.
+// A folder of the caller's own under the system's temporary directory, made with mkdtemp so
+// that tests and benchmarks running side by side never share one, and removed with all it
+// holds when destroyed. Throws std::system_error when the folder cannot be made.
 
-#include <gtest/gtest.h>
+#include <stdlib.h>
 
-#include <unistd.h>
-
+#include <cerrno>
 #include <filesystem>
 #include <string>
+#include <system_error>
 
 namespace teleop::test {
 
 class ScratchDir {
  public:
-  explicit ScratchDir(const std::string& prefix)
-      : path_{std::filesystem::temp_directory_path() /
-              (prefix + "_" + std::to_string(::getpid()) + "_" +
-               ::testing::UnitTest::GetInstance()->current_test_info()->name())} {
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
+  /// A new folder named `prefix` and six random characters.
+  explicit ScratchDir(const std::string& prefix = "teleop") {
+    std::string pattern = (std::filesystem::temp_directory_path() / (prefix + "_XXXXXX")).string();
+    if (::mkdtemp(pattern.data()) == nullptr) {
+      throw std::system_error(errno, std::generic_category(), "cannot make a folder " + pattern);
+    }
+    path_ = pattern;
   }
   ~ScratchDir() {
     std::error_code ignored;
