@@ -2,24 +2,22 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include "config_error.hpp"
 
 namespace teleop {
 namespace {
 
 // Runs `read` on a mapping parsed from `text` and returns the ConfigError it throws.
-template <typename Read>
-ConfigError ErrorOf(const std::string& text, Read read) {
-  try {
+ConfigError ErrorOf(const std::string& text, const std::function<void(ConfigMap&)>& read) {
+  return test::ConfigErrorOf([&] {
     ConfigMap map = ConfigMap::LoadString(text, "test.yaml");
     read(map);
-  } catch (const ConfigError& error) {
-    return error;
-  }
-  ADD_FAILURE() << "no ConfigError for:\n" << text;
-  return ConfigError("", 0, "", "none");
+  });
 }
 
 TEST(ConfigReader, ReadsTypedValuesAndNestedMaps) {

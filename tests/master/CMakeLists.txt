@@ -1,5 +1,5 @@
 teleop_add_gtest(master_config_tests SOURCES platform_config_test.cpp platform_hardware_test.cpp
-  LIBS teleop::master_lib teleop::test_thesis_platform teleop::test_scratch_dir)
+  LIBS teleop::master_lib teleop::test_thesis_platform teleop::test_scratch_dir teleop::test_config_error)
 target_compile_definitions(master_config_tests PRIVATE
   TELEOP_DEFAULT_PLATFORM_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml"
   TELEOP_DEFAULT_HARDWARE_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/hardware.yaml")
@@ -33,7 +33,7 @@ target_compile_definitions(master_controller_tests PRIVATE
 
 teleop_add_gtest(master_operator_input_tests
   SOURCES operator_input_test.cpp scripted_driver_test.cpp driver_controls_generator_test.cpp
-  LIBS teleop::master_hw teleop::test_allocation_counter teleop::test_scratch_dir)
+  LIBS teleop::master_hw teleop::test_allocation_counter teleop::test_scratch_dir teleop::test_config_error)
 target_compile_definitions(master_operator_input_tests PRIVATE
   TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -79,6 +79,6 @@ add_dependencies(master_estop_station_tests teleop-estop)
 # The potentiometers through Linux IIO against a fake sysfs tree, and their configuration.
 teleop_add_gtest(master_iio_potentiometers_tests
   SOURCES iio_potentiometers_test.cpp iio_potentiometers_config_test.cpp
-  LIBS teleop::master_hw teleop::test_allocation_counter teleop::test_scratch_dir)
+  LIBS teleop::master_hw teleop::test_allocation_counter teleop::test_scratch_dir teleop::test_config_error)
 target_compile_definitions(master_iio_potentiometers_tests PRIVATE
   TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -271,11 +271,13 @@ bool FifoPermitted(int priority) {
 // stops its operator, parks and exits 3; master_summary.json says "vehicle_lost".
 TEST(DriveProcess, ParksAndExitsThreeWhenTheVehicleIsLost) {
   constexpr std::uint32_t kDomain = 211;
-  const test::ScratchDir out{"drive_test_vehicle_lost"};
+  // The run folder, made by the drive: a name not taken yet.
+  const test::ScratchDir scratch{"drive_test_vehicle_lost"};
+  const std::filesystem::path out = scratch / "run_folder";
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
                           TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", std::to_string(kDomain),
                           "--vehicle-id", std::to_string(kVehicleId), "--driver-scenario",
-                          DemoScenario(), "--out", out.Path().string()}};  // the default 2 s bound
+                          DemoScenario(), "--out", out.string()}};  // the default 2 s bound
   test::Subprocess vehicle{{TELEOP_TEST_PUBLISHER, "--topic", "vehicle_state", "--domain",
                             std::to_string(kDomain), "--key", std::to_string(kVehicleId),
                             "--rate", "100"}};
@@ -301,7 +303,7 @@ TEST(DriveProcess, ParksAndExitsThreeWhenTheVehicleIsLost) {
   // The parking comes after the loss, not before it.
   EXPECT_LT(drive.Out().find("vehicle lost:"), drive.Out().rfind("drive: parked")) << drive.Out();
 
-  const nlohmann::json summary = ReadSummary(out.Path());
+  const nlohmann::json summary = ReadSummary(out);
   ASSERT_TRUE(summary.is_object()) << drive.Out() << drive.Err();
   EXPECT_EQ(summary["end_reason"], "vehicle_lost");
   EXPECT_EQ(summary["parked_at_end"], true);
@@ -331,10 +333,12 @@ TEST(DriveProcess, ParksAndExitsThreeWhenTheVehicleIsLost) {
 // short the vehicle-loss bound; after the duration it parks, exits 0 and leaves its run
 // folder: the CSV, the summary and the three plots.
 TEST(DriveBinary, WritesTheRunFolderAndWaitsEngagedWithoutAVehicle) {
-  const test::ScratchDir out{"drive_test_run_folder"};
+  // The run folder, made by the drive: a name not taken yet.
+  const test::ScratchDir scratch{"drive_test_run_folder"};
+  const std::filesystem::path out = scratch / "run_folder";
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
                           TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "212", "--duration", "4",
-                          "--park-after-vehicle-loss", "0.5", "--out", out.Path().string()}};
+                          "--park-after-vehicle-loss", "0.5", "--out", out.string()}};
   const std::optional<int> code = drive.Wait(60s);
   ASSERT_TRUE(code.has_value()) << drive.Out() << drive.Err();
   EXPECT_EQ(*code, 0) << drive.Out() << drive.Err();
@@ -342,9 +346,9 @@ TEST(DriveBinary, WritesTheRunFolderAndWaitsEngagedWithoutAVehicle) {
   EXPECT_NE(drive.Out().find("tracking error (commanded vs encoder pose, engaged)"),
             std::string::npos)
       << drive.Out();
-  EXPECT_NE(drive.Out().find("run folder: " + out.Path().string()), std::string::npos) << drive.Out();
+  EXPECT_NE(drive.Out().find("run folder: " + out.string()), std::string::npos) << drive.Out();
 
-  const nlohmann::json summary = ReadSummary(out.Path());
+  const nlohmann::json summary = ReadSummary(out);
   ASSERT_TRUE(summary.is_object()) << drive.Out() << drive.Err();
   EXPECT_EQ(summary["end_reason"], "duration");
   EXPECT_EQ(summary["parked_at_end"], true);
@@ -353,23 +357,25 @@ TEST(DriveBinary, WritesTheRunFolderAndWaitsEngagedWithoutAVehicle) {
   // Engaged at home, the encoders follow to well within a millimetre.
   EXPECT_LT(summary["tracking_error_max_mm"].get<double>(), 1.0);
 
-  std::ifstream csv(out.Path() / "platform.csv");
+  std::ifstream csv(out / "platform.csv");
   const std::string text{std::istreambuf_iterator<char>(csv), std::istreambuf_iterator<char>()};
   EXPECT_EQ(text.rfind("t_s,unix_time_s,mode,latched_faults,cue_fresh,", 0), 0U);
   EXPECT_NE(text.find(",engaged,"), std::string::npos);
   EXPECT_GT(std::count(text.begin(), text.end(), '\n'), 50);
   for (const char* png : {"cue_and_pose.png", "leg_lengths.png", "tracking_error.png"}) {
-    EXPECT_TRUE(std::filesystem::exists(out.Path() / png)) << png;
+    EXPECT_TRUE(std::filesystem::exists(out / png)) << png;
   }
 }
 
 // An unwritable run folder and an out-of-range vehicle-loss bound are bad setup: exit 2 with a
 // message naming it, before the platform moves (no mode is logged).
 TEST(DriveBinary, AnUnwritableRunFolderFailsBeforeAnythingMoves) {
-  const test::ScratchDir out{"drive_test_setup_errors"};
-  std::filesystem::create_directories(out.Path());
-  std::ofstream{out.Path() / "a_file"} << "x";
-  const std::string unwritable = (out.Path() / "a_file" / "run").string();
+  // The run folder, made by the drive: a name not taken yet.
+  const test::ScratchDir scratch{"drive_test_setup_errors"};
+  const std::filesystem::path out = scratch / "run_folder";
+  std::filesystem::create_directories(out);
+  std::ofstream{out / "a_file"} << "x";
+  const std::string unwritable = (out / "a_file" / "run").string();
   struct Case {
     std::vector<std::string> arguments;
     std::string message;
@@ -390,20 +396,22 @@ TEST(DriveBinary, AnUnwritableRunFolderFailsBeforeAnythingMoves) {
     EXPECT_NE(drive.Err().find(c.message), std::string::npos) << drive.Err();
     EXPECT_EQ(drive.Out().find("homing"), std::string::npos) << drive.Out();
   }
-  EXPECT_FALSE(std::filesystem::exists(out.Path() / "run"));
+  EXPECT_FALSE(std::filesystem::exists(out / "run"));
 }
 
 // Without gnuplot a drive still records: it says at the start that the plots will be skipped,
 // drives, writes the CSV, the summary and the plot script and names the folder; a
 // second drive with the same --out keeps the first folder and writes a new one beside it.
 TEST(DriveBinary, AMissingGnuplotSkipsThePlotsAndARestartKeepsThePreviousFolder) {
-  const test::ScratchDir out{"drive_test_no_gnuplot"};
-  std::filesystem::create_directories(out.Path());
-  const std::string run = (out.Path() / "run").string();
+  // The run folder, made by the drive: a name not taken yet.
+  const test::ScratchDir scratch{"drive_test_no_gnuplot"};
+  const std::filesystem::path out = scratch / "run_folder";
+  std::filesystem::create_directories(out);
+  const std::string run = (out / "run").string();
   const auto drive_once = [&] {
     test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--config",
                             TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", "62", "--duration", "1",
-                            "--control-socket", (out.Path() / "master.sock").string(), "--out",
+                            "--control-socket", (out / "master.sock").string(), "--out",
                             run, "--gnuplot", "/nonexistent/gnuplot"}};
     const std::optional<int> code = drive.Wait(60s);
     EXPECT_TRUE(code.has_value()) << drive.Out() << drive.Err();
@@ -424,17 +432,17 @@ TEST(DriveBinary, AMissingGnuplotSkipsThePlotsAndARestartKeepsThePreviousFolder)
             std::string::npos)
       << first;
   for (const char* file : {"platform.csv", "master_summary.json", "plots.gp"}) {
-    EXPECT_TRUE(std::filesystem::exists(out.Path() / "run" / file)) << file;
+    EXPECT_TRUE(std::filesystem::exists(out / "run" / file)) << file;
   }
-  EXPECT_FALSE(std::filesystem::exists(out.Path() / "run" / "leg_lengths.png"));
-  const auto first_csv_size = std::filesystem::file_size(out.Path() / "run" / "platform.csv");
+  EXPECT_FALSE(std::filesystem::exists(out / "run" / "leg_lengths.png"));
+  const auto first_csv_size = std::filesystem::file_size(out / "run" / "platform.csv");
 
   const std::string second = drive_once();
   EXPECT_NE(second.find("run folder " + run + " exists: writing " + run + "-"), std::string::npos)
       << second;
-  EXPECT_EQ(std::filesystem::file_size(out.Path() / "run" / "platform.csv"), first_csv_size);
+  EXPECT_EQ(std::filesystem::file_size(out / "run" / "platform.csv"), first_csv_size);
   int folders = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(out.Path())) {
+  for (const auto& entry : std::filesystem::directory_iterator(out)) {
     if (entry.is_directory() && entry.path().filename().string().rfind("run", 0) == 0) {
       ++folders;
       EXPECT_TRUE(std::filesystem::exists(entry.path() / "master_summary.json")) << entry.path();

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "config_error.hpp"
 #include "teleop/core/config_reader.hpp"
 #include "teleop/master/hw/iio_potentiometers_config.hpp"
 
@@ -39,12 +40,7 @@ std::string Yaml(const std::string& replace_leg1 = "", const std::string& extra 
 }
 
 std::string ErrorOf(const std::string& yaml) {
-  try {
-    (void)ParseIioPotentiometersConfig(yaml, "pots.yaml");
-  } catch (const ConfigError& error) {
-    return error.what();
-  }
-  return "";
+  return test::ConfigErrorOf([&] { (void)ParseIioPotentiometersConfig(yaml, "pots.yaml"); }).what();
 }
 
 TEST(IioPotentiometersConfig, TheSampleFileHoldsTheThesisPlatformsSixChannels) {
@@ -77,7 +73,7 @@ TEST(IioPotentiometersConfig, RawCalibrationAndSysfsScaleNeedNoConfiguredScale) 
 }
 
 TEST(IioPotentiometersConfig, EachErrorNamesTheFileLineAndKey) {
-  EXPECT_EQ(ErrorOf(Yaml()), "");
+  EXPECT_NO_THROW((void)ParseIioPotentiometersConfig(Yaml(), "pots.yaml"));
   // Line 11 is leg 1's line.
   {
     const std::string what =

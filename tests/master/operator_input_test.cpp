@@ -22,6 +22,7 @@
 #include <string>
 #include <utility>
 
+#include "config_error.hpp"
 #include "scratch_dir.hpp"
 #include "allocation_counter.hpp"
 #include "fake_input_device.hpp"
@@ -473,17 +474,16 @@ TEST(OperatorInputConfig, TheShippedFileLoadsWithoutAnyDevice) {
 }
 
 // The error of a config that differs from the good one by one edit.
-std::string ErrorOf(const std::string& from, const std::string& to) {
+std::string Edited(const std::string& from, const std::string& to) {
   std::string yaml = OneDeviceYaml("/dev/null");
   const std::size_t at = yaml.find(from);
-  if (at == std::string::npos) return "test bug: '" + from + "' not found";
-  yaml.replace(at, from.size(), to);
-  try {
-    (void)ParseOperatorInputConfig(yaml, "op.yaml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "no error";
+  EXPECT_NE(at, std::string::npos) << "test bug: '" << from << "' not found";
+  if (at != std::string::npos) yaml.replace(at, from.size(), to);
+  return yaml;
+}
+std::string ErrorOf(const std::string& from, const std::string& to) {
+  const std::string yaml = Edited(from, to);
+  return test::ConfigErrorOf([&] { (void)ParseOperatorInputConfig(yaml, "op.yaml"); }).what();
 }
 
 TEST(OperatorInputConfig, ErrorsNameTheFileLineAndKey) {
@@ -513,13 +513,15 @@ TEST(OperatorInputConfig, ErrorsNameTheFileLineAndKey) {
   EXPECT_NE(ErrorOf("max_road_wheel_angle_deg: ", "max_road_wheel_angle_deg: 60 #").find(
                 "max_road_wheel_angle_deg"),
             std::string::npos);
-  EXPECT_EQ(ErrorOf("reopen_interval_s", "reopen_interval_s"), "no error");
+  EXPECT_NO_THROW(
+      (void)ParseOperatorInputConfig(Edited("reopen_interval_s", "reopen_interval_s"), "op.yaml"));
 }
 
 // The wheel's full lock is bounded by what a driver-controls sample may carry (0.55 rad,
 // 31.51 deg), not by a wider figure of the operator's file.
 TEST(OperatorInputConfig, FullLockIsBoundedByTheContractsSteeringRange) {
-  EXPECT_EQ(ErrorOf("max_road_wheel_angle_deg: 30", "max_road_wheel_angle_deg: 31.5"), "no error");
+  EXPECT_NO_THROW((void)ParseOperatorInputConfig(
+      Edited("max_road_wheel_angle_deg: 30", "max_road_wheel_angle_deg: 31.5"), "op.yaml"));
   const std::string error =
       ErrorOf("max_road_wheel_angle_deg: 30", "max_road_wheel_angle_deg: 31.6");
   EXPECT_EQ(error.rfind("op.yaml:7: max_road_wheel_angle_deg: value 31.6 out of range", 0), 0U)

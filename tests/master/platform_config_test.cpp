@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "config_error.hpp"
 #include "teleop/core/config_reader.hpp"
 #include "teleop/core/units.hpp"
 #include "teleop/kinematics/inverse_kinematics.hpp"
@@ -44,13 +45,7 @@ int LineOf(const std::string& text, const std::string& needle) {
 }
 
 ConfigError ErrorOf(const std::string& text) {
-  try {
-    (void)ParsePlatformConfig(text, "platform.yaml");
-  } catch (const ConfigError& error) {
-    return error;
-  }
-  ADD_FAILURE() << "the configuration was accepted";
-  return ConfigError("", 0, "", "");
+  return test::ConfigErrorOf([&] { (void)ParsePlatformConfig(text, "platform.yaml"); });
 }
 
 void ExpectPoint(const Eigen::Vector3d& point, double radius_m, double angle_deg) {

@@ -1,6 +1,5 @@
 // hardware.yaml: the shipped file is the simulated platform; every CANopen setting is checked
 // against its bound with the file, line and key named.
-#include "scratch_dir.hpp"
 #include "teleop/master/platform_hardware.hpp"
 
 #include <unistd.h>
@@ -12,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "config_error.hpp"
+#include "scratch_dir.hpp"
 #include "teleop/core/config_reader.hpp"
 
 namespace teleop::master {
@@ -41,13 +42,8 @@ std::string Mutated(const std::string& from, const std::string& to) {
 
 // The error for `text`, which must be rejected.
 ConfigError ErrorOf(const std::string& text) {
-  try {
-    (void)ParsePlatformHardwareConfig(text, "hardware.yaml", ShippedFolder());
-  } catch (const ConfigError& error) {
-    return error;
-  }
-  ADD_FAILURE() << "accepted";
-  return ConfigError("", 0, "", "");
+  return test::ConfigErrorOf(
+      [&] { (void)ParsePlatformHardwareConfig(text, "hardware.yaml", ShippedFolder()); });
 }
 
 TEST(PlatformHardwareConfig, TheShippedFileIsTheSimulatedPlatformWithTheDefaultCanopenPlan) {

@@ -9,7 +9,7 @@ teleop_add_gtest(slave_no_allocation_tests
 # in-process bus, in simulated time.
 teleop_add_gtest(slave_config_tests
   SOURCES slave_config_test.cpp
-  LIBS teleop::slave_lib teleop::core)
+  LIBS teleop::slave_lib teleop::core teleop::test_config_error)
 target_compile_definitions(slave_config_tests PRIVATE
   TELEOP_SLAVE_YAML="${PROJECT_SOURCE_DIR}/deploy/config/slave.yaml")
 teleop_add_gtest(slave_vehicle_tests

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "config_error.hpp"
 #include "teleop/can/vehicle_protocol.hpp"
 #include "teleop/core/config_reader.hpp"
 #include "teleop/slave/config_bounds.hpp"
@@ -49,15 +50,12 @@ TEST(SlaveConfig, ShippedFileLoadsWithTheDefaults) {
 }
 
 void ExpectError(const std::string& text, const std::string& key, const std::string& what) {
-  try {
-    (void)ParseSlaveConfig(text, "slave.yaml");
-    FAIL() << "no error for " << key;
-  } catch (const ConfigError& error) {
-    EXPECT_EQ(error.file(), "slave.yaml");
-    EXPECT_EQ(error.key(), key) << error.what();
-    EXPECT_GT(error.line(), 0) << error.what();
-    EXPECT_NE(std::string(error.what()).find(what), std::string::npos) << error.what();
-  }
+  SCOPED_TRACE(key);
+  const ConfigError error = test::ConfigErrorOf([&] { (void)ParseSlaveConfig(text, "slave.yaml"); });
+  EXPECT_EQ(error.file(), "slave.yaml");
+  EXPECT_EQ(error.key(), key) << error.what();
+  EXPECT_GT(error.line(), 0) << error.what();
+  EXPECT_NE(std::string(error.what()).find(what), std::string::npos) << error.what();
 }
 
 TEST(SlaveConfig, UnknownKeyIsAnError) {

@@ -7,7 +7,7 @@ teleop_add_gtest(vehicle_tests
     range_sensors_test.cpp
     vehicle_config_test.cpp
     scenario_test.cpp
-  LIBS teleop::vehicle teleop::core)
+  LIBS teleop::vehicle teleop::core teleop::test_config_error)
 # The loaders' tests read the shipped files of deploy/.
 target_compile_definitions(vehicle_tests PRIVATE
   TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

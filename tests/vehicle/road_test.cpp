@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "config_error.hpp"
 #include "teleop/core/config_reader.hpp"
 #include "teleop/core/units.hpp"
 #include "teleop/vehicle/motion_sensors.hpp"
@@ -37,16 +38,8 @@ std::string Replace(std::string text, const std::string& from, const std::string
 }
 
 void ExpectError(const std::string& text, int line, const std::string& key) {
-  try {
-    (void)ParseScenario(text, "bad.yaml");
-    ADD_FAILURE() << "accepted:\n" << text;
-  } catch (const ConfigError& error) {
-    EXPECT_EQ(error.line(), line) << error.what();
-    EXPECT_EQ(error.key(), key) << error.what();
-    EXPECT_NE(std::string{error.what()}.find("bad.yaml:" + std::to_string(line) + ": " + key),
-              std::string::npos)
-        << error.what();
-  }
+  SCOPED_TRACE(text);
+  test::ExpectConfigError([&] { (void)ParseScenario(text, "bad.yaml"); }, "bad.yaml", line, key);
 }
 
 TEST(RoadBumpFormat, ParsesEveryField) {

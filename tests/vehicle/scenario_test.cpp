@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <string>
 
+#include "config_error.hpp"
 #include "teleop/core/config_reader.hpp"
 #include "teleop/vehicle/range_sensors.hpp"
 #include "teleop/vehicle/scenario.hpp"
@@ -34,17 +35,8 @@ timeline:
 
 // Expects ParseScenario to throw a ConfigError at `line` and `key`.
 void ExpectError(const std::string& text, int line, const std::string& key) {
-  try {
-    (void)ParseScenario(text, "bad.yaml");
-    ADD_FAILURE() << "accepted:\n" << text;
-  } catch (const ConfigError& error) {
-    EXPECT_EQ(error.file(), "bad.yaml");
-    EXPECT_EQ(error.line(), line) << error.what();
-    EXPECT_EQ(error.key(), key) << error.what();
-    EXPECT_NE(std::string{error.what()}.find("bad.yaml:" + std::to_string(line) + ": " + key),
-              std::string::npos)
-        << error.what();
-  }
+  SCOPED_TRACE(text);
+  test::ExpectConfigError([&] { (void)ParseScenario(text, "bad.yaml"); }, "bad.yaml", line, key);
 }
 
 std::string Replace(std::string text, const std::string& from, const std::string& to) {

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "config_error.hpp"
 #include "teleop/core/config_reader.hpp"
 #include "teleop/vehicle/vehicle_config.hpp"
 
@@ -32,16 +33,9 @@ int LineOf(const std::string& text, const std::string& needle) {
 }
 
 void ExpectError(const std::string& text, int line, const std::string& key) {
-  try {
-    (void)ParseVehicleConfig(text, "vehicle.yaml");
-    ADD_FAILURE() << "accepted a bad file for " << key;
-  } catch (const ConfigError& error) {
-    EXPECT_EQ(error.line(), line) << error.what();
-    EXPECT_EQ(error.key(), key) << error.what();
-    EXPECT_NE(std::string{error.what()}.find("vehicle.yaml:" + std::to_string(line) + ": " + key),
-              std::string::npos)
-        << error.what();
-  }
+  SCOPED_TRACE(key);
+  test::ExpectConfigError([&] { (void)ParseVehicleConfig(text, "vehicle.yaml"); }, "vehicle.yaml",
+                          line, key);
 }
 
 std::string Replace(std::string text, const std::string& from, const std::string& to) {
