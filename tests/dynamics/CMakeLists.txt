@@ -8,4 +8,5 @@ teleop_add_gtest(dynamics_tests
     inverse_dynamics_no_allocation_test.cpp
     platform_model_test.cpp
     pose_rates_test.cpp
-  LIBS teleop::dynamics teleop::kinematics teleop::test_allocation_counter)
+  LIBS teleop::dynamics teleop::kinematics teleop::test_allocation_counter
+       teleop::test_thesis_platform)

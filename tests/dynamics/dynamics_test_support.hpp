@@ -16,6 +16,7 @@
 
 #include "teleop/dynamics/platform_model.hpp"
 #include "teleop/kinematics/hexapod.hpp"
+#include "thesis_platform.hpp"
 
 namespace teleop::dynamics::testing {
 
@@ -23,23 +24,14 @@ using kinematics::kLegCount;
 using kinematics::PoseVector;
 using kinematics::Vector6d;
 
-inline constexpr double kDeg = std::numbers::pi / 180.0;
-inline constexpr double kHomeHeight_m = 0.811586;  // mid-stroke, platform-and-vehicle.md
-
-inline std::array<double, kLegCount> Radians(const std::array<double, kLegCount>& degrees) {
-  std::array<double, kLegCount> radians{};
-  for (std::size_t i = 0; i < radians.size(); ++i) {
-    radians[i] = degrees[i] * kDeg;
-  }
-  return radians;
-}
+using kinematics::testing::kDeg;
+using kinematics::testing::Radians;
+inline constexpr double kHomeHeight_m = kinematics::testing::kReferenceHomeHeight_m;
 
 // Table 1 and the stated assumptions of platform-and-vehicle.md.
 inline PlatformModel ThesisModel() {
   PlatformModel model;
-  model.hexapod = kinematics::MakeCircularHexapod(
-      0.2125, Radians({10, 110, 130, 230, 250, 350}), 0.1625,
-      Radians({50, 70, 170, 190, 290, 310}), 0.698, 0.948);
+  model.hexapod = kinematics::testing::ReferenceActuators();
   model.platform_mass_kg = 5.0;
   model.I_BBcm_B = Eigen::Vector3d(0.05127, 0.05466, 0.1046).asDiagonal();
   model.p_BoBcm_B.setZero();

@@ -59,7 +59,7 @@ target_compile_definitions(master_drive_loop_tests PRIVATE
 teleop_add_gtest(master_canopen_drives_tests
   SOURCES canopen_leg_drives_test.cpp canopen_platform_emulator_test.cpp
           can_adc_potentiometers_test.cpp
-  LIBS teleop::master_hw teleop::test_allocation_counter)
+  LIBS teleop::master_hw teleop::test_allocation_counter teleop::test_thesis_platform)
 
 # The master's emergency stop, reset, control channel and vehicle watch: the pure parts, and
 # the control socket between threads of the test.

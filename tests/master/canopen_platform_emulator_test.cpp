@@ -14,6 +14,7 @@
 #include "teleop/dynamics/inverse_dynamics.hpp"
 #include "teleop/kinematics/inverse_kinematics.hpp"
 #include "teleop/master/hw/canopen_leg_drives.hpp"
+#include "thesis_platform.hpp"
 
 namespace teleop::master::hw {
 namespace {
@@ -21,16 +22,7 @@ namespace {
 using std::chrono::milliseconds;
 using std::chrono::nanoseconds;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kHomeZ_m = 0.811586;
-
-std::array<double, kLegCount> Radians(const std::array<double, kLegCount>& degrees) {
-  std::array<double, kLegCount> radians{};
-  for (std::size_t i = 0; i < kLegCount; ++i) {
-    radians[i] = degrees[i] * kDeg;
-  }
-  return radians;
-}
+constexpr double kHomeZ_m = kinematics::testing::kReferenceHomeHeight_m;
 
 kinematics::PoseVector Home() {
   kinematics::PoseVector pose = kinematics::PoseVector::Zero();
@@ -41,15 +33,11 @@ kinematics::PoseVector Home() {
 // The thesis platform (Table 1 and the stated assumptions), with ideal sensors.
 SimulatedPlatformConfig ThesisPlatform() {
   SimulatedPlatformConfig config;
-  config.model.hexapod = kinematics::MakeCircularHexapod(
-      0.2125, Radians({10, 110, 130, 230, 250, 350}), 0.1625, Radians({50, 70, 170, 190, 290, 310}),
-      0.698, 0.948);
+  config.model.hexapod = kinematics::testing::ReferenceActuators();
   config.model.platform_mass_kg = 5.0;
   config.model.I_BBcm_B = Eigen::Vector3d(0.05127, 0.05466, 0.1046).asDiagonal();
   config.model.leg = {1.0, 1.0, 0.25, 0.25, 0.01, 0.01};
-  config.potentiometers.hexapod = kinematics::MakeCircularHexapod(
-      0.19, Radians({70, 170, 190, 290, 310, 50}), 0.15, Radians({110, 130, 230, 250, 350, 10}),
-      0.65, 0.95);
+  config.potentiometers.hexapod = kinematics::testing::ReferencePotentiometers();
   config.potentiometers.noise_enabled = false;
   config.potentiometers.hysteresis_enabled = false;
   config.potentiometers.dead_band_enabled = false;

@@ -3,7 +3,7 @@
 teleop_add_gtest(view_protocol_test SOURCES foxglove_protocol_test.cpp json_schema_test.cpp
   LIBS teleop_view_lib)
 teleop_add_gtest(view_platform_scene_test SOURCES platform_scene_test.cpp
-  LIBS teleop_view_scene_lib)
+  LIBS teleop_view_scene_lib teleop::test_thesis_platform)
 
 add_test(NAME view.protocol
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh protocol ${PROJECT_SOURCE_DIR}

@@ -7,18 +7,14 @@
 #include <numbers>
 
 #include "platform_scene.hpp"
+#include "thesis_platform.hpp"
 
 namespace teleop::view {
 namespace {
 
 using nlohmann::json;
 
-kinematics::Hexapod Thesis() {
-  constexpr double d = std::numbers::pi / 180.0;
-  return kinematics::MakeCircularHexapod(0.2125, {10 * d, 110 * d, 130 * d, 230 * d, 250 * d, 350 * d},
-                                         0.1625, {50 * d, 70 * d, 170 * d, 190 * d, 290 * d, 310 * d},
-                                         0.698, 0.948);
-}
+kinematics::Hexapod Thesis() { return kinematics::testing::ReferenceActuators(); }
 
 Eigen::Vector3d Vec(const json& p) {
   return Eigen::Vector3d{p["x"].get<double>(), p["y"].get<double>(), p["z"].get<double>()};
