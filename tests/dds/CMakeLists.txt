@@ -25,7 +25,7 @@ teleop_add_gtest(dds_events_test SOURCES events_test.cpp
   LIBS teleop::dds teleop_test_dds_programs fastrtps fastcdr)
 add_dependencies(dds_events_test teleop_dds_test_publisher)
 teleop_add_gtest(dds_profile_test SOURCES profile_test.cpp
-  LIBS teleop::dds teleop::test_dds_domain fastrtps fastcdr)
+  LIBS teleop::dds teleop::test_dds_domain fastrtps fastcdr teleop::test_scratch_dir)
 teleop_add_gtest(dds_loopback_only_test SOURCES loopback_only_test.cpp
   LIBS teleop::dds teleop_test_dds_programs nlohmann_json::nlohmann_json)
 add_dependencies(dds_loopback_only_test teleop_dds_test_publisher teleop-spy)
@@ -33,7 +33,7 @@ teleop_add_gtest(dds_health_publisher_test SOURCES health_publisher_test.cpp
   LIBS teleop::dds teleop_test_dds_programs)
 # DDS Security: the credentials checks, with a site made by deploy/security/teleop-pki.sh.
 teleop_add_gtest(dds_security_test SOURCES security_test.cpp
-  LIBS teleop::dds teleop::test_dds_domain teleop::test_subprocess)
+  LIBS teleop::dds teleop::test_dds_domain teleop::test_subprocess teleop::test_scratch_dir)
 target_compile_definitions(dds_security_test PRIVATE
   TELEOP_PKI_TOOL="${PROJECT_SOURCE_DIR}/deploy/security/teleop-pki.sh")
 # Field by field, the wire -> message checks (the private conversions, without DDS).

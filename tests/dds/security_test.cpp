@@ -16,6 +16,7 @@
 
 #include "dds_domain.hpp"
 #include "subprocess.hpp"
+#include "scratch_dir.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/dds/reader.hpp"
 #include "teleop/dds/writer.hpp"
@@ -36,9 +37,8 @@ int Shell(const std::string& command) {
 class Security : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    char pattern[] = "/tmp/teleop_security_test.XXXXXX";
-    ASSERT_NE(mkdtemp(pattern), nullptr);
-    root_ = pattern;
+    scratch_ = std::make_unique<test::ScratchDir>("teleop_security_test");
+    root_ = scratch_->Path();
     domain_ = std::make_unique<test::DdsDomain>();
     ASSERT_EQ(Shell(Tool(site()) + " init --domain " + domain_->Arg() + " > " +
                     (root_ / "pki.log").string()),
@@ -46,7 +46,7 @@ class Security : public ::testing::Test {
     ASSERT_EQ(Shell(Tool(other()) + " init --domain " + domain_->Arg() + " > /dev/null"), 0);
   }
   static void TearDownTestSuite() {
-    fs::remove_all(root_);
+    scratch_.reset();
     domain_.reset();
   }
 
@@ -85,6 +85,7 @@ class Security : public ::testing::Test {
     }
   }
 
+  static inline std::unique_ptr<test::ScratchDir> scratch_;
   static inline fs::path root_;
   // The sites' domain, for the whole suite (each case runs in a process of its own).
   static inline std::unique_ptr<test::DdsDomain> domain_;

@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dds_domain.hpp"
+#include "scratch_dir.hpp"
 #include "drive_command.hpp"
 #include "drive_process_support.hpp"
 #include "fake_input_device.hpp"
@@ -249,24 +250,6 @@ TEST(DriveBinary, AMissingProfilesFileExitsNonZeroWithAClearMessage) {
   EXPECT_NE(drive.Err().find("does not exist"), std::string::npos) << drive.Err();
 }
 
-// A run folder of its own under the temporary directory, removed afterwards.
-class RunFolder {
- public:
-  explicit RunFolder(const std::string& name)
-      : path_(std::filesystem::temp_directory_path() /
-              ("drive_test_" + name + "_" + std::to_string(::getpid()))) {
-    std::filesystem::remove_all(path_);
-  }
-  ~RunFolder() { std::filesystem::remove_all(path_); }
-  RunFolder(const RunFolder&) = delete;
-  RunFolder& operator=(const RunFolder&) = delete;
-  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
-  [[nodiscard]] std::string str() const { return path_.string(); }
-
- private:
-  std::filesystem::path path_;
-};
-
 nlohmann::json ReadSummary(const std::filesystem::path& dir) {
   std::ifstream in(dir / "master_summary.json");
   return nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
@@ -294,11 +277,13 @@ bool FifoPermitted(int priority) {
 // stops its operator, parks and exits 3; master_summary.json says "vehicle_lost".
 TEST(DriveProcess, ParksAndExitsThreeWhenTheVehicleIsLost) {
   const test::DdsDomain domain;
-  const RunFolder out{"vehicle_lost"};
+  // The run folder, made by the drive: a name not taken yet.
+  const test::ScratchDir scratch{"drive_test_vehicle_lost"};
+  const std::filesystem::path out = scratch / "run_folder";
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
                           TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", domain.Arg(),
                           "--vehicle-id", std::to_string(kVehicleId), "--driver-scenario",
-                          DemoScenario(), "--out", out.str()}};  // the default 2 s bound
+                          DemoScenario(), "--out", out.string()}};  // the default 2 s bound
   test::Subprocess vehicle{{TELEOP_TEST_PUBLISHER, "--topic", "vehicle_state", "--domain",
                             domain.Arg(), "--key", std::to_string(kVehicleId),
                             "--rate", "100"}};
@@ -324,7 +309,7 @@ TEST(DriveProcess, ParksAndExitsThreeWhenTheVehicleIsLost) {
   // The parking comes after the loss, not before it.
   EXPECT_LT(drive.Out().find("vehicle lost:"), drive.Out().rfind("drive: parked")) << drive.Out();
 
-  const nlohmann::json summary = ReadSummary(out.path());
+  const nlohmann::json summary = ReadSummary(out);
   ASSERT_TRUE(summary.is_object()) << drive.Out() << drive.Err();
   EXPECT_EQ(summary["end_reason"], "vehicle_lost");
   EXPECT_EQ(summary["parked_at_end"], true);
@@ -355,10 +340,12 @@ TEST(DriveProcess, ParksAndExitsThreeWhenTheVehicleIsLost) {
 // folder: the CSV, the summary and the three plots.
 TEST(DriveBinary, WritesTheRunFolderAndWaitsEngagedWithoutAVehicle) {
   const test::DdsDomain domain;
-  const RunFolder out{"run_folder"};
+  // The run folder, made by the drive: a name not taken yet.
+  const test::ScratchDir scratch{"drive_test_run_folder"};
+  const std::filesystem::path out = scratch / "run_folder";
   test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--engage", "--config",
                           TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", domain.Arg(), "--duration", "4",
-                          "--park-after-vehicle-loss", "0.5", "--out", out.str()}};
+                          "--park-after-vehicle-loss", "0.5", "--out", out.string()}};
   const std::optional<int> code = drive.Wait(60s);
   ASSERT_TRUE(code.has_value()) << drive.Out() << drive.Err();
   EXPECT_EQ(*code, 0) << drive.Out() << drive.Err();
@@ -366,9 +353,9 @@ TEST(DriveBinary, WritesTheRunFolderAndWaitsEngagedWithoutAVehicle) {
   EXPECT_NE(drive.Out().find("tracking error (commanded vs encoder pose, engaged)"),
             std::string::npos)
       << drive.Out();
-  EXPECT_NE(drive.Out().find("run folder: " + out.str()), std::string::npos) << drive.Out();
+  EXPECT_NE(drive.Out().find("run folder: " + out.string()), std::string::npos) << drive.Out();
 
-  const nlohmann::json summary = ReadSummary(out.path());
+  const nlohmann::json summary = ReadSummary(out);
   ASSERT_TRUE(summary.is_object()) << drive.Out() << drive.Err();
   EXPECT_EQ(summary["end_reason"], "duration");
   EXPECT_EQ(summary["parked_at_end"], true);
@@ -377,13 +364,13 @@ TEST(DriveBinary, WritesTheRunFolderAndWaitsEngagedWithoutAVehicle) {
   // Engaged at home, the encoders follow to well within a millimetre.
   EXPECT_LT(summary["tracking_error_max_mm"].get<double>(), 1.0);
 
-  std::ifstream csv(out.path() / "platform.csv");
+  std::ifstream csv(out / "platform.csv");
   const std::string text{std::istreambuf_iterator<char>(csv), std::istreambuf_iterator<char>()};
   EXPECT_EQ(text.rfind("t_s,unix_time_s,mode,latched_faults,cue_fresh,", 0), 0U);
   EXPECT_NE(text.find(",engaged,"), std::string::npos);
   EXPECT_GT(std::count(text.begin(), text.end(), '\n'), 50);
   for (const char* png : {"cue_and_pose.png", "leg_lengths.png", "tracking_error.png"}) {
-    EXPECT_TRUE(std::filesystem::exists(out.path() / png)) << png;
+    EXPECT_TRUE(std::filesystem::exists(out / png)) << png;
   }
 }
 
@@ -391,10 +378,12 @@ TEST(DriveBinary, WritesTheRunFolderAndWaitsEngagedWithoutAVehicle) {
 // message naming it, before the platform moves (no mode is logged).
 TEST(DriveBinary, AnUnwritableRunFolderFailsBeforeAnythingMoves) {
   const test::DdsDomain domain;
-  const RunFolder out{"setup_errors"};
-  std::filesystem::create_directories(out.path());
-  std::ofstream{out.path() / "a_file"} << "x";
-  const std::string unwritable = (out.path() / "a_file" / "run").string();
+  // The run folder, made by the drive: a name not taken yet.
+  const test::ScratchDir scratch{"drive_test_setup_errors"};
+  const std::filesystem::path out = scratch / "run_folder";
+  std::filesystem::create_directories(out);
+  std::ofstream{out / "a_file"} << "x";
+  const std::string unwritable = (out / "a_file" / "run").string();
   struct Case {
     std::vector<std::string> arguments;
     std::string message;
@@ -415,7 +404,7 @@ TEST(DriveBinary, AnUnwritableRunFolderFailsBeforeAnythingMoves) {
     EXPECT_NE(drive.Err().find(c.message), std::string::npos) << drive.Err();
     EXPECT_EQ(drive.Out().find("homing"), std::string::npos) << drive.Out();
   }
-  EXPECT_FALSE(std::filesystem::exists(out.path() / "run"));
+  EXPECT_FALSE(std::filesystem::exists(out / "run"));
 }
 
 // Without gnuplot a drive still records: it says at the start that the plots will be skipped,
@@ -423,13 +412,15 @@ TEST(DriveBinary, AnUnwritableRunFolderFailsBeforeAnythingMoves) {
 // second drive with the same --out keeps the first folder and writes a new one beside it.
 TEST(DriveBinary, AMissingGnuplotSkipsThePlotsAndARestartKeepsThePreviousFolder) {
   const test::DdsDomain domain;
-  const RunFolder out{"no_gnuplot"};
-  std::filesystem::create_directories(out.path());
-  const std::string run = (out.path() / "run").string();
+  // The run folder, made by the drive: a name not taken yet.
+  const test::ScratchDir scratch{"drive_test_no_gnuplot"};
+  const std::filesystem::path out = scratch / "run_folder";
+  std::filesystem::create_directories(out);
+  const std::string run = (out / "run").string();
   const auto drive_once = [&] {
     test::Subprocess drive{{TELEOP_MASTER_BINARY, "drive", "--config",
                             TELEOP_DEFAULT_PLATFORM_CONFIG, "--domain", domain.Arg(), "--duration", "1",
-                            "--control-socket", (out.path() / "master.sock").string(), "--out",
+                            "--control-socket", (out / "master.sock").string(), "--out",
                             run, "--gnuplot", "/nonexistent/gnuplot"}};
     const std::optional<int> code = drive.Wait(60s);
     EXPECT_TRUE(code.has_value()) << drive.Out() << drive.Err();
@@ -450,17 +441,17 @@ TEST(DriveBinary, AMissingGnuplotSkipsThePlotsAndARestartKeepsThePreviousFolder)
             std::string::npos)
       << first;
   for (const char* file : {"platform.csv", "master_summary.json", "plots.gp"}) {
-    EXPECT_TRUE(std::filesystem::exists(out.path() / "run" / file)) << file;
+    EXPECT_TRUE(std::filesystem::exists(out / "run" / file)) << file;
   }
-  EXPECT_FALSE(std::filesystem::exists(out.path() / "run" / "leg_lengths.png"));
-  const auto first_csv_size = std::filesystem::file_size(out.path() / "run" / "platform.csv");
+  EXPECT_FALSE(std::filesystem::exists(out / "run" / "leg_lengths.png"));
+  const auto first_csv_size = std::filesystem::file_size(out / "run" / "platform.csv");
 
   const std::string second = drive_once();
   EXPECT_NE(second.find("run folder " + run + " exists: writing " + run + "-"), std::string::npos)
       << second;
-  EXPECT_EQ(std::filesystem::file_size(out.path() / "run" / "platform.csv"), first_csv_size);
+  EXPECT_EQ(std::filesystem::file_size(out / "run" / "platform.csv"), first_csv_size);
   int folders = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(out.path())) {
+  for (const auto& entry : std::filesystem::directory_iterator(out)) {
     if (entry.is_directory() && entry.path().filename().string().rfind("run", 0) == 0) {
       ++folders;
       EXPECT_TRUE(std::filesystem::exists(entry.path() / "master_summary.json")) << entry.path();
@@ -486,9 +477,9 @@ TEST(DriveBinary, HelpDocumentsTheExitStatuses) {
 // stop at once and the master says so.
 TEST(DriveBinary, TheOperatorsWheelDrivesAndItsUnplugIsTheSafeStop) {
   const test::DdsDomain domain;
-  const hw::test_support::TempDir dir;
-  hw::test_support::FakeDevice wheel{dir.path() / "event-wheel"};
-  const std::filesystem::path mapping = dir.path() / "operator.yaml";
+  const test::ScratchDir dir{"teleop_drive_input"};
+  hw::test_support::FakeDevice wheel{dir.Path() / "event-wheel"};
+  const std::filesystem::path mapping = dir.Path() / "operator.yaml";
   std::ofstream{mapping} << "devices:\n  device_1: {path: \"" << wheel.path().string()
                          << "\"}\n"
                             "axes:\n"
@@ -604,9 +595,8 @@ using drive_test::TerminalResult;
 // 100 Hz samples). With the drive gone, a command is a clear error with exit 3.
 TEST(DriveBinary, TheTerminalsEmergencyStopAndResetReachTheVehicleTopics) {
   const test::DdsDomain domain;
-  const std::string socket = (std::filesystem::temp_directory_path() /
-                              ("teleop-drive-estop-" + std::to_string(::getpid()) + ".sock"))
-                                 .string();
+  const test::ScratchDir folder{"teleop_drive_estop"};
+  const std::string socket = (folder / "master.sock").string();
   dds::Participant participant{Loopback(domain.Id(), "drive-estop-test")};
   dds::ReaderOptions options;
   options.key = 1;  // the drive's default vehicle id

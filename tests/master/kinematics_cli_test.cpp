@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "subprocess.hpp"
+#include "scratch_dir.hpp"
 
 namespace {
 
@@ -29,9 +30,7 @@ struct RunResult {
 // Runs the master with `arguments` (words separated by spaces), feeding `input` on stdin,
 // within two minutes (exit status -1 if it did not end).
 RunResult RunMaster(const std::string& arguments, const std::string& input) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("teleop-cli-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const teleop::test::ScratchDir dir{"teleop_cli"};
   const auto in_path = dir / "in.jsonl";
   std::ofstream(in_path) << input;
   std::vector<std::string> argv{TELEOP_MASTER_BINARY};
@@ -45,7 +44,6 @@ RunResult RunMaster(const std::string& arguments, const std::string& input) {
     result.lines.push_back(line);
   }
   result.stderr_text = master.Err();
-  std::filesystem::remove_all(dir);
   return result;
 }
 

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "config_error.hpp"
+#include "scratch_dir.hpp"
 #include "teleop/core/config_reader.hpp"
 
 namespace teleop::master {
@@ -40,13 +42,8 @@ std::string Mutated(const std::string& from, const std::string& to) {
 
 // The error for `text`, which must be rejected.
 ConfigError ErrorOf(const std::string& text) {
-  try {
-    (void)ParsePlatformHardwareConfig(text, "hardware.yaml", ShippedFolder());
-  } catch (const ConfigError& error) {
-    return error;
-  }
-  ADD_FAILURE() << "accepted";
-  return ConfigError("", 0, "", "");
+  return test::ConfigErrorOf(
+      [&] { (void)ParsePlatformHardwareConfig(text, "hardware.yaml", ShippedFolder()); });
 }
 
 TEST(PlatformHardwareConfig, TheShippedFileIsTheSimulatedPlatformWithTheDefaultCanopenPlan) {
@@ -160,8 +157,8 @@ TEST(PlatformHardwareConfig, TheIioBlockIsRequiredWithIioPotentiometers) {
 }
 
 TEST(PlatformHardwareConfig, AWrongIioFileIsAnErrorNamingThatFileItsLineAndKey) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path();
-  const std::filesystem::path iio = dir / ("teleop_hw_iio_" + std::to_string(::getpid()) + ".yaml");
+  const test::ScratchDir dir{"teleop_hw_iio"};
+  const std::filesystem::path iio = dir / "potentiometers_iio.yaml";
   {
     std::ifstream shipped(ShippedFolder() / "potentiometers_iio.yaml");
     std::ostringstream body;
@@ -174,7 +171,6 @@ TEST(PlatformHardwareConfig, AWrongIioFileIsAnErrorNamingThatFileItsLineAndKey) 
       Mutated("config_file: potentiometers_iio.yaml", "config_file: " + iio.string());
   text.replace(text.find("potentiometers: simulated "), 26, "potentiometers: iio ");
   const ConfigError error = ErrorOf(text);
-  std::filesystem::remove(iio);
   EXPECT_EQ(error.key(), "potentiometers_iio.frozen_min_reads") << error.what();
   EXPECT_NE(std::string(error.what()).find(iio.string()), std::string::npos) << error.what();
   EXPECT_GT(error.line(), 0);

@@ -9,7 +9,7 @@ teleop_add_gtest(slave_no_allocation_tests
 # in-process bus, in simulated time.
 teleop_add_gtest(slave_config_tests
   SOURCES slave_config_test.cpp
-  LIBS teleop::slave_lib teleop::core)
+  LIBS teleop::slave_lib teleop::core teleop::test_config_error)
 target_compile_definitions(slave_config_tests PRIVATE
   TELEOP_SLAVE_YAML="${PROJECT_SOURCE_DIR}/deploy/config/slave.yaml")
 teleop_add_gtest(slave_vehicle_tests
@@ -45,7 +45,7 @@ add_test(NAME slave.scenario_options
 # teleop-slave --summary through the real binary (its simulated vehicle, no DDS).
 teleop_add_gtest(slave_summary_tests
   SOURCES slave_summary_test.cpp
-  LIBS teleop::can nlohmann_json::nlohmann_json teleop::test_subprocess)
+  LIBS teleop::can nlohmann_json::nlohmann_json teleop::test_subprocess teleop::test_scratch_dir)
 target_compile_definitions(slave_summary_tests PRIVATE
   TELEOP_SLAVE_BINARY="$<TARGET_FILE:teleop-slave>")
 add_dependencies(slave_summary_tests teleop-slave)
