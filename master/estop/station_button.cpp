@@ -32,35 +32,30 @@ StationButton::StationButton(std::filesystem::path path, std::optional<std::uint
                              std::optional<std::uint16_t> release_code)
     : path_{std::move(path)}, engage_code_{engage_code}, release_code_{release_code} {}
 
-StationButton::~StationButton() {
-  if (fd_ >= 0) ::close(fd_);
-}
-
 void StationButton::Lose() noexcept {
-  if (fd_ >= 0) ::close(fd_);
-  fd_ = -1;
+  fd_.Reset();
   pending_.clear();
 }
 
 ButtonEvents StationButton::Poll(double now_s) noexcept {
   ButtonEvents events;
   constexpr double kReopenInterval_s = 0.5;
-  if (fd_ < 0 && now_s - last_attempt_s_ >= kReopenInterval_s) {
+  if (!fd_.valid() && now_s - last_attempt_s_ >= kReopenInterval_s) {
     last_attempt_s_ = now_s;
-    fd_ = ::open(path_.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-    if (fd_ >= 0) {
+    fd_ = UniqueFd{::open(path_.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
+    if (fd_.valid()) {
       events.back_now = announced_lost_;
       announced_lost_ = false;
     }
   }
-  if (fd_ < 0) {
+  if (!fd_.valid()) {
     events.lost_now = !announced_lost_;
     announced_lost_ = true;
     return events;
   }
   std::array<char, 64 * sizeof(input_event)> buffer{};
   for (int reads = 0; reads < 8; ++reads) {
-    const ssize_t n = ::read(fd_, buffer.data(), buffer.size());
+    const ssize_t n = ::read(fd_.get(), buffer.data(), buffer.size());
     if (n < 0 && (errno == EAGAIN || errno == EINTR)) break;
     if (n <= 0) {
       // ENODEV (unplugged), EIO, or end of file (a pipe's writer gone): lost.

@@ -13,6 +13,8 @@
 #include <string>
 #include <string_view>
 
+#include "teleop/core/unique_fd.hpp"
+
 namespace teleop::master::estop {
 
 struct ButtonSpec {
@@ -39,14 +41,13 @@ class StationButton {
   /// `path` and the codes of the buttons on it (either may be absent, not both).
   StationButton(std::filesystem::path path, std::optional<std::uint16_t> engage_code,
                 std::optional<std::uint16_t> release_code);
-  ~StationButton();
   StationButton(const StationButton&) = delete;
   StationButton& operator=(const StationButton&) = delete;
 
   /// Reads what the node delivered; `now_s` monotonic seconds, for the reopen interval.
   ButtonEvents Poll(double now_s) noexcept;
-  [[nodiscard]] bool open() const noexcept { return fd_ >= 0; }
-  [[nodiscard]] int fd() const noexcept { return fd_; }
+  [[nodiscard]] bool open() const noexcept { return fd_.valid(); }
+  [[nodiscard]] int fd() const noexcept { return fd_.get(); }
   [[nodiscard]] const std::filesystem::path& path() const noexcept { return path_; }
 
  private:
@@ -55,7 +56,7 @@ class StationButton {
   std::filesystem::path path_;
   std::optional<std::uint16_t> engage_code_;
   std::optional<std::uint16_t> release_code_;
-  int fd_ = -1;
+  UniqueFd fd_;
   bool announced_lost_ = false;
   double last_attempt_s_ = -1e9;
   std::string pending_;  // bytes of an incomplete record (a pipe may split one)

@@ -11,7 +11,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+#include <utility>
 #include <vector>
+
+#include "teleop/core/unique_fd.hpp"
 
 namespace teleop::master {
 namespace {
@@ -53,29 +56,14 @@ std::expected<sockaddr_un, std::string> AddressOf(const std::filesystem::path& p
   return address;
 }
 
-// A socket that closes itself.
-class Socket {
- public:
-  Socket() : fd_{::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0)} {}
-  ~Socket() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  Socket(const Socket&) = delete;
-  Socket& operator=(const Socket&) = delete;
-  [[nodiscard]] int get() const noexcept { return fd_; }
-  int Release() noexcept {
-    const int fd = fd_;
-    fd_ = -1;
-    return fd;
-  }
-
- private:
-  int fd_;
-};
+// A datagram socket of the local domain, closed by its owner.
+UniqueFd OpenSocket() noexcept {
+  return UniqueFd{::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0)};
+}
 
 // Whether some process receives on the socket at `address` (a stale file refuses).
 bool SomeoneListens(const sockaddr_un& address) {
-  const Socket probe;
+  const UniqueFd probe = OpenSocket();
   return probe.get() >= 0 &&
          ::connect(probe.get(), reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
 }
@@ -153,7 +141,7 @@ ControlServer::ControlServer(std::filesystem::path path, Handler handle)
     }
     ::chmod(path_.parent_path().c_str(), 0770);
   }
-  Socket socket;
+  UniqueFd socket = OpenSocket();
   if (socket.get() < 0) throw std::runtime_error(SystemError("control socket"));
   // 0660: the user and group of the drive may send; the credentials are checked as well.
   const mode_t old_mask = ::umask(0117);
@@ -174,14 +162,13 @@ ControlServer::ControlServer(std::filesystem::path path, Handler handle)
   }
   const int on = 1;
   ::setsockopt(socket.get(), SOL_SOCKET, SO_PASSCRED, &on, sizeof on);
-  fd_ = socket.Release();
+  fd_ = std::move(socket);
   thread_ = std::thread{[this] { Run(); }};
 }
 
 ControlServer::~ControlServer() {
   stop_.store(true);
   if (thread_.joinable()) thread_.join();
-  if (fd_ >= 0) ::close(fd_);
   ::unlink(path_.c_str());
 }
 
@@ -189,7 +176,7 @@ void ControlServer::Run() {
   std::array<char, kMaxDatagram> buffer{};
   alignas(cmsghdr) std::array<char, CMSG_SPACE(sizeof(ucred))> control{};
   while (!stop_.load()) {
-    pollfd wait{fd_, POLLIN, 0};
+    pollfd wait{fd_.get(), POLLIN, 0};
     // Bounded, so that the destructor's stop is seen within 100 ms.
     if (::poll(&wait, 1, 100) <= 0) continue;
     sockaddr_un sender{};
@@ -201,7 +188,7 @@ void ControlServer::Run() {
     message.msg_iovlen = 1;
     message.msg_control = control.data();
     message.msg_controllen = control.size();
-    const ssize_t n = ::recvmsg(fd_, &message, MSG_DONTWAIT);
+    const ssize_t n = ::recvmsg(fd_.get(), &message, MSG_DONTWAIT);
     if (n < 0) continue;
     bool allowed = false;
     for (cmsghdr* c = CMSG_FIRSTHDR(&message); c != nullptr; c = CMSG_NXTHDR(&message, c)) {
@@ -224,7 +211,7 @@ void ControlServer::Run() {
     }
     if (message.msg_namelen > sizeof(sa_family_t)) {
       const std::string reply = FormatControlReply(result);
-      ::sendto(fd_, reply.data(), reply.size(), MSG_DONTWAIT,
+      ::sendto(fd_.get(), reply.data(), reply.size(), MSG_DONTWAIT,
                reinterpret_cast<const sockaddr*>(&sender), message.msg_namelen);
     }
   }
@@ -235,7 +222,7 @@ std::expected<std::string, std::string> SendControlCommand(const std::filesystem
                                                            std::chrono::milliseconds timeout) {
   const auto address = AddressOf(path);
   if (!address) return std::unexpected{address.error()};
-  const Socket socket;
+  const UniqueFd socket = OpenSocket();
   if (socket.get() < 0) return std::unexpected{SystemError("socket")};
   // An abstract address of the kernel's choosing, for the answer to come back to.
   sockaddr_un self{};

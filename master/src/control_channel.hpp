@@ -20,6 +20,8 @@
 #include <string_view>
 #include <thread>
 
+#include "teleop/core/unique_fd.hpp"
+
 namespace teleop::master {
 
 enum class ControlCommand : std::uint8_t {
@@ -71,7 +73,7 @@ class ControlServer {
 
   std::filesystem::path path_;
   Handler handle_;
-  int fd_ = -1;
+  UniqueFd fd_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> answered_{0};
   std::atomic<std::uint64_t> refused_{0};

@@ -19,6 +19,8 @@
 #include <string>
 #include <utility>
 
+#include "teleop/core/unique_fd.hpp"
+
 namespace teleop::can {
 namespace {
 
@@ -49,16 +51,12 @@ nanoseconds RealtimeNow() {
 class RawInjector {
  public:
   explicit RawInjector(const char* interface_name) {
-    fd_ = socket(PF_CAN, SOCK_RAW, CAN_RAW);
+    fd_ = UniqueFd{socket(PF_CAN, SOCK_RAW | SOCK_CLOEXEC, CAN_RAW)};
     sockaddr_can address{};
     address.can_family = AF_CAN;
     address.can_ifindex = static_cast<int>(if_nametoindex(interface_name));
-    ok_ = fd_ >= 0 && bind(fd_, reinterpret_cast<const sockaddr*>(&address), sizeof(address)) == 0;
-  }
-  ~RawInjector() {
-    if (fd_ >= 0) {
-      close(fd_);
-    }
+    ok_ = fd_.valid() &&
+          bind(fd_.get(), reinterpret_cast<const sockaddr*>(&address), sizeof(address)) == 0;
   }
   RawInjector(const RawInjector&) = delete;
   RawInjector& operator=(const RawInjector&) = delete;
@@ -68,12 +66,12 @@ class RawInjector {
     raw.can_id = CAN_ERR_FLAG | error_class;
     raw.len = CAN_ERR_DLC;
     raw.data[1] = controller;
-    return ok_ && write(fd_, &raw, sizeof(raw)) == static_cast<ssize_t>(sizeof(raw));
+    return ok_ && write(fd_.get(), &raw, sizeof(raw)) == static_cast<ssize_t>(sizeof(raw));
   }
   [[nodiscard]] bool ok() const { return ok_; }
 
  private:
-  int fd_ = -1;
+  UniqueFd fd_;
   bool ok_ = false;
 };
 

@@ -48,5 +48,20 @@ TEST(UniqueFd, MovingHandsOverOwnershipAndReleaseGivesItUp) {
   ::close(released);
 }
 
+TEST(UniqueFd, CloseReportsOnceAndLeavesNothingToCloseAgain) {
+  std::array<int, 2> ends{};
+  ASSERT_EQ(::pipe2(ends.data(), O_CLOEXEC), 0);
+  UniqueFd read_end{ends[0]};
+  EXPECT_EQ(read_end.Close(), 0);
+  EXPECT_FALSE(read_end.valid());
+  EXPECT_FALSE(IsOpen(ends[0]));
+  EXPECT_EQ(read_end.Close(), 0);  // nothing held: nothing closed, nothing reported
+  // A number that is not open (closed behind the owner's back) is reported, not retried.
+  ASSERT_EQ(::close(ends[1]), 0);
+  UniqueFd stale{ends[1]};
+  EXPECT_EQ(stale.Close(), EBADF);
+  EXPECT_FALSE(stale.valid());
+}
+
 }  // namespace
 }  // namespace teleop

@@ -19,6 +19,8 @@
 #include <system_error>
 #include <utility>
 
+#include "teleop/core/unique_fd.hpp"
+
 namespace teleop::master::hw::test_support {
 
 namespace fs = std::filesystem;
@@ -57,13 +59,10 @@ class FakeDevice {
   FakeDevice& operator=(const FakeDevice&) = delete;
 
   void Plug() {
-    fd_ = ::open(path_.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
-    if (fd_ < 0) throw std::runtime_error("cannot open the FIFO");
+    fd_ = UniqueFd{::open(path_.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC)};
+    if (!fd_.valid()) throw std::runtime_error("cannot open the FIFO");
   }
-  void Unplug() {
-    if (fd_ >= 0) ::close(fd_);
-    fd_ = -1;
-  }
+  void Unplug() { fd_.Reset(); }
   void Event(std::uint16_t type, std::uint16_t code, std::int32_t value) {
     input_event event{};
     event.type = type;
@@ -83,13 +82,13 @@ class FakeDevice {
     Syn();
   }
   void Write(const void* data, std::size_t size) {
-    ASSERT_EQ(::write(fd_, data, size), static_cast<ssize_t>(size));
+    ASSERT_EQ(::write(fd_.get(), data, size), static_cast<ssize_t>(size));
   }
   [[nodiscard]] const fs::path& path() const { return path_; }
 
  private:
   fs::path path_;
-  int fd_ = -1;
+  UniqueFd fd_;
 };
 
 }  // namespace teleop::master::hw::test_support

@@ -15,6 +15,8 @@
 #include <ctime>
 #include <utility>
 
+#include "teleop/core/unique_fd.hpp"
+
 namespace teleop::can {
 
 namespace {
@@ -130,19 +132,17 @@ SocketCanPort::SocketCanPort(std::string interface_name, const SocketCanOptions&
   if (interface_name_.empty() || interface_name_.size() >= IFNAMSIZ) {
     ThrowSetup(interface_name_, "not a valid interface name", 0);
   }
-  const int fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
-  if (fd < 0) {
+  UniqueFd socket_fd{socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW)};
+  if (!socket_fd.valid()) {
     const int error_number = errno;
     ThrowSetup(interface_name_,
                "cannot open a raw CAN socket (does this kernel have SocketCAN? load the can and "
                "can-raw modules)",
                error_number);
   }
-  fd_ = fd;
-  // From here on the destructor does not run if we throw: close the socket by hand.
+  // The socket is this object's only once it is set up: a throw below closes it.
+  const int fd = socket_fd.get();
   const auto fail = [this](const std::string& what, int error_number) {
-    ::close(fd_);
-    fd_ = -1;
     ThrowSetup(interface_name_, what, error_number);
   };
 
@@ -154,15 +154,15 @@ SocketCanPort::SocketCanPort(std::string interface_name, const SocketCanOptions&
   }
 
   const can_err_mask_t error_mask = CAN_ERR_MASK;
-  if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &error_mask, sizeof(error_mask)) != 0) {
+  if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &error_mask, sizeof(error_mask)) != 0) {
     fail("cannot enable error frames (CAN_RAW_ERR_FILTER)", errno);
   }
   const int own = options.receive_own_frames ? 1 : 0;
-  if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, &own, sizeof(own)) != 0) {
+  if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, &own, sizeof(own)) != 0) {
     fail("cannot set CAN_RAW_RECV_OWN_MSGS", errno);
   }
-  const int error_number = options.filters.empty() ? SetFilters(fd_, AcceptAll())
-                                                   : SetFilters(fd_, options.filters);
+  const int error_number = options.filters.empty() ? SetFilters(fd, AcceptAll())
+                                                   : SetFilters(fd, options.filters);
   if (error_number != 0) {
     fail("cannot set the receive filters (CAN_RAW_FILTER)", error_number);
   }
@@ -170,33 +170,34 @@ SocketCanPort::SocketCanPort(std::string interface_name, const SocketCanOptions&
     fail("the receive buffer size is negative", 0);
   }
   if (options.receive_buffer_bytes > 0 &&
-      setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &options.receive_buffer_bytes,
+      setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &options.receive_buffer_bytes,
                  sizeof(options.receive_buffer_bytes)) != 0 &&
-      setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &options.receive_buffer_bytes,
+      setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &options.receive_buffer_bytes,
                  sizeof(options.receive_buffer_bytes)) != 0) {
     fail("cannot set the receive buffer (SO_RCVBUF)", errno);
   }
   const int on = 1;
-  if (setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof(on)) != 0) {
+  if (setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof(on)) != 0) {
     fail("cannot enable kernel receive timestamps (SO_TIMESTAMPNS)", errno);
   }
-  if (setsockopt(fd_, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof(on)) != 0) {
+  if (setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof(on)) != 0) {
     fail("cannot enable the dropped-frame count (SO_RXQ_OVFL)", errno);
   }
 
   sockaddr_can address{};
   address.can_family = AF_CAN;
   address.can_ifindex = static_cast<int>(index);
-  if (bind(fd_, reinterpret_cast<const sockaddr*>(&address), sizeof(address)) != 0) {
+  if (bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof(address)) != 0) {
     fail("cannot bind a raw CAN socket (is it a CAN interface?)", errno);
   }
+  fd_ = std::move(socket_fd);
 }
 
-SocketCanPort::~SocketCanPort() { Close(); }
+SocketCanPort::~SocketCanPort() = default;
 
 SocketCanPort::SocketCanPort(SocketCanPort&& other) noexcept
     : interface_name_(std::move(other.interface_name_)),
-      fd_(std::exchange(other.fd_, -1)),
+      fd_(std::move(other.fd_)),
       state_(other.state_.load()),
       frames_sent_(other.frames_sent_.load()),
       last_errno_(other.last_errno_.load()),
@@ -205,9 +206,8 @@ SocketCanPort::SocketCanPort(SocketCanPort&& other) noexcept
 
 SocketCanPort& SocketCanPort::operator=(SocketCanPort&& other) noexcept {
   if (this != &other) {
-    Close();
     interface_name_ = std::move(other.interface_name_);
-    fd_ = std::exchange(other.fd_, -1);
+    fd_ = std::move(other.fd_);
     state_ = other.state_.load();
     frames_sent_ = other.frames_sent_.load();
     last_errno_ = other.last_errno_.load();
@@ -217,12 +217,7 @@ SocketCanPort& SocketCanPort::operator=(SocketCanPort&& other) noexcept {
   return *this;
 }
 
-void SocketCanPort::Close() noexcept {
-  if (fd_ >= 0) {
-    ::close(fd_);
-    fd_ = -1;
-  }
-}
+void SocketCanPort::Close() noexcept { fd_.Reset(); }
 
 CanPortCounters SocketCanPort::counters() const noexcept {
   CanPortCounters counters = receive_counters_;
@@ -236,7 +231,7 @@ CanStatus SocketCanPort::IoError(int error_number) noexcept {
 }
 
 CanStatus SocketCanPort::Send(const CanFrame& frame) noexcept {
-  if (fd_ < 0) {
+  if (!fd_.valid()) {
     return CanStatus::kClosed;
   }
   if (!frame.IsValid()) {
@@ -246,7 +241,7 @@ CanStatus SocketCanPort::Send(const CanFrame& frame) noexcept {
   raw.can_id = frame.extended ? (frame.id | CAN_EFF_FLAG) : frame.id;
   raw.len = frame.dlc;
   std::memcpy(raw.data, frame.data.data(), frame.dlc);
-  const ssize_t written = ::send(fd_, &raw, sizeof(raw), MSG_DONTWAIT);
+  const ssize_t written = ::send(fd_.get(), &raw, sizeof(raw), MSG_DONTWAIT);
   if (written == static_cast<ssize_t>(sizeof(raw))) {
     frames_sent_.fetch_add(1, std::memory_order_relaxed);
     return CanStatus::kOk;
@@ -278,7 +273,7 @@ CanStatus SocketCanPort::ReadOne(CanFrame& frame) noexcept {
   message.msg_control = control.data();
   message.msg_controllen = control.size();
 
-  const ssize_t got = ::recvmsg(fd_, &message, MSG_DONTWAIT);
+  const ssize_t got = ::recvmsg(fd_.get(), &message, MSG_DONTWAIT);
   if (got < 0) {
     const int error_number = errno;
     if (error_number == EAGAIN || error_number == EINTR) {
@@ -350,7 +345,7 @@ CanStatus SocketCanPort::ReadOne(CanFrame& frame) noexcept {
 }
 
 CanStatus SocketCanPort::Receive(CanFrame& frame, std::chrono::nanoseconds timeout) noexcept {
-  if (fd_ < 0) {
+  if (!fd_.valid()) {
     return CanStatus::kClosed;
   }
   // A poll without waiting reads the clock never: a loop that drains its socket every cycle
@@ -377,7 +372,7 @@ CanStatus SocketCanPort::Receive(CanFrame& frame, std::chrono::nanoseconds timeo
         return timeout <= std::chrono::nanoseconds::zero() ? CanStatus::kWouldBlock
                                                            : CanStatus::kTimeout;
       }
-      pollfd entry{fd_, POLLIN, 0};
+      pollfd entry{fd_.get(), POLLIN, 0};
       const timespec wait = ToTimespec(remaining);
       const int ready = ::ppoll(&entry, 1, &wait, nullptr);
       if (ready < 0 && errno != EINTR) {
@@ -392,10 +387,10 @@ CanStatus SocketCanPort::Receive(CanFrame& frame, std::chrono::nanoseconds timeo
 }
 
 CanStatus SocketCanPort::SetReceiveFilters(std::span<const CanFilter> filters) noexcept {
-  if (fd_ < 0) {
+  if (!fd_.valid()) {
     return CanStatus::kClosed;
   }
-  const int error_number = SetFilters(fd_, filters);
+  const int error_number = SetFilters(fd_.get(), filters);
   return error_number == 0 ? CanStatus::kOk : IoError(error_number);
 }
 

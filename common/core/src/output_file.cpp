@@ -59,8 +59,8 @@ class OutputFile::Buffer final : public std::streambuf {
     if (!failed_ && regular_ && ::fsync(fd_.get()) != 0 && errno != EINVAL) {
       Fail("writing", errno);
     }
-    const int fd = fd_.Release();
-    if (::close(fd) != 0 && !failed_ && errno != EINTR) Fail("closing", errno);
+    const int error = fd_.Close();
+    if (error != 0) Fail("closing", error);
     return !failed_;
   }
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "teleop/can/can_port.hpp"
+#include "teleop/core/unique_fd.hpp"
 
 namespace teleop::can {
 
@@ -86,10 +87,10 @@ class SocketCanPort final : public CanPort {
 
   /// Closes the socket now; later calls return kClosed.
   void Close() noexcept;
-  [[nodiscard]] bool is_open() const noexcept { return fd_ >= 0; }
+  [[nodiscard]] bool is_open() const noexcept { return fd_.valid(); }
   /// The socket, for callers that multiplex several ports with poll (POLLIN means Receive
   /// has something: a frame or an error frame).
-  [[nodiscard]] int native_handle() const noexcept { return fd_; }
+  [[nodiscard]] int native_handle() const noexcept { return fd_.get(); }
 
  private:
   CanStatus IoError(int error_number) noexcept;
@@ -99,7 +100,7 @@ class SocketCanPort final : public CanPort {
   CanStatus ReadOne(CanFrame& frame) noexcept;
 
   std::string interface_name_;
-  int fd_ = -1;
+  UniqueFd fd_;
   // Send may run on another thread than Receive: what both touch is atomic. The receive-side
   // counters are written by the receiving thread only.
   std::atomic<CanBusState> state_{CanBusState::kErrorActive};
