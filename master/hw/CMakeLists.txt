@@ -11,10 +11,12 @@ target_include_directories(teleop_master_hw PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(teleop_master_hw PUBLIC teleop::kinematics teleop::dynamics teleop::can
   teleop::canopen teleop::canopen_emulator)
-# The operator input: wheel and pedals through evdev, the scripted driver playing a
-# scenario's timeline, and the 100 Hz driver-controls cycle that makes messages::DriverControls.
+# The operator input: its mapping file, the pure mapper of evdev events to driver controls,
+# the reader of the evdev devices, the scripted driver playing a scenario's timeline, and the
+# 100 Hz driver-controls cycle that makes messages::DriverControls.
 target_sources(teleop_master_hw PRIVATE
-  src/operator_input.cpp src/scripted_driver.cpp src/driver_controls_generator.cpp)
+  src/operator_input_config.cpp src/operator_input_mapper.cpp src/operator_input.cpp
+  src/scripted_driver.cpp src/driver_controls_generator.cpp)
 target_link_libraries(teleop_master_hw PUBLIC teleop::core teleop::messages teleop::vehicle)
 # The potentiometers read through Linux IIO (sysfs), and their configuration block.
 target_sources(teleop_master_hw PRIVATE

@@ -63,6 +63,8 @@ teleop_add_fuzzer(scenario SOURCES scenario_fuzzer.cpp LIBS teleop::vehicle)
 # The operator input from its own source (the master's hardware library would pull in
 # CANopen and the simulated platform).
 add_library(teleop_fuzz_operator_input STATIC
+  ${PROJECT_SOURCE_DIR}/master/hw/src/operator_input_config.cpp
+  ${PROJECT_SOURCE_DIR}/master/hw/src/operator_input_mapper.cpp
   ${PROJECT_SOURCE_DIR}/master/hw/src/operator_input.cpp)
 target_include_directories(teleop_fuzz_operator_input PUBLIC ${PROJECT_SOURCE_DIR}/master/hw/include)
 target_link_libraries(teleop_fuzz_operator_input PUBLIC teleop::core teleop::messages)

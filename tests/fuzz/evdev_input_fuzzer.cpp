@@ -1,22 +1,21 @@
-// The evdev event mapper (master/hw: EvdevOperatorInput) on a stream of input events from a
-// pipe, the way it reads a device node: wheel, pedals and buttons of one device.
+// The evdev event mapper (master/hw: OperatorInputMapper) on a stream of input events of one
+// device with wheel, pedals and buttons, as EvdevOperatorInput hands them over.
 //   byte 0: the configuration: bits 0..2 invert steering, throttle, brake; bits 3..4 the raw
-//           range (0..1023, -32768..32767, the whole int32 range, or none: the range must
-//           come from the device, which a pipe cannot report); bits 5..6 the dead zone
+//           range (0..1023, -32768..32767, the whole int32 range, or none: the range comes
+//           from the device's report at open); bits 5..6 the dead zone; bit 7 the device
+//           reports nothing at open (so a range left to it refuses the open)
 //   then 8-byte records, one event each:
 //     byte 0: bits 0..1 the type (EV_SYN, EV_KEY, EV_ABS, or bits 2..7 as a raw type);
-//             bit 7 a Poll after this event
+//             bit 7 the controls are read after this event
 //     byte 1: the code: below 16, the n-th configured code of that type; else the raw code
 //             (with byte 2 as its high byte)
-//     bytes 4..7: the value (int32)
-// Checked: while the device is open every Poll gives controls within the DriverControls
-// ranges; after the writer closes the pipe the device is lost.
+//     bytes 4..7: the value (int32); after a resync request, the axes' re-read position
+// Checked: the controls are always within the DriverControls ranges; an open refused leaves
+// the device lost and its events without effect; losing the device releases the dead-man and
+// the reset and keeps the stop latch.
 
-#include <fcntl.h>
-#include <signal.h>
 #include <linux/input-event-codes.h>
 #include <linux/input.h>
-#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -24,19 +23,18 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
-#include <string>
-#include <vector>
 
 #include "teleop/core/demand.hpp"
-#include "teleop/master/hw/operator_input.hpp"
+#include "teleop/master/hw/operator_input_mapper.hpp"
 
 namespace {
 
+using teleop::master::hw::AxisReports;
 using teleop::master::hw::ButtonConfig;
-using teleop::master::hw::EvdevOperatorInput;
-using teleop::master::hw::InputFault;
-using teleop::master::hw::InputResult;
+using teleop::master::hw::EventEffect;
 using teleop::master::hw::OperatorInputConfig;
+using teleop::master::hw::OperatorInputMapper;
+using teleop::master::hw::OpenVerdict;
 
 constexpr std::size_t kRecordSize = 8;
 constexpr std::array<std::uint16_t, 3> kAxisCodes{ABS_X, ABS_Y, ABS_Z};
@@ -45,34 +43,10 @@ constexpr std::array<std::uint16_t, 10> kButtonCodes{
     BTN_BASE,    BTN_BASE2, BTN_BASE3,  BTN_BASE4};
 constexpr std::array<std::uint16_t, 2> kSynCodes{SYN_REPORT, SYN_DROPPED};
 
-// A pipe whose ends close themselves.
-class Pipe {
- public:
-  Pipe() { TELEOP_DEMAND(::pipe2(fds_.data(), O_CLOEXEC) == 0, "cannot make a pipe"); }
-  ~Pipe() {
-    CloseRead();
-    CloseWrite();
-  }
-  Pipe(const Pipe&) = delete;
-  Pipe& operator=(const Pipe&) = delete;
-  [[nodiscard]] int read_fd() const noexcept { return fds_[0]; }
-  [[nodiscard]] int write_fd() const noexcept { return fds_[1]; }
-  void CloseRead() noexcept { Close(fds_[0]); }
-  void CloseWrite() noexcept { Close(fds_[1]); }
-
- private:
-  static void Close(int& fd) noexcept {
-    if (fd >= 0) ::close(fd);
-    fd = -1;
-  }
-  std::array<int, 2> fds_{-1, -1};
-};
-
-OperatorInputConfig ConfigOf(std::uint8_t flags, int read_fd) {
+OperatorInputConfig ConfigOf(std::uint8_t flags) {
   OperatorInputConfig config;
-  config.devices.push_back({"/proc/self/fd/" + std::to_string(read_fd), ""});
+  config.devices.push_back({"/dev/input/event0", ""});
   config.max_road_wheel_angle_rad = 0.5;
-  config.reopen_interval_s = 1e9;  // a lost pipe stays lost
   std::array<teleop::master::hw::AxisConfig*, 3> axes{&config.steering, &config.throttle,
                                                       &config.brake};
   constexpr std::array<double, 4> kDeadZones{0.0, 0.05, 0.25, 0.49};
@@ -132,9 +106,7 @@ input_event EventOf(const std::uint8_t* record) {
   return event;
 }
 
-void CheckControls(const InputResult& result, double max_angle_rad) {
-  if (!result) return;
-  const auto& c = *result;
+void CheckControls(const teleop::messages::DriverControls& c, double max_angle_rad) {
   TELEOP_DEMAND(std::isfinite(c.throttle_fraction) && c.throttle_fraction >= 0.0 &&
                     c.throttle_fraction <= 1.0,
                 "throttle outside [0, 1]");
@@ -149,50 +121,56 @@ void CheckControls(const InputResult& result, double max_angle_rad) {
                 "gear outside the enumeration");
 }
 
-// Inputs longer than this are skipped: their events would not fit in the pipe at once.
+// Every axis at `value` in a range of -512..511, as a device reports it.
+AxisReports ReportsAt(std::int32_t value) {
+  AxisReports reports{};
+  for (auto& report : reports) report = input_absinfo{value, -512, 511, 0, 0, 0};
+  return reports;
+}
+
+// Inputs longer than this are skipped: they find nothing that shorter ones do not.
 constexpr std::size_t kMaxInputSize = 16384;
 
 }  // namespace
 
-// A device that failed to open closes the pipe's last reader: writing then must not kill us.
-extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
-  ::signal(SIGPIPE, SIG_IGN);
-  return 0;
-}
-
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0 || size > kMaxInputSize) return 0;
-  Pipe pipe;
-  const OperatorInputConfig config = ConfigOf(data[0], pipe.read_fd());
+  const OperatorInputConfig config = ConfigOf(data[0]);
   const double max_angle_rad = config.max_road_wheel_angle_rad;
-  double now_s = 0.0;
-  EvdevOperatorInput input{config, now_s};
-  pipe.CloseRead();  // the input holds its own descriptor of the pipe
+  const bool reports_nothing = (data[0] & 0x80U) != 0;
+  const bool range_from_device = !config.steering.raw_min.has_value();
+  OperatorInputMapper mapper{config};
+  const OpenVerdict verdict =
+      mapper.DeviceOpened(0, reports_nothing ? AxisReports{} : ReportsAt(0));
+  TELEOP_DEMAND((verdict == OpenVerdict::kUsable) == (!reports_nothing || !range_from_device),
+                "the open's verdict does not follow the reports");
+  TELEOP_DEMAND(mapper.open(0) == (verdict == OpenVerdict::kUsable),
+                "a refused open left the device open");
+  const teleop::messages::DriverControls at_open = mapper.Controls();
+  CheckControls(at_open, max_angle_rad);
 
-  std::vector<input_event> pending;
-  const auto deliver = [&] {
-    if (!pending.empty() && input.DeviceStatus(0).open) {
-      const auto bytes = static_cast<ssize_t>(pending.size() * sizeof(input_event));
-      // The pipe holds far more than the largest input (-max_len) gives.
-      TELEOP_DEMAND(::write(pipe.write_fd(), pending.data(), static_cast<std::size_t>(bytes)) ==
-                        bytes,
-                    "the pipe took fewer bytes");
-    }
-    pending.clear();
-    now_s += 0.01;
-    CheckControls(input.Poll(now_s), max_angle_rad);
-  };
   for (std::size_t at = 1; at + kRecordSize <= size; at += kRecordSize) {
-    pending.push_back(EventOf(data + at));
-    if ((data[at] & 0x80U) != 0) deliver();
+    const input_event event = EventOf(data + at);
+    if (mapper.Handle(0, event) == EventEffect::kResyncAxes) {
+      mapper.Resync(0, ReportsAt(event.value));
+    }
+    if ((data[at] & 0x80U) != 0) CheckControls(mapper.Controls(), max_angle_rad);
   }
-  deliver();
-  // Drains what is left (at most one batch of reads per Poll), then loses the device.
-  for (int i = 0; i < 16; ++i) deliver();
-  pipe.CloseWrite();
-  now_s += 0.01;
-  const InputResult lost = input.Poll(now_s);
-  TELEOP_DEMAND(!lost && lost.error() == InputFault::kDeviceLost,
-                "the input is not lost after its device closed");
+  const teleop::messages::DriverControls before_loss = mapper.Controls();
+  CheckControls(before_loss, max_angle_rad);
+  if (!mapper.open(0)) {
+    // Nothing a device that never opened sent may change the controls.
+    TELEOP_DEMAND(before_loss.throttle_fraction == at_open.throttle_fraction &&
+                      before_loss.brake_fraction == at_open.brake_fraction &&
+                      before_loss.steering_angle_rad == at_open.steering_angle_rad &&
+                      before_loss.gear == at_open.gear && !before_loss.enable &&
+                      !before_loss.emergency_stop,
+                  "events of a device that is not open changed the controls");
+  }
+  mapper.DeviceLost(0);
+  const teleop::messages::DriverControls lost = mapper.Controls();
+  TELEOP_DEMAND(!lost.enable && !lost.reset_request, "a lost device still holds a button");
+  TELEOP_DEMAND(lost.emergency_stop == before_loss.emergency_stop,
+                "losing the device changed the stop latch");
   return 0;
 }

@@ -32,7 +32,8 @@ target_compile_definitions(master_controller_tests PRIVATE
   TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 teleop_add_gtest(master_operator_input_tests
-  SOURCES operator_input_test.cpp scripted_driver_test.cpp driver_controls_generator_test.cpp
+  SOURCES operator_input_test.cpp operator_input_mapper_test.cpp scripted_driver_test.cpp
+          driver_controls_generator_test.cpp
   LIBS teleop::master_hw teleop::test_allocation_counter)
 target_compile_definitions(master_operator_input_tests PRIVATE
   TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

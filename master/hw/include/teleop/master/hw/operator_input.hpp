@@ -18,6 +18,7 @@
 #include <string_view>
 #include <vector>
 
+#include "teleop/master/hw/operator_input_config.hpp"
 #include "teleop/messages/driver_controls.hpp"
 
 namespace teleop::master::hw {
@@ -57,68 +58,6 @@ class OperatorInput {
   OperatorInput& operator=(OperatorInput&&) = default;
 };
 
-/// One input device: by its node path, or by the name it reports (EVIOCGNAME), searched for
-/// among `<search_directory>/event*`. Exactly one of `path` and `name` is non-empty.
-struct InputDeviceConfig {
-  std::filesystem::path path;
-  std::string name;
-};
-
-/// One EV_ABS axis.
-struct AxisConfig {
-  std::size_t device_index = 0;  ///< into OperatorInputConfig::devices
-  std::uint16_t code = 0;        ///< ABS_* code (linux/input-event-codes.h), e.g. ABS_X = 0
-  /// Raw range; when absent, read from the device (EVIOCGABS) each time it is opened, and a
-  /// device that cannot report it counts as not opened.
-  std::optional<std::int32_t> raw_min;
-  std::optional<std::int32_t> raw_max;
-  /// Fraction of the travel ignored: at the released end of a pedal, around the centre of
-  /// the wheel (of each half-travel). The rest is rescaled to the full output range.
-  double dead_zone_fraction = 0.0;
-  /// Raw max means released pedal / full left. Most wheels report raw max at full right, so
-  /// a wheel normally needs `inverted: true` for the positive-left convention.
-  bool inverted = false;
-};
-
-/// One EV_KEY button.
-struct ButtonConfig {
-  std::size_t device_index = 0;
-  std::uint16_t code = 0;  ///< KEY_* / BTN_* code, e.g. BTN_TRIGGER = 288
-};
-
-/// The evdev mapping, as loaded from deploy/config/operator.yaml.
-struct OperatorInputConfig {
-  std::vector<InputDeviceConfig> devices;  ///< at least one
-  std::filesystem::path search_directory = "/dev/input";
-  AxisConfig steering;
-  AxisConfig throttle;
-  AxisConfig brake;
-  /// Road-wheel angle at full lock either way (rad), in (0, 1].
-  double max_road_wheel_angle_rad = 0.5;
-  ButtonConfig enable;                ///< the dead-man: enabled only while held
-  ButtonConfig emergency_stop;        ///< latches on press
-  ButtonConfig emergency_stop_clear;  ///< clears the latch (while the stop is not held)
-  /// Asks the vehicle to clear a latched stop: reset_request while held (the master holds a
-  /// press for at least its reset hold time). Optional: a terminal can give the reset too.
-  std::optional<ButtonConfig> reset;
-  std::optional<ButtonConfig> gear_up;  ///< park -> reverse -> neutral -> drive
-  std::optional<ButtonConfig> gear_down;
-  std::optional<ButtonConfig> gear_park;
-  std::optional<ButtonConfig> gear_reverse;
-  std::optional<ButtonConfig> gear_neutral;
-  std::optional<ButtonConfig> gear_drive;
-  /// Least time between reopening attempts of a lost device (s).
-  double reopen_interval_s = 0.5;
-};
-
-/// Loads and validates operator.yaml (format in that file). Throws teleop::ConfigError naming
-/// file, line and key. Does not touch any device: a device that does not exist is a run-time
-/// "device lost", not a configuration error.
-[[nodiscard]] OperatorInputConfig LoadOperatorInputConfig(const std::filesystem::path& path);
-/// The same for text in memory; `source_name` stands for the file name in errors.
-[[nodiscard]] OperatorInputConfig ParseOperatorInputConfig(std::string_view yaml_text,
-                                                           std::string source_name);
-
 /// How one device is doing, for logs and health (off the loop thread).
 struct InputDeviceStatus {
   bool open = false;
@@ -131,28 +70,23 @@ struct InputDeviceStatus {
 };
 
 /// Wheel and pedals through Linux evdev (linux/input.h): non-blocking reads of
-/// `struct input_event` from one or more devices.
+/// `struct input_event` from one or more devices, mapped by OperatorInputMapper (frames,
+/// SYN_DROPPED, dead-man, e-stop latch and gears: operator_input_mapper.hpp).
 ///
-/// Behaviour:
-/// - Axis and button changes take effect at the SYN_REPORT that ends their frame; an
-///   emergency-stop press latches at once. After SYN_DROPPED the frame is discarded up to the
-///   next SYN_REPORT, the axes are re-read (EVIOCGABS) and the dead-man counts as released.
-/// - The dead-man (`enable`) is true only while its button is held and counts as released
-///   after every (re)open, so a replugged wheel needs a fresh press.
-/// - The emergency stop stays latched until the clear button is pressed while the stop
-///   button is not held, across device loss and reopening.
-/// - reset_request is true while the reset button is held (and never after a (re)open until
-///   it is pressed again, like the dead-man).
+/// Behaviour of the devices:
 /// - A read error (ENODEV, EIO, any other than EAGAIN/EINTR) or end of file marks that
 ///   device lost; Poll then returns InputFault::kDeviceLost (never throws, never crashes)
 ///   and tries to reopen it at most once per `reopen_interval_s`.
+/// - At every (re)open, and after dropped events, the axes are read from the device
+///   (EVIOCGABS); a device that cannot report a range the mapping leaves to it counts as not
+///   opened.
 /// - A device that does not exist at construction is simply lost from the start (choice:
 ///   the simulator may be started before the wheel is plugged in, and it is the same state
 ///   as an unplugged wheel), so construction never fails on devices.
 ///
 /// Real-time: Poll does not allocate except when reopening a device found by name (the
 /// directory scan), which happens at most once per `reopen_interval_s`. Move-only; closes
-/// its file descriptors on destruction.
+/// its file descriptors (opened close-on-exec) on destruction.
 class EvdevOperatorInput final : public OperatorInput {
  public:
   /// Tries to open every device once, at `now_s`. The config must have passed
