@@ -3,6 +3,7 @@
 # Spawning and killing helper processes, shared with tests/spy.
 add_library(teleop_test_process INTERFACE)
 target_include_directories(teleop_test_process INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(teleop_test_process INTERFACE teleop::core)
 
 add_executable(teleop_dds_test_publisher test_publisher.cpp)
 target_link_libraries(teleop_dds_test_publisher PRIVATE teleop::dds)

@@ -9,11 +9,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "teleop/core/unique_fd.hpp"
 
 extern char** environ;
 
@@ -22,24 +26,29 @@ namespace teleop::test {
 class Subprocess {
  public:
   explicit Subprocess(std::vector<std::string> argv) {
-    int out_pipe[2];
-    int err_pipe[2];
-    if (pipe2(out_pipe, O_CLOEXEC) != 0 || pipe2(err_pipe, O_CLOEXEC) != 0) {
-      throw std::runtime_error{"pipe failed"};
-    }
+    // Close-on-exec: the child gets only the ends dup2 gives it, as its stdout and stderr.
+    std::array<int, 2> out_pipe{-1, -1};
+    std::array<int, 2> err_pipe{-1, -1};
+    if (pipe2(out_pipe.data(), O_CLOEXEC) != 0) throw std::runtime_error{"pipe failed"};
+    UniqueFd out_read{out_pipe[0]};
+    UniqueFd out_write{out_pipe[1]};
+    if (pipe2(err_pipe.data(), O_CLOEXEC) != 0) throw std::runtime_error{"pipe failed"};
+    UniqueFd err_read{err_pipe[0]};
+    UniqueFd err_write{err_pipe[1]};
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, out_pipe[1], STDOUT_FILENO);
-    posix_spawn_file_actions_adddup2(&actions, err_pipe[1], STDERR_FILENO);
+    posix_spawn_file_actions_adddup2(&actions, out_write.get(), STDOUT_FILENO);
+    posix_spawn_file_actions_adddup2(&actions, err_write.get(), STDERR_FILENO);
     std::vector<char*> args;
     for (auto& a : argv) args.push_back(a.data());
     args.push_back(nullptr);
     const int rc = posix_spawnp(&pid_, args[0], &actions, nullptr, args.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
-    close(out_pipe[1]);
-    close(err_pipe[1]);
-    out_fd_ = out_pipe[0];
-    err_fd_ = err_pipe[0];
+    // The child holds the only writers now: its exit ends both pipes.
+    out_write.Reset();
+    err_write.Reset();
+    out_fd_ = std::move(out_read);
+    err_fd_ = std::move(err_read);
     if (rc != 0) {
       throw std::runtime_error{"cannot spawn " + argv[0]};
     }
@@ -48,8 +57,6 @@ class Subprocess {
     if (!exited_) {
       Kill();
     }
-    close(out_fd_);
-    close(err_fd_);
   }
   Subprocess(const Subprocess&) = delete;
   Subprocess& operator=(const Subprocess&) = delete;
@@ -84,7 +91,7 @@ class Subprocess {
 
   /// Reads what the child wrote, for up to `timeout` (returns early when something came).
   void Drain(std::chrono::milliseconds timeout) {
-    pollfd fds[2] = {{out_fd_, POLLIN, 0}, {err_fd_, POLLIN, 0}};
+    pollfd fds[2] = {{out_fd_.get(), POLLIN, 0}, {err_fd_.get(), POLLIN, 0}};
     if (poll(fds, 2, static_cast<int>(timeout.count())) <= 0) return;
     char buffer[4096];
     for (int i = 0; i < 2; ++i) {
@@ -109,8 +116,8 @@ class Subprocess {
 
  private:
   pid_t pid_ = -1;
-  int out_fd_ = -1;
-  int err_fd_ = -1;
+  UniqueFd out_fd_;
+  UniqueFd err_fd_;
   bool exited_ = false;
   int code_ = -1;
   std::string out_;

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "control_channel.hpp"
+#include "teleop/core/unique_fd.hpp"
 
 namespace teleop::master {
 namespace {
@@ -97,13 +98,14 @@ TEST(ControlServer, NoDriveListeningIsAClearError) {
 TEST(ControlServer, AStaleSocketFileIsReplaced) {
   const std::filesystem::path path = TempSocket("stale");
   // A drive killed by SIGKILL leaves its bound file behind with no one receiving on it.
-  const int fd = ::socket(AF_UNIX, SOCK_DGRAM, 0);
-  ASSERT_GE(fd, 0);
+  UniqueFd stale{::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0)};
+  ASSERT_TRUE(stale.valid());
   sockaddr_un address{};
   address.sun_family = AF_UNIX;
   std::strncpy(address.sun_path, path.c_str(), sizeof address.sun_path - 1);
-  ASSERT_EQ(::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0);
-  ::close(fd);
+  ASSERT_EQ(::bind(stale.get(), reinterpret_cast<const sockaddr*>(&address), sizeof address),
+            0);
+  stale.Reset();
   ASSERT_TRUE(std::filesystem::exists(path));
   const ControlServer server{path, [](ControlCommand) {
     return std::expected<std::string, std::string>{"fresh"};

@@ -19,6 +19,7 @@
 #include <system_error>
 #include <utility>
 
+#include "input_events.hpp"
 #include "teleop/core/unique_fd.hpp"
 
 namespace teleop::master::hw::test_support {
@@ -64,10 +65,7 @@ class FakeDevice {
   }
   void Unplug() { fd_.Reset(); }
   void Event(std::uint16_t type, std::uint16_t code, std::int32_t value) {
-    input_event event{};
-    event.type = type;
-    event.code = code;
-    event.value = value;
+    const input_event event = InputEvent(type, code, value);
     Write(&event, sizeof event);
   }
   void Abs(std::uint16_t code, std::int32_t value) { Event(EV_ABS, code, value); }

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "input_events.hpp"
+
 #include "teleop/core/units.hpp"
 #include "teleop/master/hw/operator_input_mapper.hpp"
 
@@ -22,22 +24,15 @@ namespace {
 
 using messages::Gear;
 
-constexpr std::uint16_t kEnable = BTN_TRIGGER;
-constexpr std::uint16_t kStop = BTN_THUMB;
-constexpr std::uint16_t kClear = BTN_THUMB2;
-constexpr std::uint16_t kGearUp = BTN_TOP;
-constexpr std::uint16_t kGearDown = BTN_TOP2;
-constexpr std::uint16_t kDrive = BTN_PINKIE;
+// The button codes and the event builder shared with the evdev reader's tests.
+using namespace test_support;  // NOLINT(google-build-using-namespace): test helpers only
+
 constexpr std::uint16_t kPark = BTN_BASE;
 constexpr std::uint16_t kReset = BTN_BASE2;
 constexpr double kMaxAngle_rad = DegToRad(30.0);
 
 input_event Event(std::uint16_t type, std::uint16_t code, std::int32_t value) {
-  input_event event{};
-  event.type = type;
-  event.code = code;
-  event.value = value;
-  return event;
+  return InputEvent(type, code, value);
 }
 input_event Abs(std::uint16_t code, std::int32_t value) { return Event(EV_ABS, code, value); }
 input_event Key(std::uint16_t code, std::int32_t value) { return Event(EV_KEY, code, value); }
@@ -53,12 +48,12 @@ OperatorInputConfig TestConfig() {
   config.throttle = {0, ABS_Z, 0, 255, 0.05, false};
   config.brake = {0, ABS_RZ, 0, 255, 0.0, true};
   config.max_road_wheel_angle_rad = kMaxAngle_rad;
-  config.enable = {0, kEnable};
-  config.emergency_stop = {0, kStop};
-  config.emergency_stop_clear = {0, kClear};
-  config.gear_up = ButtonConfig{0, kGearUp};
-  config.gear_down = ButtonConfig{0, kGearDown};
-  config.gear_drive = ButtonConfig{0, kDrive};
+  config.enable = {0, kEnableButton};
+  config.emergency_stop = {0, kStopButton};
+  config.emergency_stop_clear = {0, kClearButton};
+  config.gear_up = ButtonConfig{0, kGearUpButton};
+  config.gear_down = ButtonConfig{0, kGearDownButton};
+  config.gear_drive = ButtonConfig{0, kDriveButton};
   config.gear_park = ButtonConfig{0, kPark};
   config.reset = ButtonConfig{0, kReset};
   return config;
@@ -144,7 +139,7 @@ TEST(OperatorInputMapper, AxesMapThroughRangeDeadZoneAndInversion) {
 
 TEST(OperatorInputMapper, ChangesTakeEffectAtTheSynReportThatEndsTheirFrame) {
   OperatorInputMapper mapper = OpenedMapper();
-  const input_event frame[] = {Abs(ABS_Z, 255), Key(kEnable, 1), Key(kGearUp, 1)};
+  const input_event frame[] = {Abs(ABS_Z, 255), Key(kEnableButton, 1), Key(kGearUpButton, 1)};
   Feed(mapper, frame);
   EXPECT_EQ(mapper.Controls().throttle_fraction, 0.0);
   EXPECT_FALSE(mapper.Controls().enable);
@@ -167,12 +162,12 @@ TEST(OperatorInputMapper, ChangesTakeEffectAtTheSynReportThatEndsTheirFrame) {
 
 TEST(OperatorInputMapper, SynDroppedDiscardsUpToTheNextSynReportAndAsksForTheAxes) {
   OperatorInputMapper mapper = OpenedMapper();
-  const input_event setup[] = {Key(kEnable, 1), Key(kReset, 1), Abs(ABS_Z, 128), Syn()};
+  const input_event setup[] = {Key(kEnableButton, 1), Key(kReset, 1), Abs(ABS_Z, 128), Syn()};
   Feed(mapper, setup);
   ASSERT_TRUE(mapper.Controls().enable);
   ASSERT_TRUE(mapper.Controls().reset_request);
-  const input_event stream[] = {Abs(ABS_Z, 255), Dropped(), Abs(ABS_Z, 200), Key(kGearUp, 1),
-                                Key(kEnable, 1), Syn()};
+  const input_event stream[] = {Abs(ABS_Z, 255), Dropped(), Abs(ABS_Z, 200), Key(kGearUpButton, 1),
+                                Key(kEnableButton, 1), Syn()};
   const std::vector<EventEffect> expected{EventEffect::kNone, EventEffect::kDropped,
                                           EventEffect::kNone, EventEffect::kNone,
                                           EventEffect::kNone, EventEffect::kResyncAxes};
@@ -192,7 +187,7 @@ TEST(OperatorInputMapper, SynDroppedDiscardsUpToTheNextSynReportAndAsksForTheAxe
   EXPECT_EQ(c.throttle_fraction, 1.0);
   EXPECT_EQ(c.brake_fraction, 0.0);
   // The next full frame counts again.
-  const input_event next[] = {Abs(ABS_Z, 0), Key(kEnable, 1), Syn()};
+  const input_event next[] = {Abs(ABS_Z, 0), Key(kEnableButton, 1), Syn()};
   Feed(mapper, next);
   EXPECT_EQ(mapper.Controls().throttle_fraction, 0.0);
   EXPECT_TRUE(mapper.Controls().enable);
@@ -205,15 +200,15 @@ TEST(OperatorInputMapper, TheEmergencyStopLatchesAtOnceUntilClearedWhileNotHeld)
     bool latched;
   };
   const Step steps[] = {
-      {{Key(kStop, 1)}, true},  // at once, before the end of its frame
+      {{Key(kStopButton, 1)}, true},  // at once, before the end of its frame
       {{Syn()}, true},
-      {{Key(kClear, 1), Syn(), Key(kClear, 0), Syn()}, true},  // the stop is still held
-      {{Key(kStop, 0), Syn()}, true},                          // releasing it does not clear
-      {{Key(kClear, 1)}, true},                                // a clear waits for its frame
+      {{Key(kClearButton, 1), Syn(), Key(kClearButton, 0), Syn()}, true},  // the stop is still held
+      {{Key(kStopButton, 0), Syn()}, true},                          // releasing it does not clear
+      {{Key(kClearButton, 1)}, true},                                // a clear waits for its frame
       {{Syn()}, false},
-      {{Key(kClear, 0), Syn()}, false},
+      {{Key(kClearButton, 0), Syn()}, false},
       // A press inside a frame later dropped still latches: it is not lost with the frame.
-      {{Dropped(), Key(kStop, 1), Key(kStop, 0), Syn()}, true},
+      {{Dropped(), Key(kStopButton, 1), Key(kStopButton, 0), Syn()}, true},
   };
   for (std::size_t i = 0; i < std::size(steps); ++i) {
     Feed(mapper, steps[i].events);
@@ -225,11 +220,11 @@ TEST(OperatorInputMapper, TheEmergencyStopLatchesAtOnceUntilClearedWhileNotHeld)
   ASSERT_EQ(mapper.DeviceOpened(0, AxisReports{}), OpenVerdict::kUsable);
   EXPECT_TRUE(mapper.Controls().emergency_stop);
   // A stop button repeating (held through the reopening) counts as held: no clearing.
-  const input_event repeating[] = {Key(kStop, 2), Syn(), Key(kClear, 1), Syn(),
-                                   Key(kClear, 0), Syn()};
+  const input_event repeating[] = {Key(kStopButton, 2), Syn(), Key(kClearButton, 1), Syn(),
+                                   Key(kClearButton, 0), Syn()};
   Feed(mapper, repeating);
   EXPECT_TRUE(mapper.Controls().emergency_stop);
-  const input_event clear[] = {Key(kStop, 0), Syn(), Key(kClear, 1), Syn()};
+  const input_event clear[] = {Key(kStopButton, 0), Syn(), Key(kClearButton, 1), Syn()};
   Feed(mapper, clear);
   EXPECT_FALSE(mapper.Controls().emergency_stop);
 }
@@ -241,23 +236,23 @@ TEST(OperatorInputMapper, GearButtonsStepToTheEndsAndSelect) {
     Gear gear;
   };
   const Step steps[] = {
-      {kGearDown, 1, Gear::kPark},  // below park: stays
-      {kGearDown, 0, Gear::kPark},
-      {kGearUp, 1, Gear::kReverse},
-      {kGearUp, 2, Gear::kReverse},  // autorepeat is no new press
-      {kGearUp, 2, Gear::kReverse},
-      {kGearUp, 0, Gear::kReverse},
-      {kGearUp, 1, Gear::kNeutral},
-      {kGearUp, 0, Gear::kNeutral},
-      {kGearUp, 1, Gear::kDrive},
-      {kGearUp, 0, Gear::kDrive},
-      {kGearUp, 1, Gear::kDrive},  // above drive: stays
-      {kGearUp, 0, Gear::kDrive},
+      {kGearDownButton, 1, Gear::kPark},  // below park: stays
+      {kGearDownButton, 0, Gear::kPark},
+      {kGearUpButton, 1, Gear::kReverse},
+      {kGearUpButton, 2, Gear::kReverse},  // autorepeat is no new press
+      {kGearUpButton, 2, Gear::kReverse},
+      {kGearUpButton, 0, Gear::kReverse},
+      {kGearUpButton, 1, Gear::kNeutral},
+      {kGearUpButton, 0, Gear::kNeutral},
+      {kGearUpButton, 1, Gear::kDrive},
+      {kGearUpButton, 0, Gear::kDrive},
+      {kGearUpButton, 1, Gear::kDrive},  // above drive: stays
+      {kGearUpButton, 0, Gear::kDrive},
       {kPark, 1, Gear::kPark},
       {kPark, 0, Gear::kPark},
-      {kDrive, 1, Gear::kDrive},
-      {kDrive, 0, Gear::kDrive},
-      {kGearDown, 1, Gear::kNeutral},
+      {kDriveButton, 1, Gear::kDrive},
+      {kDriveButton, 0, Gear::kDrive},
+      {kGearDownButton, 1, Gear::kNeutral},
   };
   OperatorInputMapper mapper = OpenedMapper();
   for (const Step& step : steps) {
@@ -269,11 +264,11 @@ TEST(OperatorInputMapper, GearButtonsStepToTheEndsAndSelect) {
 
 TEST(OperatorInputMapper, TheDeadManAndTheResetHoldOnlyWhileHeldAndNotAcrossALoss) {
   OperatorInputMapper mapper = OpenedMapper();
-  const input_event press[] = {Key(kEnable, 1), Key(kReset, 1), Syn()};
+  const input_event press[] = {Key(kEnableButton, 1), Key(kReset, 1), Syn()};
   Feed(mapper, press);
   EXPECT_TRUE(mapper.Controls().enable);
   EXPECT_TRUE(mapper.Controls().reset_request);
-  const input_event repeat[] = {Key(kEnable, 2), Syn()};
+  const input_event repeat[] = {Key(kEnableButton, 2), Syn()};
   Feed(mapper, repeat);
   EXPECT_TRUE(mapper.Controls().enable);
   const input_event release[] = {Key(kReset, 0), Syn()};
@@ -284,7 +279,7 @@ TEST(OperatorInputMapper, TheDeadManAndTheResetHoldOnlyWhileHeldAndNotAcrossALos
   EXPECT_FALSE(mapper.Controls().enable);
   EXPECT_FALSE(mapper.open(0));
   // While lost, events are ignored; after reopening, the held button needs a fresh press.
-  const input_event held[] = {Key(kEnable, 2), Syn()};
+  const input_event held[] = {Key(kEnableButton, 2), Syn()};
   Feed(mapper, held);
   ASSERT_EQ(mapper.DeviceOpened(0, AxisReports{}), OpenVerdict::kUsable);
   EXPECT_FALSE(mapper.Controls().enable);
@@ -292,7 +287,7 @@ TEST(OperatorInputMapper, TheDeadManAndTheResetHoldOnlyWhileHeldAndNotAcrossALos
   EXPECT_FALSE(mapper.Controls().enable);
   Feed(mapper, press);
   EXPECT_TRUE(mapper.Controls().enable);
-  const input_event lost_frame[] = {Key(kEnable, 0)};
+  const input_event lost_frame[] = {Key(kEnableButton, 0)};
   Feed(mapper, lost_frame);
   mapper.DeviceLost(0);
   ASSERT_EQ(mapper.DeviceOpened(0, AxisReports{}), OpenVerdict::kUsable);
@@ -346,8 +341,8 @@ TEST(OperatorInputMapper, RangesLeftToTheDeviceComeFromItsReportsAtOpen) {
 
 TEST(OperatorInputMapper, UnknownCodesTypesAndGarbageValuesChangeNothing) {
   OperatorInputMapper mapper = OpenedMapper();
-  const input_event setup[] = {Abs(ABS_X, 250), Abs(ABS_Z, 100), Key(kEnable, 1),
-                               Key(kGearUp, 1), Syn()};
+  const input_event setup[] = {Abs(ABS_X, 250), Abs(ABS_Z, 100), Key(kEnableButton, 1),
+                               Key(kGearUpButton, 1), Syn()};
   Feed(mapper, setup);
   const messages::DriverControls before = mapper.Controls();
   const input_event garbage[] = {
@@ -355,16 +350,16 @@ TEST(OperatorInputMapper, UnknownCodesTypesAndGarbageValuesChangeNothing) {
       Abs(ABS_MAX, -1),          // the last ABS code
       Event(EV_ABS, 0xffff, 5),  // beyond every ABS code
       Key(KEY_A, 1),             // a key the mapping does not name
-      Key(kEnable, 0x7fffffff),  // key values other than 0, 1, 2
-      Key(kEnable, -1),
-      Key(kGearUp, 3),
-      Key(kStop, 42),
+      Key(kEnableButton, 0x7fffffff),  // key values other than 0, 1, 2
+      Key(kEnableButton, -1),
+      Key(kGearUpButton, 3),
+      Key(kStopButton, 42),
       Event(EV_REL, REL_X, 10),  // types the mapper does not read
       Event(EV_MSC, MSC_SCAN, 90001),
       Event(EV_LED, LED_NUML, 1),
       Event(EV_FF, 0, 1),
       Event(0x1f, ABS_X, 0),  // no such type
-      Event(0xffff, kEnable, 1),
+      Event(0xffff, kEnableButton, 1),
       Event(EV_SYN, 0x7fff, 1),  // no such SYN code: no end of frame either
       Syn(),
   };
@@ -387,7 +382,7 @@ TEST(OperatorInputMapper, EventsOfOneDeviceNeverMoveTheControlsOfAnother) {
   Feed(mapper, wheel, 0);
   EXPECT_EQ(mapper.Controls().throttle_fraction, 0.0);
   EXPECT_NEAR(mapper.Controls().steering_angle_rad, kMaxAngle_rad, 1e-12);
-  const input_event pedals[] = {Abs(ABS_Z, 255), Abs(ABS_X, 1000), Key(kEnable, 1), Syn()};
+  const input_event pedals[] = {Abs(ABS_Z, 255), Abs(ABS_X, 1000), Key(kEnableButton, 1), Syn()};
   Feed(mapper, pedals, 1);
   EXPECT_EQ(mapper.Controls().throttle_fraction, 1.0);
   EXPECT_NEAR(mapper.Controls().steering_angle_rad, kMaxAngle_rad, 1e-12);
@@ -405,8 +400,8 @@ TEST(OperatorInputMapper, EventsOfOneDeviceNeverMoveTheControlsOfAnother) {
 TEST(OperatorInputMapper, SeededRandomStreamsKeepTheControlsInRange) {
   std::mt19937 random{20260101U};
   const std::uint16_t types[] = {EV_SYN, EV_KEY, EV_ABS, EV_MSC, 0x1f};
-  const std::uint16_t codes[] = {ABS_X,  ABS_Z,     ABS_RZ,  SYN_DROPPED, kEnable, kStop,
-                                 kClear, kGearUp,   kGearDown, kDrive,    kPark,   kReset};
+  const std::uint16_t codes[] = {ABS_X,  ABS_Z,     ABS_RZ,  SYN_DROPPED, kEnableButton, kStopButton,
+                                 kClearButton, kGearUpButton,   kGearDownButton, kDriveButton,    kPark,   kReset};
   const double dead_zones[] = {0.0, 0.25, 0.49};
   for (int run = 0; run < 30; ++run) {
     OperatorInputConfig config = TestConfig();

@@ -24,8 +24,10 @@
 
 #include "allocation_counter.hpp"
 #include "fake_input_device.hpp"
+#include "input_events.hpp"
 
 #include "teleop/core/config_reader.hpp"
+#include "teleop/core/unique_fd.hpp"
 #include "teleop/core/units.hpp"
 #include "teleop/master/hw/operator_input.hpp"
 
@@ -37,12 +39,12 @@ using messages::Gear;
 using test_support::FakeDevice;
 using test_support::TempDir;
 
-constexpr std::uint16_t kEnableButton = BTN_TRIGGER;
-constexpr std::uint16_t kStopButton = BTN_THUMB;
-constexpr std::uint16_t kClearButton = BTN_THUMB2;
-constexpr std::uint16_t kGearUpButton = BTN_TOP;
-constexpr std::uint16_t kGearDownButton = BTN_TOP2;
-constexpr std::uint16_t kDriveButton = BTN_PINKIE;
+using test_support::kClearButton;
+using test_support::kDriveButton;
+using test_support::kEnableButton;
+using test_support::kGearDownButton;
+using test_support::kGearUpButton;
+using test_support::kStopButton;
 
 constexpr double kMaxAngle_rad = DegToRad(30.0);  // max_road_wheel_angle_deg of the test configs
 constexpr double kReopenInterval_s = 0.5;
@@ -99,38 +101,6 @@ TEST_F(EvdevTest, BeforeAnyEventTheControlsRestReleasedAndCentred) {
   EXPECT_EQ(c.gear, Gear::kPark);
   EXPECT_FALSE(c.enable);
   EXPECT_FALSE(c.emergency_stop);
-}
-
-TEST_F(EvdevTest, AxesMapThroughRangeDeadZoneAndInversion) {
-  EvdevOperatorInput input = MakeInput();
-  struct Case {
-    std::int32_t steering_raw, throttle_raw, brake_raw;
-    double steering_rad, throttle, brake;
-  };
-  const Case cases[] = {
-      // Centre, released, released (the brake is inverted: raw max is released).
-      {500, 0, 255, 0.0, 0.0, 0.0},
-      // Inside the dead zones: 10 % of a half-travel of the wheel, 5 % of the throttle.
-      {540, 12, 255, 0.0, 0.0, 0.0},
-      // Full: raw 0 is full left after inversion; full throttle; full brake.
-      {0, 255, 0, kMaxAngle_rad, 1.0, 1.0},
-      {1000, 255, 0, -kMaxAngle_rad, 1.0, 1.0},
-      // A quarter of the travel to the right: centred -0.5, past the dead zone 0.4 / 0.9.
-      {750, 128, 51, -kMaxAngle_rad * (0.4 / 0.9), (128.0 / 255.0 - 0.05) / 0.95,
-       1.0 - 51.0 / 255.0},
-      // Beyond the configured range: clamped.
-      {-20, 300, -5, kMaxAngle_rad, 1.0, 1.0},
-  };
-  for (const Case& k : cases) {
-    device_.Abs(ABS_X, k.steering_raw);
-    device_.Abs(ABS_Z, k.throttle_raw);
-    device_.Abs(ABS_RZ, k.brake_raw);
-    device_.Syn();
-    const messages::DriverControls c = PollOk(input);
-    EXPECT_NEAR(c.steering_angle_rad, k.steering_rad, 1e-12) << k.steering_raw;
-    EXPECT_NEAR(c.throttle_fraction, k.throttle, 1e-12) << k.throttle_raw;
-    EXPECT_NEAR(c.brake_fraction, k.brake, 1e-12) << k.brake_raw;
-  }
 }
 
 TEST_F(EvdevTest, SeededSweepStaysInRangeAndIsMonotonic) {
@@ -343,8 +313,8 @@ TEST_F(EvdevTest, PollAllocatesNothingWhileReadingLosingAndReopeningByPath) {
   frame[1].code = kEnableButton;
   frame[2].type = EV_SYN;
   frame[2].code = SYN_REPORT;
-  int fifo_fd = ::open(device_.path().c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
-  ASSERT_GE(fifo_fd, 0);
+  UniqueFd fifo{::open(device_.path().c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC)};
+  ASSERT_TRUE(fifo.valid());
   device_.Unplug();  // the raw fd is the writer now
   long written_bytes = 0;
   bool all_ok = true;
@@ -352,11 +322,11 @@ TEST_F(EvdevTest, PollAllocatesNothingWhileReadingLosingAndReopeningByPath) {
   for (int i = 0; i < 1000; ++i) {
     frame[0].value = i % 256;
     frame[1].value = i % 2;
-    written_bytes += ::write(fifo_fd, frame, sizeof frame);
+    written_bytes += ::write(fifo.get(), frame, sizeof frame);
     now_s_ += 0.01;
     all_ok = input.Poll(now_s_).has_value() && all_ok;
   }
-  ::close(fifo_fd);  // lost, then reopened (and lost again) every interval
+  fifo.Reset();  // lost, then reopened (and lost again) every interval
   for (int i = 0; i < 200; ++i) {
     now_s_ += 0.01;
     all_ok = !input.Poll(now_s_).has_value() && all_ok;
@@ -532,14 +502,15 @@ TEST(OperatorInputConfig, FullLockIsBoundedByTheContractsSteeringRange) {
 class UinputDevice {
  public:
   UinputDevice() {
-    fd_ = ::open("/dev/uinput", O_WRONLY | O_NONBLOCK | O_CLOEXEC);
-    if (fd_ < 0) {
+    fd_ = UniqueFd{::open("/dev/uinput", O_WRONLY | O_NONBLOCK | O_CLOEXEC)};
+    if (!fd_.valid()) {
       reason_ = std::string{"/dev/uinput: "} + std::strerror(errno);
       return;
     }
-    bool ok = ::ioctl(fd_, UI_SET_EVBIT, EV_KEY) == 0 && ::ioctl(fd_, UI_SET_EVBIT, EV_ABS) == 0;
+    const int fd = fd_.get();
+    bool ok = ::ioctl(fd, UI_SET_EVBIT, EV_KEY) == 0 && ::ioctl(fd, UI_SET_EVBIT, EV_ABS) == 0;
     for (int code : {BTN_TRIGGER, BTN_THUMB, BTN_THUMB2, BTN_TOP, BTN_TOP2}) {
-      ok = ok && ::ioctl(fd_, UI_SET_KEYBIT, code) == 0;
+      ok = ok && ::ioctl(fd, UI_SET_KEYBIT, code) == 0;
     }
     for (std::uint16_t code : {std::uint16_t{ABS_X}, std::uint16_t{ABS_Z}, std::uint16_t{ABS_RZ}}) {
       uinput_abs_setup abs{};
@@ -547,20 +518,20 @@ class UinputDevice {
       abs.absinfo.minimum = 0;
       abs.absinfo.maximum = code == ABS_X ? 1000 : 255;
       abs.absinfo.value = code == ABS_X ? 500 : (code == ABS_RZ ? 255 : 0);
-      ok = ok && ::ioctl(fd_, UI_SET_ABSBIT, code) == 0 && ::ioctl(fd_, UI_ABS_SETUP, &abs) == 0;
+      ok = ok && ::ioctl(fd, UI_SET_ABSBIT, code) == 0 && ::ioctl(fd, UI_ABS_SETUP, &abs) == 0;
     }
     uinput_setup setup{};
     setup.id.bustype = BUS_VIRTUAL;
     name_ = "teleop test wheel " + std::to_string(::getpid());
     std::memcpy(setup.name, name_.c_str(), name_.size() + 1);
-    ok = ok && ::ioctl(fd_, UI_DEV_SETUP, &setup) == 0 && ::ioctl(fd_, UI_DEV_CREATE) == 0;
+    ok = ok && ::ioctl(fd, UI_DEV_SETUP, &setup) == 0 && ::ioctl(fd, UI_DEV_CREATE) == 0;
     if (!ok) {
       reason_ = std::string{"uinput setup: "} + std::strerror(errno);
       return;
     }
     // The event node of the new device: /sys/devices/virtual/input/inputN/eventM.
     std::array<char, 64> sysname{};
-    if (::ioctl(fd_, UI_GET_SYSNAME(sysname.size()), sysname.data()) < 0) {
+    if (::ioctl(fd, UI_GET_SYSNAME(sysname.size()), sysname.data()) < 0) {
       reason_ = std::string{"UI_GET_SYSNAME: "} + std::strerror(errno);
       return;
     }
@@ -578,10 +549,7 @@ class UinputDevice {
     }
   }
   ~UinputDevice() {
-    if (fd_ >= 0) {
-      ::ioctl(fd_, UI_DEV_DESTROY);
-      ::close(fd_);
-    }
+    if (fd_.valid()) ::ioctl(fd_.get(), UI_DEV_DESTROY);
   }
   UinputDevice(const UinputDevice&) = delete;
   UinputDevice& operator=(const UinputDevice&) = delete;
@@ -590,20 +558,16 @@ class UinputDevice {
   [[nodiscard]] const std::string& name() const { return name_; }
   [[nodiscard]] const fs::path& node() const { return node_; }
   void Emit(std::uint16_t type, std::uint16_t code, std::int32_t value) {
-    input_event event{};
-    event.type = type;
-    event.code = code;
-    event.value = value;
-    ASSERT_EQ(::write(fd_, &event, sizeof event), static_cast<ssize_t>(sizeof event));
+    const input_event event = test_support::InputEvent(type, code, value);
+    ASSERT_EQ(::write(fd_.get(), &event, sizeof event), static_cast<ssize_t>(sizeof event));
   }
   void Destroy() {
-    ::ioctl(fd_, UI_DEV_DESTROY);
-    ::close(fd_);
-    fd_ = -1;
+    ::ioctl(fd_.get(), UI_DEV_DESTROY);
+    fd_.Reset();
   }
 
  private:
-  int fd_ = -1;
+  UniqueFd fd_;
   std::string reason_;
   std::string name_;
   fs::path node_;
@@ -626,15 +590,15 @@ TEST(EvdevOperatorInput, ARealUinputDeviceFoundByNameWithItsOwnRanges) {
   ASSERT_TRUE(input.DeviceStatus(0).open) << input.Describe();
   // A second reader of the same node: evdev hands each event to every reader in the same
   // call, so once this one can read, so can the input's.
-  const int watcher = ::open(device.node().c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  ASSERT_GE(watcher, 0);
+  UniqueFd watcher{::open(device.node().c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
+  ASSERT_TRUE(watcher.valid());
   device.Emit(EV_ABS, ABS_X, 0);
   device.Emit(EV_ABS, ABS_Z, 255);
   device.Emit(EV_KEY, BTN_TRIGGER, 1);
   device.Emit(EV_SYN, SYN_REPORT, 0);
-  pollfd ready{watcher, POLLIN, 0};
+  pollfd ready{watcher.get(), POLLIN, 0};
   ASSERT_EQ(::poll(&ready, 1, 5000), 1);
-  ::close(watcher);
+  watcher.Reset();
   const InputResult result = input.Poll(0.01);
   ASSERT_TRUE(result.has_value()) << input.Describe();
   EXPECT_TRUE(result->enable);
