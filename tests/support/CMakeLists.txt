@@ -27,6 +27,7 @@ target_link_libraries(teleop_test_thesis_platform INTERFACE teleop::kinematics)
 add_library(teleop_test_subprocess INTERFACE)
 add_library(teleop::test_subprocess ALIAS teleop_test_subprocess)
 target_include_directories(teleop_test_subprocess INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(teleop_test_subprocess INTERFACE teleop::core)
 
 # DDS domains reserved at run time, so that tests running side by side never share one;
 # dds_domains.sh is the same allocator for shell tests.
