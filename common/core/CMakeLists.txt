@@ -9,7 +9,8 @@ add_library(teleop_core
   src/version.cpp
   src/wakeup.cpp
   src/realtime_priority.cpp
-  src/run_until.cpp)
+  src/run_until.cpp
+  src/setup_error.cpp)
 add_library(teleop::core ALIAS teleop_core)
 target_include_directories(teleop_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -1,5 +1,6 @@
 // Every output reports its failures with its path: on create, on write and on close.
 #include "teleop/core/output_file.hpp"
+#include "teleop/core/setup_error.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -46,7 +47,7 @@ TEST_F(OutputFileTest, ACreateThatFailsNamesThePathTheOutputAndTheReason) {
     FAIL() << "created a file in a folder that does not exist";
   } catch (const OutputError&) {
     FAIL() << "a create failure is a bad setup, not an OutputError";
-  } catch (const std::runtime_error& error) {
+  } catch (const SetupError& error) {
     const std::string text = error.what();
     EXPECT_NE(text.find((dir_ / "missing" / "log.csv").string()), std::string::npos) << text;
     EXPECT_NE(text.find("--log"), std::string::npos) << text;
@@ -57,7 +58,7 @@ TEST_F(OutputFileTest, ACreateThatFailsNamesThePathTheOutputAndTheReason) {
 TEST_F(OutputFileTest, AnExclusiveCreateRefusesAFileThatExists) {
   std::ofstream(dir_ / "rec.mcap") << "earlier";
   EXPECT_THROW(OutputFile(dir_ / "rec.mcap", "record", OutputFile::Create::kExclusive),
-               std::runtime_error);
+               SetupError);
   EXPECT_EQ(Read(dir_ / "rec.mcap"), "earlier");
 }
 

@@ -76,7 +76,7 @@ bool LooksLikeMisspelling(std::string_view written, std::string_view meant) {
 }  // namespace
 
 ConfigError::ConfigError(std::string file, int line, std::string key, const std::string& what)
-    : std::runtime_error(FormatError(file, line, key, what)),
+    : SetupError(FormatError(file, line, key, what)),
       file_(std::move(file)),
       line_(line),
       key_(std::move(key)) {}

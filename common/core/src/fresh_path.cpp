@@ -2,6 +2,9 @@
 
 #include <ctime>
 #include <string>
+#include <system_error>
+
+#include "teleop/core/setup_error.hpp"
 
 namespace teleop {
 
@@ -36,6 +39,17 @@ std::filesystem::path FreshPath(const std::filesystem::path& requested,
     if (!std::filesystem::exists(std::filesystem::symlink_status(candidate, error))) {
       return candidate;
     }
+  }
+}
+
+void CreateOutputFolder(const std::filesystem::path& dir, std::string_view noun,
+                        std::string_view what) {
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error || !std::filesystem::is_directory(dir, error)) {
+    throw SetupError("cannot create the " + std::string{noun} + " " + dir.string() + " (" +
+                     std::string{what} +
+                     "): " + (error ? error.message() : std::string{"not a directory"}));
   }
 }
 

@@ -120,8 +120,8 @@ OutputFile::OutputFile(std::filesystem::path path, std::string what, Create crea
     fd = ::open(path.c_str(), flags, 0666);
   } while (fd < 0 && errno == EINTR);
   if (fd < 0) {
-    throw std::runtime_error("cannot create " + path.string() + " (" + what +
-                             "): " + std::strerror(errno));
+    throw SetupError("cannot create " + path.string() + " (" + what +
+                     "): " + std::strerror(errno));
   }
   UniqueFd owned{fd};
   struct stat info {};

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Reading YAML configuration into typed structs, once, at start-up (error tier 2: bad setup
-/// throws ConfigError, which main() reports before exiting non-zero).
+/// throws ConfigError, a SetupError that main() reports before exiting kExitSetupError).
 ///
 /// A ConfigMap hands out the values of one YAML mapping by key, each checked for its type and
 /// range, and remembers which keys were read: Finish() then rejects any key nobody asked for,
@@ -13,15 +13,16 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "teleop/core/setup_error.hpp"
+
 namespace teleop {
 
-/// A configuration error with the place it was found.
-class ConfigError : public std::runtime_error {
+/// A configuration error with the place it was found: "FILE:LINE: KEY: WHAT".
+class ConfigError : public SetupError {
  public:
   ConfigError(std::string file, int line, std::string key, const std::string& what);
   [[nodiscard]] const std::string& file() const noexcept { return file_; }

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <string_view>
 
 namespace teleop {
 
@@ -15,5 +16,11 @@ namespace teleop {
 /// file system only (another process may still create the name before the caller does).
 [[nodiscard]] std::filesystem::path FreshPath(const std::filesystem::path& requested,
                                               std::chrono::system_clock::time_point now);
+
+/// Creates the folder `dir` and its parents for outputs, before the work starts. Throws
+/// SetupError "cannot create the NOUN DIR (WHAT): REASON" (NOUN e.g. "run folder", WHAT the
+/// option it came from), also when `dir` is there but is not a folder.
+void CreateOutputFolder(const std::filesystem::path& dir, std::string_view noun,
+                        std::string_view what);
 
 }  // namespace teleop

@@ -23,11 +23,13 @@
 #include <string>
 #include <string_view>
 
+#include "teleop/core/setup_error.hpp"
+
 namespace teleop {
 
 /// Every binary's exit status when an output failed while it was written or closed (a full
 /// disk, a closed standard output). An output that cannot be created before the work starts
-/// is a bad setup instead (exit status 2).
+/// is a bad setup instead (SetupError, exit status kExitSetupError).
 inline constexpr int kExitOutputFailed = 6;
 
 /// A write, flush or close of an output failed: what() names the file, the output and the
@@ -45,8 +47,8 @@ class OutputFile {
   };
 
   /// Creates `path` for writing. `what` names the output in messages (an option such as
-  /// "--log", or "plots.gp"). Throws std::runtime_error "cannot create PATH (WHAT): REASON"
-  /// (a bad setup: call it before the work starts where the work can be lost).
+  /// "--log", or "plots.gp"). Throws SetupError "cannot create PATH (WHAT): REASON" (a bad
+  /// setup: call it before the work starts where the work can be lost).
   OutputFile(std::filesystem::path path, std::string what, Create create = Create::kReplace);
   /// Closes the file; a failure here is lost (call Close() or TryClose() to see it).
   ~OutputFile();
