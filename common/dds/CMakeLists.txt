@@ -19,8 +19,8 @@ target_include_directories(teleop_dds PUBLIC
 # The public headers name Fast DDS types only by forward declaration; users that reach for
 # Participant::Native() (the spy) link fastrtps themselves.
 target_link_libraries(teleop_dds
-  PUBLIC teleop::messages
-  PRIVATE teleop::core teleop::idl fastrtps fastcdr OpenSSL::Crypto Threads::Threads)
+  PUBLIC teleop::messages teleop::core
+  PRIVATE teleop::idl fastrtps fastcdr OpenSSL::Crypto Threads::Threads)
 # The installed copy is found by teleop::DefaultDeployDir (common/core).
 target_compile_definitions(teleop_dds PRIVATE TELEOP_SOURCE_DDS_DIR="${TELEOP_SOURCE_DDS_DIR}"
   TELEOP_INSTALLED_CONFIG_DIR="${TELEOP_INSTALLED_CONFIG_DIR}")

@@ -133,7 +133,7 @@ CandumpLog::CandumpLog(const std::filesystem::path& path, std::string interface_
     : impl_(std::make_unique<Impl>(path, std::move(interface_name), capacity, clock, warnings)) {
   try {
     impl_->file.emplace(path, "the CAN log");
-  } catch (const std::runtime_error& error) {
+  } catch (const SetupError& error) {
     throw CanSetupError(error.what());
   }
   impl_->thread = std::thread([this] { impl_->Run(); });

@@ -17,6 +17,7 @@
 #include "teleop/can/dbc_writer.hpp"
 #include "teleop/can/vehicle_protocol.hpp"
 #include "teleop/core/output_file.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/core/version.hpp"
 
 namespace {
@@ -63,9 +64,8 @@ int main(int argc, char** argv) {
     } catch (const teleop::OutputError& error) {
       std::cerr << "teleop-can-dbc: " << error.what() << "\n";
       return teleop::kExitOutputFailed;
-    } catch (const std::exception& error) {
-      std::cerr << "teleop-can-dbc: " << error.what() << "\n";
-      return 2;
+    } catch (const teleop::SetupError& error) {
+      return teleop::ReportSetupError("teleop-can-dbc", error);
     }
     return 0;
   }

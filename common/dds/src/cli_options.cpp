@@ -11,7 +11,7 @@ void AddCliOptions(CLI::App& app, CliOptions& options, std::string_view identity
                  "DDS participant profile: loopback (this host only, no security), lan (DDS "
                  "Security), PROFILE-insecure (without it, with a warning)")
       ->capture_default_str();
-  app.add_option("--profiles-file,--dds-profiles", options.profiles_file,
+  app.add_option("--profiles-file", options.profiles_file,
                  "DDS profiles file (default: deploy/dds/teleop_profiles.xml of the source "
                  "tree, or the installed copy)");
   app.add_option("--domain", options.domain_id, "DDS domain id")

@@ -45,7 +45,7 @@ void LoadProfilesFile(const std::filesystem::path& profiles_file) {
   }
   if (!std::filesystem::is_regular_file(profiles_file, error)) {
     throw SetupError{"DDS profiles file " + profiles_file.string() +
-                     " does not exist (set TELEOP_DDS_DIR or pass --dds-profiles)"};
+                     " does not exist (set TELEOP_DDS_DIR or pass --profiles-file)"};
   }
   if (std::ifstream probe{profiles_file}; !probe.good()) {
     throw SetupError{"DDS profiles file " + profiles_file.string() + " cannot be read"};

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstring>
 #include <system_error>
 #include <utility>
+
+#include "teleop/core/setup_error.hpp"
 
 namespace teleop::mcap {
 namespace {
@@ -19,11 +22,11 @@ std::uint64_t Le(const std::uint8_t* p, int bytes) {
 Reader::Reader(const std::filesystem::path& path)
     : path_{path}, file_{std::fopen(path.c_str(), "rb"), &std::fclose} {
   if (!file_) {
-    throw std::system_error{errno, std::generic_category(), "cannot open " + path.string()};
+    throw SetupError{"cannot open " + path.string() + ": " + std::strerror(errno)};
   }
   std::error_code error;
   size_ = std::filesystem::file_size(path, error);
-  if (error) throw std::system_error{error, "cannot read the size of " + path.string()};
+  if (error) throw SetupError{"cannot read the size of " + path.string() + ": " + error.message()};
   std::uint8_t magic[kMagic.size()];
   if (std::fread(magic, 1, sizeof magic, file_.get()) != sizeof magic ||
       !std::equal(kMagic.begin(), kMagic.end(), magic)) {

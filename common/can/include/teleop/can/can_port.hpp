@@ -10,11 +10,11 @@
 #include <chrono>
 #include <cstdint>
 #include <span>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 
 #include "teleop/can/can_frame.hpp"
+#include "teleop/core/setup_error.hpp"
 
 namespace teleop::can {
 
@@ -95,9 +95,9 @@ struct CanPortCounters {
 
 /// A bad setup: a missing or unusable interface, no SocketCAN in the kernel. The message names
 /// the interface.
-class CanSetupError : public std::runtime_error {
+class CanSetupError : public SetupError {
  public:
-  using std::runtime_error::runtime_error;
+  using SetupError::SetupError;
 };
 
 /// One node on a CAN bus. Move-only; an implementation closes itself in its destructor.

@@ -26,7 +26,7 @@ struct CliOptions {
   std::string partition = DefaultPartition();
 };
 
-/// Adds --profile, --profiles-file (also spelt --dds-profiles), --domain, --interface, --peer,
+/// Adds --profile, --profiles-file, --domain, --interface, --peer,
 /// --discovery-server, --security-dir and --partition to `app`. `identity` is the role whose
 /// credentials folder is the default ("master", "slave", "estop", "spy").
 void AddCliOptions(CLI::App& app, CliOptions& options, std::string_view identity);

@@ -5,10 +5,10 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "teleop/core/setup_error.hpp"
 #include "teleop/dds/default_profiles_path.hpp"
 
 namespace eprosima::fastdds::dds {
@@ -19,10 +19,10 @@ class DomainParticipantListener;
 namespace teleop::dds {
 
 /// Bad DDS setup: missing or broken profiles file, unknown profile, entity creation refused.
-/// The second error tier: thrown at startup, caught in main(), which exits non-zero.
-class SetupError : public std::runtime_error {
+/// The second error tier (teleop/core/setup_error.hpp): thrown at startup, caught in main().
+class SetupError : public teleop::SetupError {
  public:
-  using std::runtime_error::runtime_error;
+  using teleop::SetupError::SetupError;
 };
 
 /// The project's default DDS domain: not 0, so that our tests and demos stay apart from

@@ -23,7 +23,7 @@ namespace teleop::mcap {
 class Reader {
  public:
   /// Opens `path` and reads the magic and the Header. Throws FormatError when it is not an
-  /// MCAP file, std::system_error when it cannot be opened.
+  /// MCAP file, teleop::SetupError when it cannot be opened.
   explicit Reader(const std::filesystem::path& path);
   ~Reader();
   Reader(const Reader&) = delete;

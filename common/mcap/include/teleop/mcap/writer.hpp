@@ -29,11 +29,11 @@ struct WriterOptions {
 };
 
 /// Not thread-safe: one thread writes. A file that cannot be created (it exists) throws
-/// std::runtime_error, a write or close that fails (a full disk) teleop::OutputError, each
+/// teleop::SetupError, a write or close that fails (a full disk) teleop::OutputError, each
 /// naming the file and the reason.
 class Writer {
  public:
-  /// Creates `path`; an existing file is never overwritten (std::runtime_error).
+  /// Creates `path`; an existing file is never overwritten (teleop::SetupError).
   Writer(const std::filesystem::path& path, WriterOptions options);
   /// Closes the file as Close() does; errors are swallowed here (call Close() to see them).
   ~Writer();

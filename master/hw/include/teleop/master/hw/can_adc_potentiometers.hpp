@@ -42,7 +42,7 @@ void SendAdcPdos(const CanAdcConfig& config,
 class CanAdcPotentiometers final : public Potentiometers {
  public:
   /// `port` (outlives this object, used by it alone) gets receive filters for the module's
-  /// two PDOs. Throws std::invalid_argument for an invalid configuration.
+  /// two PDOs. Throws SetupError for an invalid configuration.
   CanAdcPotentiometers(const CanAdcConfig& config, can::CanPort& port);
 
   /// Takes the PDOs received since the last call. Real-time safe.

@@ -30,11 +30,11 @@
 #include <functional>
 #include <optional>
 #include <span>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "teleop/can/can_port.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/canopen/cia402.hpp"
 #include "teleop/canopen/emcy.hpp"
 #include "teleop/canopen/frame_sink.hpp"
@@ -47,9 +47,9 @@ namespace teleop::master::hw {
 
 /// A bad CANopen setup: a bus plan above its load limit, a drive that does not boot, an SDO
 /// abort while configuring. The message names the drive, its node id and the object.
-class CanopenSetupError : public std::runtime_error {
+class CanopenSetupError : public SetupError {
  public:
-  using std::runtime_error::runtime_error;
+  using SetupError::SetupError;
 };
 
 struct CanopenLegDriveConfig {

@@ -33,9 +33,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
-#include <stdexcept>
 #include <string>
 
+#include "teleop/core/setup_error.hpp"
 #include "teleop/core/unique_fd.hpp"
 #include "teleop/kinematics/hexapod.hpp"
 #include "teleop/master/hw/potentiometers.hpp"
@@ -47,9 +47,9 @@ inline constexpr const char* kIioSysfsRoot = "/sys/bus/iio/devices";
 
 /// A bad IIO setup: a device that is not there, a channel that cannot be opened, a scale that
 /// cannot be read. The message names the leg and the path.
-class IioSetupError : public std::runtime_error {
+class IioSetupError : public SetupError {
  public:
-  using std::runtime_error::runtime_error;
+  using SetupError::SetupError;
 };
 
 /// The unit of a leg's calibration readings.

@@ -33,7 +33,7 @@ enum class ScriptInterpolation : std::uint8_t {
 class ScriptedDriver final : public OperatorInput {
  public:
   /// `timeline` sorted by time (as vehicle::LoadScenario returns it). Throws
-  /// std::invalid_argument (bad setup) for an unsorted timeline or a steering angle beyond
+  /// SetupError for an unsorted timeline or a steering angle beyond
   /// the DriverControls limit of 1 rad. Events that set only injected faults are ignored.
   ScriptedDriver(const std::vector<vehicle::TimelineEvent>& timeline,
                  ScriptInterpolation interpolation);

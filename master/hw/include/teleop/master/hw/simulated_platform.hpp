@@ -73,7 +73,7 @@ enum class SimulatedFault : std::uint8_t {
 
 class SimulatedPlatform final : public LegDrives, public Potentiometers {
  public:
-  /// Throws std::invalid_argument when the initial pose is not reachable.
+  /// Throws SetupError when the initial pose is not reachable.
   explicit SimulatedPlatform(const SimulatedPlatformConfig& config);
 
   void Enable(bool on) noexcept override;
