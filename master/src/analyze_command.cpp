@@ -9,12 +9,13 @@
 #include <limits>
 #include <numbers>
 #include <ostream>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "gnuplot.hpp"
+#include "teleop/core/fresh_path.hpp"
 #include "teleop/core/output_file.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/core/units.hpp"
 #include "teleop/dynamics/inverse_dynamics.hpp"
 #include "teleop/dynamics/pose_rates.hpp"
@@ -55,7 +56,7 @@ __attribute__((format(printf, 1, 2))) std::string Format(const char* format, ...
 
 void Require(bool condition, const std::string& message) {
   if (!condition) {
-    throw std::invalid_argument(message);
+    throw SetupError(message);
   }
 }
 
@@ -231,7 +232,7 @@ std::vector<Motion> SelectMotions(const PlatformConfig& config, const AnalyzeOpt
     for (const std::string& motion_name : MotionNames()) {
       known += (known.empty() ? "" : ", ") + motion_name;
     }
-    throw std::invalid_argument("unknown motion \"" + name + "\" (known: " + known + ")");
+    throw SetupError("unknown motion \"" + name + "\" (known: " + known + ")");
   }
   return motions;
 }
@@ -390,12 +391,7 @@ int RunAnalyzeCommand(const PlatformConfig& config, const AnalyzeOptions& option
   dynamics::AddRigidPayload(model, options.payload_kg, {0.0, 0.0, options.payload_height_m},
                             Eigen::Matrix3d::Zero());
 
-  std::error_code error;
-  std::filesystem::create_directories(options.output_dir, error);
-  if (error) {
-    throw std::runtime_error("cannot create " + options.output_dir.string() + ": " +
-                             error.message());
-  }
+  CreateOutputFolder(options.output_dir, "output folder", "--out");
   OutputFile summary_file(options.output_dir / "summary.csv", "--out");
   std::ostream& summary = summary_file.stream();
   summary << "motion,duration_s,samples,singular_samples,peak_force_N,peak_rms_force_N,"

@@ -45,9 +45,8 @@ struct AnalyzeOptions {
 
 /// Runs the analysis: for each motion a table on `out`, `<motion>.csv` (the time series),
 /// `<motion>_forces.gp` and `<motion>_forces.png` (the six leg forces over time) in the output
-/// directory, and `summary.csv` with one row per motion. Throws std::invalid_argument for an
-/// unknown motion or a bad parameter and std::runtime_error when a file cannot be created
-/// (setup errors), OutputError when one cannot be written in full (a full disk). A missing
+/// directory, and `summary.csv` with one row per motion. Throws SetupError for an unknown
+/// motion, a bad parameter or a file that cannot be created, OutputError when one cannot be written in full (a full disk). A missing
 /// gnuplot is reported on `out`; the CSV files are still written. Returns 0 when the drives
 /// can follow every motion, 1 when some motion met a singular pose, else
 /// kAnalyzeExitCannotFollow (3) when the drives cannot follow some motion.

@@ -10,8 +10,9 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
-#include <stdexcept>
 #include <vector>
+
+#include "teleop/core/setup_error.hpp"
 
 namespace teleop::master {
 namespace {
@@ -142,35 +143,35 @@ std::filesystem::path DefaultControlSocketPath() {
 ControlServer::ControlServer(std::filesystem::path path, Handler handle)
     : path_{std::move(path)}, handle_{std::move(handle)} {
   const auto address = AddressOf(path_);
-  if (!address) throw std::runtime_error(address.error() + " (--control-socket)");
+  if (!address) throw SetupError(address.error() + " (--control-socket)");
   std::error_code error;
   if (path_.has_parent_path() && !std::filesystem::exists(path_.parent_path(), error)) {
     std::filesystem::create_directories(path_.parent_path(), error);
     if (error) {
-      throw std::runtime_error("cannot create the control socket's folder " +
-                               path_.parent_path().string() + ": " + error.message() +
-                               " (--control-socket)");
+      throw SetupError("cannot create the control socket's folder " +
+                       path_.parent_path().string() + ": " + error.message() +
+                       " (--control-socket)");
     }
     ::chmod(path_.parent_path().c_str(), 0770);
   }
   Socket socket;
-  if (socket.get() < 0) throw std::runtime_error(SystemError("control socket"));
+  if (socket.get() < 0) throw SetupError(SystemError("control socket"));
   // 0660: the user and group of the drive may send; the credentials are checked as well.
   const mode_t old_mask = ::umask(0117);
   int bound = ::bind(socket.get(), reinterpret_cast<const sockaddr*>(&*address), sizeof *address);
   if (bound != 0 && errno == EADDRINUSE) {
     if (SomeoneListens(*address)) {
       ::umask(old_mask);
-      throw std::runtime_error("another teleop-master drive listens on the control socket " +
-                               path_.string() + " (give each drive its own --control-socket)");
+      throw SetupError("another teleop-master drive listens on the control socket " +
+                       path_.string() + " (give each drive its own --control-socket)");
     }
     ::unlink(path_.c_str());  // a stale file left by a drive that was killed
     bound = ::bind(socket.get(), reinterpret_cast<const sockaddr*>(&*address), sizeof *address);
   }
   ::umask(old_mask);
   if (bound != 0) {
-    throw std::runtime_error(SystemError("cannot bind the control socket " + path_.string()) +
-                             " (--control-socket)");
+    throw SetupError(SystemError("cannot bind the control socket " + path_.string()) +
+                     " (--control-socket)");
   }
   const int on = 1;
   ::setsockopt(socket.get(), SOL_SOCKET, SO_PASSCRED, &on, sizeof on);

@@ -55,8 +55,8 @@ class ControlServer {
  public:
   using Handler = std::function<std::expected<std::string, std::string>(ControlCommand)>;
   /// Binds `path` (creating its folder with mode 0770 if missing). A stale socket file (no one
-  /// listening) is replaced; one another drive listens on is a std::runtime_error (bad setup),
-  /// as is a path that cannot be bound.
+  /// listening) is replaced; one another drive listens on is a SetupError, as is a path
+  /// that cannot be bound.
   ControlServer(std::filesystem::path path, Handler handle);
   ~ControlServer();
   ControlServer(const ControlServer&) = delete;

@@ -9,7 +9,6 @@
 #include <memory>
 #include <optional>
 #include <ostream>
-#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -25,6 +24,7 @@
 #include "teleop/core/latest_value.hpp"
 #include "teleop/core/periodic_loop.hpp"
 #include "teleop/core/run_until.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/master/hw/operator_input.hpp"
 #include "teleop/master/hw/scripted_driver.hpp"
@@ -70,27 +70,27 @@ std::string DescribeChange(std::uint32_t vehicle_id, const VehicleModeChange& ch
 
 void CheckOptions(const DriveOptions& options) {
   if (!options.driver_scenario.empty() && !options.operator_config.empty()) {
-    throw std::invalid_argument(
+    throw SetupError(
         "--driver-scenario and --operator-input both name the operator: give one");
   }
   if (!(options.duration_s >= 0.0) || options.duration_s > 86400.0) {
-    throw std::invalid_argument("--duration must be in [0, 86400] s (0: until stopped)");
+    throw SetupError("--duration must be in [0, 86400] s (0: until stopped)");
   }
   if (!(options.vehicle_state_timeout_s > 0.0) || options.vehicle_state_timeout_s > 10.0) {
-    throw std::invalid_argument("the vehicle-state timeout must be in (0, 10] s");
+    throw SetupError("the vehicle-state timeout must be in (0, 10] s");
   }
   if (!(options.platform_state_rate_hz >= 10.0) || options.platform_state_rate_hz > 200.0) {
-    throw std::invalid_argument("the platform-state rate must be in [10, 200] Hz");
+    throw SetupError("the platform-state rate must be in [10, 200] Hz");
   }
   if (options.fifo_priority < 0 || options.fifo_priority > 99) {
-    throw std::invalid_argument("the SCHED_FIFO priority must be in [0, 99]");
+    throw SetupError("the SCHED_FIFO priority must be in [0, 99]");
   }
   if (!(options.park_after_vehicle_loss_s >= 0.1) || options.park_after_vehicle_loss_s > 600.0) {
-    throw std::invalid_argument("--park-after-vehicle-loss must be in [0.1, 600] s");
+    throw SetupError("--park-after-vehicle-loss must be in [0.1, 600] s");
   }
   if (options.ideal_sensors &&
       options.hardware.potentiometers != PotentiometersKind::kSimulated) {
-    throw std::invalid_argument(
+    throw SetupError(
         "--ideal-sensors is a setting of the simulated potentiometers; hardware.yaml chooses "
         "real ones");
   }
@@ -155,7 +155,7 @@ void OpenControlChannel(std::optional<ControlServer>& control, const DriveOption
       return operator_stop.Run(command, now_s, has_operator);
     });
     log << "teleop-master drive: control socket " << control_path.string() << std::endl;
-  } catch (const std::runtime_error& error) {
+  } catch (const SetupError& error) {
     if (options.control_socket) throw;  // asked for by name: bad setup
     log << "teleop-master drive: warning: no control socket (" << error.what()
         << "); give --control-socket PATH" << std::endl;

@@ -196,8 +196,8 @@ struct DriveSummary {
 
 /// Runs the live process until `options.duration_s` has passed or `stop` becomes true, then
 /// parks and returns. Log lines (setup warnings, mode changes) go to `log`. Throws
-/// dds::SetupError (missing profiles file, unknown profile) or std::invalid_argument (bad
-/// options) before anything moves.
+/// SetupError (bad options; dds::SetupError: a missing profiles file, an unknown profile)
+/// before anything moves.
 [[nodiscard]] DriveSummary RunDrive(const PlatformConfig& config, const DriveOptions& options,
                                     const std::atomic<bool>& stop, std::ostream& log);
 

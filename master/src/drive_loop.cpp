@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include <Eigen/Geometry>
 
+#include "teleop/core/setup_error.hpp"
 #include "teleop/cueing/cue_sources.hpp"
 #include "teleop/kinematics/hexapod.hpp"
 #include "teleop/master/platform_setup.hpp"
@@ -37,7 +37,7 @@ Array3 ToArray3(const Eigen::Vector3d& vector) noexcept {
 // A vehicle state is fresh for at most timeout / period cycles (plus the one it arrives in).
 std::size_t PendingAgesCapacity(double vehicle_timeout_s, double period_s) {
   if (!(vehicle_timeout_s > 0.0) || vehicle_timeout_s > 10.0 || !(period_s > 0.0)) {
-    throw std::invalid_argument("the vehicle-state timeout must be in (0, 10] s");
+    throw SetupError("the vehicle-state timeout must be in (0, 10] s");
   }
   return static_cast<std::size_t>(std::ceil(vehicle_timeout_s / period_s)) + 2;
 }

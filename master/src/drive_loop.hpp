@@ -106,7 +106,7 @@ class DriveLoop {
  public:
   /// The controller on `drives` and `potentiometers` (which outlive the loop), whose drives
   /// may take `enable_grace_cycles` to report enabled (PlatformRig::enable_grace_cycles).
-  /// Throws std::invalid_argument on an unusable configuration.
+  /// Throws SetupError on an unusable configuration.
   DriveLoop(const PlatformConfig& config, const DriveOptions& options, hw::LegDrives& drives,
             hw::Potentiometers& potentiometers, int enable_grace_cycles,
             LatestValue<VehicleSample>& vehicle_in, LatestValue<LoopSnapshot>& snapshot_out);

@@ -10,6 +10,7 @@
 
 #include "gnuplot.hpp"
 #include "teleop/core/fresh_path.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/core/units.hpp"
 #include "teleop/core/wall_clock.hpp"
 #include "teleop/master/platform_controller.hpp"
@@ -81,12 +82,7 @@ DriveRecord::DriveRecord(std::filesystem::path dir, std::string gnuplot,
       leg_max_m_(config.actuators.max_length_m),
       log_(log) {
   plots_skipped_ = GnuplotMissing(gnuplot_);
-  std::error_code error;
-  std::filesystem::create_directories(dir_, error);
-  if (error || !std::filesystem::is_directory(dir_)) {
-    throw std::runtime_error("cannot create the run folder " + dir_.string() + " (--out): " +
-                             (error ? error.message() : std::string{"not a directory"}));
-  }
+  CreateOutputFolder(dir_, "run folder", "--out");
   csv_file_.emplace(dir_ / "platform.csv", "--out");
   if (!plots_skipped_.empty()) {
     log_ << "teleop-master drive: plots skipped: " << plots_skipped_
@@ -115,7 +111,7 @@ DriveRecord::DriveRecord(std::filesystem::path dir, std::string gnuplot,
          "requested_gear,requested_enable,requested_emergency_stop\n";
   // A file system that takes nothing (full already) fails now, before anything moves: a bad
   // setup like a folder that cannot be written.
-  if (!csv_file_->TryFlush()) throw std::runtime_error(csv_file_->error());
+  if (!csv_file_->TryFlush()) throw SetupError(csv_file_->error());
 }
 
 void DriveRecord::SetDriveStart(std::chrono::steady_clock::time_point start) noexcept {

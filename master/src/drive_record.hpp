@@ -39,7 +39,7 @@ namespace teleop::master {
 class DriveRecord {
  public:
   /// Creates `dir` if needed and opens dir/platform.csv with its header. Throws
-  /// std::runtime_error with a sentence naming the problem (the folder or the file not
+  /// SetupError with a sentence naming the problem (the folder or the file not
   /// writable): call it before anything moves. A missing `gnuplot` (GnuplotMissing) is said on
   /// `log` now and the plots are skipped at the end. `config` gives the home pose (the zero of
   /// the pose plots) and the legs' stroke (drawn on the leg plot).

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <ostream>
-#include <stdexcept>
 #include <thread>
 
 #include "teleop/can/socket_can_port.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/master/hw/can_adc_potentiometers.hpp"
 #include "teleop/master/hw/canopen_leg_drives.hpp"
 #include "teleop/master/hw/iio_potentiometers.hpp"
@@ -79,7 +79,7 @@ PlatformRig::PlatformRig(const PlatformConfig& config, const PlatformHardwareCon
       break;
     case PotentiometersKind::kCanopenAdc: {
       if (!can_) {
-        throw std::invalid_argument(
+        throw SetupError(
             "the CANopen ADC module is on the drives' bus: it needs drives: canopen");
       }
       // The module's PDOs arrive on a socket of their own on the same interface.

@@ -23,6 +23,7 @@
 #include "teleop/core/fresh_path.hpp"
 #include "teleop/core/output_file.hpp"
 #include "teleop/core/realtime_priority.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/core/units.hpp"
 #include "teleop/master/hw/can_adc_potentiometers.hpp"
 #include "teleop/master/hw/canopen_leg_drives.hpp"
@@ -63,8 +64,8 @@ PoseVector TestMotionPose(const RunOptions& options, const PoseVector& home, dou
   } else if (options.motion == "step") {
     pose[2] += t_s >= 0.5 ? options.step_height_m : 0.0;
   } else {
-    throw std::invalid_argument("unknown motion '" + options.motion +
-                                "' (y-sine, roll-sine, circle, step)");
+    throw SetupError("unknown motion '" + options.motion +
+                     "' (y-sine, roll-sine, circle, step)");
   }
   return pose;
 }
@@ -90,16 +91,16 @@ void CheckOptions(const RunOptions& options) {
                                           "pot-dropout", "pot-jump",    "drive-fault",
                                           "stale-setpoint"};
   if (std::find(faults.begin(), faults.end(), options.fault) == faults.end()) {
-    throw std::invalid_argument("unknown fault '" + options.fault + "'");
+    throw SetupError("unknown fault '" + options.fault + "'");
   }
   if (options.feedback != "encoder" && options.feedback != "pot") {
-    throw std::invalid_argument("unknown feedback '" + options.feedback + "' (encoder, pot)");
+    throw SetupError("unknown feedback '" + options.feedback + "' (encoder, pot)");
   }
   if (!(options.duration_s > 0.0) || options.duration_s > 3600.0) {
-    throw std::invalid_argument("--duration must be in (0, 3600] s");
+    throw SetupError("--duration must be in (0, 3600] s");
   }
   if (options.fault_leg < 0 || options.fault_leg > 5) {
-    throw std::invalid_argument("--fault-leg must be 0..5");
+    throw SetupError("--fault-leg must be 0..5");
   }
 }
 
@@ -335,7 +336,7 @@ RunSummary RunExperiment(const PlatformConfig& config, const RunOptions& options
   std::optional<OutputFile> csv_file;
   std::filesystem::path csv_path;
   if (!options.out_dir.empty()) {
-    std::filesystem::create_directories(options.out_dir);
+    CreateOutputFolder(options.out_dir, "run folder", "--out");
     csv_path = options.out_dir / (options.motion + ".csv");
     csv_file.emplace(csv_path, "--out");
     csv_file->stream().precision(10);
@@ -533,12 +534,12 @@ RunSummary RunPlatformExperiment(const PlatformConfig& base_config,
   }
   const bool simulated = hardware.drives == DrivesKind::kSimulated;
   if (!simulated && options.fault != "none") {
-    throw std::invalid_argument(
+    throw SetupError(
         "--fault injects into the simulated platform; on the CANopen drives faults come from the "
         "drives (teleop-drive-emulator --fault)");
   }
   if (!simulated && options.ideal_sensors) {
-    throw std::invalid_argument(
+    throw SetupError(
         "--ideal-sensors is a setting of the simulated potentiometers (teleop-drive-emulator "
         "--ideal-sensors)");
   }

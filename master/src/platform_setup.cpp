@@ -1,7 +1,6 @@
 #include "teleop/master/platform_setup.hpp"
 
-#include <stdexcept>
-
+#include "teleop/core/setup_error.hpp"
 #include "teleop/master/dynamics_model.hpp"
 
 namespace teleop::master {
@@ -17,7 +16,7 @@ control::MotionLimiterConfig LimiterConfig(const PlatformConfig& config, double 
   limiter.home = config.home;
   limiter.period_s = config.controller.period_s;
   if (const std::string error = control::MotionLimiterConfigError(limiter); !error.empty()) {
-    throw std::invalid_argument("motion limits: " + error);
+    throw SetupError("motion limits: " + error);
   }
   return limiter;
 }
@@ -51,7 +50,7 @@ PlatformControllerConfig MakeControllerConfig(const PlatformConfig& config) {
   controller.leg_pid.anti_windup = AntiWindupOf(settings.anti_windup);
   controller.leg_pid.back_calculation_gain_per_s = settings.back_calculation_gain_per_s;
   if (const std::string error = control::PidGainsError(controller.leg_pid); !error.empty()) {
-    throw std::invalid_argument("controller.leg_pid: " + error);
+    throw SetupError("controller.leg_pid: " + error);
   }
   controller.dynamics_feedforward = settings.dynamics_feedforward;
   controller.feedback =

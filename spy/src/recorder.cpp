@@ -10,11 +10,12 @@
 #include <memory>
 #include <mutex>
 #include <sstream>
-#include <stdexcept>
 #include <system_error>
 #include <thread>
 
+#include "teleop/core/output_file.hpp"
 #include "teleop/core/realtime_priority.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/dds/clock.hpp"
 #include "teleop/idl/idl_text.hpp"
 
@@ -57,11 +58,11 @@ std::vector<dds::TopicId> ParseTopicList(const std::string& list) {
   while (std::getline(in, name, ',')) {
     if (name.empty()) continue;
     const auto id = dds::FindTopic(name);
-    if (!id) throw std::invalid_argument{"unknown topic \"" + name + "\" in --topics"};
+    if (!id) throw SetupError{"unknown topic \"" + name + "\" in --topics"};
     // Named twice (short and full name): still one reader, or every sample is kept twice.
     if (std::find(topics.begin(), topics.end(), *id) == topics.end()) topics.push_back(*id);
   }
-  if (topics.empty()) throw std::invalid_argument{"--topics names no topic"};
+  if (topics.empty()) throw SetupError{"--topics names no topic"};
   return topics;
 }
 
@@ -102,7 +103,12 @@ void Recording::Add(dds::TopicId topic, const dds::SerializedSample& sample) {
     writer_->Close();
     closed_bytes_ += writer_->BytesWritten();
     writer_.reset();
-    Open();
+    try {
+      Open();
+    } catch (const SetupError& error) {
+      // The next file of a running recording: a failed output now, no longer a bad setup.
+      throw OutputError(error.what());
+    }
     file_start_ns_ = sample.reception_stamp_ns;
   }
   const dds::TopicInfo& info = dds::Info(topic);

@@ -32,8 +32,9 @@ struct RecordOptions {
 /// it starts is complete in itself (its own schemas and channels).
 class Recording {
  public:
-  /// Creates the first file. Throws std::runtime_error when it exists (never overwritten) or
-  /// cannot be created; Add(), Flush() and Close() throw OutputError when a write fails.
+  /// Creates the first file. Throws SetupError when it exists (never overwritten) or
+  /// cannot be created; Add(), Flush() and Close() throw OutputError when a write fails or
+  /// the next file of a split recording cannot be created.
   explicit Recording(RecordOptions options);
   /// Writes one sample; starts the next file first when splitting says so.
   void Add(dds::TopicId topic, const dds::SerializedSample& sample);
@@ -89,8 +90,8 @@ void RequestFifoPriority(int priority);
 int RunReplay(const dds::ParticipantOptions& participant, const ReplayOptions& options,
               const std::atomic<bool>& stop);
 
-/// Parses "vehicle_state,ranges" (short or full names). Throws std::invalid_argument naming
-/// the unknown topic.
+/// Parses "vehicle_state,ranges" (short or full names). Throws SetupError naming the
+/// unknown topic.
 [[nodiscard]] std::vector<dds::TopicId> ParseTopicList(const std::string& list);
 
 }  // namespace teleop::spy

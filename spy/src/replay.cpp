@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "recorder.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/mcap/reader.hpp"
 
 namespace teleop::spy {
@@ -53,10 +54,7 @@ Scan ScanFile(const std::filesystem::path& path) {
 
 int RunReplay(const dds::ParticipantOptions& participant_options, const ReplayOptions& options,
               const std::atomic<bool>& stop) {
-  if (!(options.rate > 0.0)) {
-    std::cerr << "teleop-spy: --rate must be a positive number\n";
-    return 2;
-  }
+  if (!(options.rate > 0.0)) throw SetupError("--rate must be a positive number");
   const Scan scan = ScanFile(options.path);
 
   // Each channel to its topic, when the file's schema is the type this build knows.

@@ -3,9 +3,10 @@
 #include "teleop/cueing/cue_sources.hpp"
 
 #include <cmath>
-#include <stdexcept>
 
 #include <gtest/gtest.h>
+
+#include "teleop/core/setup_error.hpp"
 
 namespace teleop::cueing {
 namespace {
@@ -30,7 +31,7 @@ TEST(KinematicVehicle, ConfigErrorsAreNamed) {
   EXPECT_NE(KinematicVehicleConfigError(bad).find("acceleration_corner_radps"), std::string::npos);
   bad = {};
   bad.max_road_wheel_angle_rad = 2.0;
-  EXPECT_THROW((void)MakeKinematicVehicle(bad), std::invalid_argument);
+  EXPECT_THROW((void)MakeKinematicVehicle(bad), SetupError);
 }
 
 // Steady cornering: lateral v^2 tan(delta) / L, yaw rate v tan(delta) / L, both positive for

@@ -7,10 +7,11 @@
 #include <limits>
 #include <numbers>
 #include <random>
-#include <stdexcept>
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "teleop/core/setup_error.hpp"
 
 namespace teleop::cueing {
 namespace {
@@ -119,7 +120,7 @@ TEST(WashoutConfig, EachBadValueIsNamed) {
             std::string::npos);
   WashoutConfig bad;
   bad.rotation[0].high_pass_order = 3;
-  EXPECT_THROW((void)MakeWashout(bad), std::invalid_argument);
+  EXPECT_THROW((void)MakeWashout(bad), SetupError);
 }
 
 TEST(Washout, StartsAtHomeFadedOutAndFadesIn) {

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "control_channel.hpp"
+#include "teleop/core/setup_error.hpp"
 
 namespace teleop::master {
 namespace {
@@ -80,7 +81,7 @@ TEST(ControlServer, AnswersEachCommandWithTheHandlersWord) {
     EXPECT_THROW((ControlServer{path, [](ControlCommand) {
                    return std::expected<std::string, std::string>{"x"};
                  }}),
-                 std::runtime_error);
+                 SetupError);
     EXPECT_EQ(SendControlCommand(path, ControlCommand::kEstopEngage).value(), "engaged");
   }
   EXPECT_FALSE(std::filesystem::exists(path));  // unlinked at the end

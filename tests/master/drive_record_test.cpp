@@ -14,13 +14,13 @@
 #include <optional>
 #include <set>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "drive_record.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/master/platform_config.hpp"
 
 namespace teleop::master {
@@ -53,7 +53,7 @@ template <class F>
 std::string ErrorOf(F make) {
   try {
     make();
-  } catch (const std::runtime_error& error) {
+  } catch (const SetupError& error) {
     return error.what();
   }
   return "(no error)";

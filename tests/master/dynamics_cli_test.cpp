@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -22,6 +21,7 @@
 
 #include "analyze_command.hpp"
 #include "dynamics_command.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/dynamics/inverse_dynamics.hpp"
 #include "teleop/kinematics/inverse_kinematics.hpp"
 #include "teleop/master/dynamics_model.hpp"
@@ -332,7 +332,7 @@ TEST_F(AnalyzeCommandTest, UnknownMotionIsASetupError) {
   AnalyzeOptions options;
   options.motion = "figure-eight";
   int status = -1;
-  EXPECT_THROW(Run(options, status), std::invalid_argument);
+  EXPECT_THROW(Run(options, status), SetupError);
 }
 
 // Runs `teleop-master <arguments>` through the shell with `input` on stdin.

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <filesystem>
 #include <random>
-#include <stdexcept>
 #include <vector>
 
+#include "teleop/core/setup_error.hpp"
 #include "teleop/core/units.hpp"
 #include "teleop/master/hw/scripted_driver.hpp"
 #include "teleop/vehicle/scenario.hpp"
@@ -143,10 +143,10 @@ TEST(ScriptedDriver, AResetEventIsAPressHeldForTheHoldTime) {
 TEST(ScriptedDriver, RejectsAnUnsortedTimelineAndAnAngleBeyondTheMessageLimit) {
   std::vector<TimelineEvent> unsorted = ThreeEvents();
   unsorted[2].time_s = 2.0;
-  EXPECT_THROW((ScriptedDriver{unsorted, ScriptInterpolation::kStep}), std::invalid_argument);
+  EXPECT_THROW((ScriptedDriver{unsorted, ScriptInterpolation::kStep}), SetupError);
   std::vector<TimelineEvent> too_far = ThreeEvents();
   too_far[1].steering_angle_rad = DegToRad(70.0);
-  EXPECT_THROW((ScriptedDriver{too_far, ScriptInterpolation::kStep}), std::invalid_argument);
+  EXPECT_THROW((ScriptedDriver{too_far, ScriptInterpolation::kStep}), SetupError);
 }
 
 }  // namespace

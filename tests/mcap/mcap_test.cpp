@@ -8,10 +8,10 @@
 #include <fstream>
 #include <random>
 #include <string>
-#include <system_error>
 #include <vector>
 
 #include "scratch_dir.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/mcap/crc32.hpp"
 #include "teleop/mcap/reader.hpp"
 #include "teleop/mcap/records.hpp"
@@ -340,7 +340,7 @@ TEST_F(FileTest, NotAnMcapFile) {
   const auto path = dir_ / "text.mcap";
   WriteBytes(path, Of("this is not a recording, just some text of some length"));
   EXPECT_THROW(Reader{path}, FormatError);
-  EXPECT_THROW(Reader{dir_ / "missing.mcap"}, std::system_error);
+  EXPECT_THROW(Reader{dir_ / "missing.mcap"}, SetupError);
 }
 
 TEST_F(FileTest, RandomDamageNeverCrashes) {

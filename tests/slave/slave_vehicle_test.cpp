@@ -21,6 +21,7 @@
 
 #include "teleop/can/in_process_can_bus.hpp"
 #include "teleop/can/vehicle_protocol.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/slave/sim/scripted_driver.hpp"
 #include "teleop/slave/config_bounds.hpp"
 #include "teleop/slave/sim/vehicle_emulator.hpp"
@@ -806,6 +807,26 @@ TEST(SlaveConfigBounds, TheVehicleReachesTheLargestBrakeDecelerationTheSuperviso
   EXPECT_GE(decel_mps2, bounds::kMaxBrakeDeceleration_mps2) << "from " << v_full_mps << " m/s";
   EXPECT_LE(decel_mps2, 1.1 * bounds::kMaxBrakeDeceleration_mps2)
       << "from " << v_full_mps << " m/s";
+}
+
+// The command line's faults: each one parsed, or the first bad one as a setup error naming it.
+TEST(ParseFaultsTest, EveryFaultOrTheFirstBadOneAsASetupError) {
+  const std::vector<sim::InjectedFault> faults = sim::ParseFaults({"stall", "garbage:imu@2.5"});
+  ASSERT_EQ(faults.size(), 2U);
+  EXPECT_EQ(faults[0].kind, sim::FaultKind::kStallSteering);
+  EXPECT_EQ(faults[0].from_s, 0.0);
+  EXPECT_EQ(faults[1].kind, sim::FaultKind::kGarbageSensor);
+  EXPECT_EQ(faults[1].sensor, sim::GarbageSensor::kImu);
+  EXPECT_EQ(faults[1].from_s, 2.5);
+  for (const std::string bad : {"garbage:nose", "stall@", "stall@-1", "stall@2s", "stall@nan"}) {
+    try {
+      (void)sim::ParseFaults({"stall", bad});
+      ADD_FAILURE() << bad << " was taken";
+    } catch (const SetupError& error) {
+      EXPECT_NE(std::string{error.what()}.find("'" + bad + "'"), std::string::npos)
+          << error.what();
+    }
+  }
 }
 
 }  // namespace

@@ -12,6 +12,8 @@
 
 #include "recorder.hpp"
 #include "scratch_dir.hpp"
+#include "teleop/core/output_file.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/idl/idl_text.hpp"
 #include "teleop/mcap/reader.hpp"
 
@@ -52,8 +54,8 @@ TEST(IdlTextTest, EveryTopicsTypeHasItsSelfContainedIdl) {
 TEST(TopicListTest, ShortAndFullNamesOnceEachUnknownRefused) {
   EXPECT_EQ(ParseTopicList("vehicle_state,teleop/ranges,teleop/vehicle_state"),
             (std::vector<dds::TopicId>{dds::TopicId::kVehicleState, dds::TopicId::kRanges}));
-  EXPECT_THROW((void)ParseTopicList("vehicle_state,vehicle_states"), std::invalid_argument);
-  EXPECT_THROW((void)ParseTopicList(","), std::invalid_argument);
+  EXPECT_THROW((void)ParseTopicList("vehicle_state,vehicle_states"), SetupError);
+  EXPECT_THROW((void)ParseTopicList(","), SetupError);
 }
 
 TEST_F(RecordingTest, OneSchemaPerTypeOneChannelPerTopicAndKey) {
@@ -135,7 +137,7 @@ TEST_F(RecordingTest, ANextFileThatExistsIsNotOverwritten) {
       {
         for (std::uint64_t i = 1; i < 30; ++i) recording.Add(dds::TopicId::kVehicleState, Sample(1, i));
       },
-      std::runtime_error);
+      OutputError);
   std::ifstream in{dir_ / "drive-0002.mcap"};
   std::string text;
   in >> text;

@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <stdexcept>
+
+#include "teleop/core/setup_error.hpp"
 
 namespace teleop::cueing {
 
@@ -34,7 +35,7 @@ std::string KinematicVehicleConfigError(const KinematicVehicleConfig& config) {
 
 KinematicVehicle MakeKinematicVehicle(const KinematicVehicleConfig& config) {
   if (std::string e = KinematicVehicleConfigError(config); !e.empty()) {
-    throw std::invalid_argument("kinematic vehicle config: " + e);
+    throw SetupError("kinematic vehicle config: " + e);
   }
   KinematicVehicle model;
   model.config = config;

@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <stdexcept>
+
+#include "teleop/core/setup_error.hpp"
 
 namespace teleop::cueing {
 namespace {
@@ -127,7 +128,7 @@ std::string WashoutConfigError(const WashoutConfig& config) {
 
 Washout MakeWashout(const WashoutConfig& config) {
   if (std::string e = WashoutConfigError(config); !e.empty()) {
-    throw std::invalid_argument("washout config: " + e);
+    throw SetupError("washout config: " + e);
   }
   Washout washout;
   washout.config = config;

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include "teleop/canopen/cob_id.hpp"
+#include "teleop/core/setup_error.hpp"
 
 namespace teleop::master::hw {
 namespace {
@@ -57,7 +57,7 @@ CanAdcPotentiometers::CanAdcPotentiometers(const CanAdcConfig& config, can::CanP
     : config_(config), port_(&port) {
   if (!canopen::IsValidNodeId(config.node_id) || config.adc_bits < 2 || config.adc_bits > 15 ||
       !(config.min_length_m < config.max_length_m) || config.stale_after_reads < 1) {
-    throw std::invalid_argument(
+    throw SetupError(
         "CANopen ADC potentiometers: node id 1..127, 2..15 ADC bits, min length below max "
         "length and a positive staleness are required");
   }
@@ -65,8 +65,8 @@ CanAdcPotentiometers::CanAdcPotentiometers(const CanAdcConfig& config, can::CanP
       can::CanFilter::Standard(canopen::TpdoCobId(kFirstPdo, config.node_id)),
       can::CanFilter::Standard(canopen::TpdoCobId(kFirstPdo + 1, config.node_id))};
   if (port.SetReceiveFilters(filters) != can::CanStatus::kOk) {
-    throw std::invalid_argument("CANopen ADC potentiometers: cannot set the receive filters of " +
-                                std::string(port.name()));
+    throw SetupError("CANopen ADC potentiometers: cannot set the receive filters of " +
+                     std::string(port.name()));
   }
 }
 

@@ -1,8 +1,9 @@
 #include "teleop/master/hw/canopen_platform_emulator.hpp"
 
+#include "teleop/core/demand.hpp"
+
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <string>
 
 namespace teleop::master::hw {
@@ -23,10 +24,7 @@ CanopenPlatformEmulator::CanopenPlatformEmulator(SimulatedPlatform& platform,
                                                  const std::array<can::CanPort*, kLegCount>& ports)
     : platform_(&platform), config_(config), ports_(ports) {
   for (std::size_t leg = 0; leg < kLegCount; ++leg) {
-    if (ports[leg] == nullptr) {
-      throw std::invalid_argument("the emulated drive of leg " + std::to_string(leg + 1) +
-                                  " has no CAN port");
-    }
+    TELEOP_DEMAND(ports[leg] != nullptr, "every emulated drive needs a CAN port");
     drives_.push_back(std::make_unique<canopen::Cia402DriveEmulator>(canopen::DriveEmulatorConfig{
         .node_id = config.node_ids[leg],
         .device_name = "teleop emulated leg drive " + std::to_string(leg + 1),

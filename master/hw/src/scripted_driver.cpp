@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
-#include <stdexcept>
 #include <string>
+
+#include "teleop/core/setup_error.hpp"
 
 namespace teleop::master::hw {
 namespace {
@@ -48,14 +49,14 @@ ScriptedDriver::ScriptedDriver(const std::vector<vehicle::TimelineEvent>& timeli
   double previous_s = -INFINITY;
   for (const vehicle::TimelineEvent& event : timeline) {
     if (!(event.time_s >= previous_s) || !std::isfinite(event.time_s)) {
-      throw std::invalid_argument("scripted driver: timeline event at " +
-                                  std::to_string(event.time_s) + " s is out of time order");
+      throw SetupError("scripted driver: timeline event at " +
+                       std::to_string(event.time_s) + " s is out of time order");
     }
     previous_s = event.time_s;
     if (event.steering_angle_rad && std::abs(*event.steering_angle_rad) > kMaxSteeringAngle_rad) {
-      throw std::invalid_argument("scripted driver: the steering angle at " +
-                                  std::to_string(event.time_s) +
-                                  " s is beyond the driver controls' limit of 1 rad");
+      throw SetupError("scripted driver: the steering angle at " +
+                       std::to_string(event.time_s) +
+                       " s is beyond the driver controls' limit of 1 rad");
     }
     AddIfSet(throttle_fraction_, event.time_s, event.throttle_fraction);
     AddIfSet(brake_fraction_, event.time_s, event.brake_fraction);

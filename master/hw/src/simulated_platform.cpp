@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 
+#include "teleop/core/setup_error.hpp"
 #include "teleop/kinematics/forward_kinematics.hpp"
 #include "teleop/kinematics/inverse_kinematics.hpp"
 
@@ -24,7 +24,7 @@ SimulatedPlatform::SimulatedPlatform(const SimulatedPlatformConfig& config)
   kinematics::LegSolution legs;
   kinematics::SolveInverseKinematics(config_.model.hexapod, pose_, legs);
   if (!legs.reachable) {
-    throw std::invalid_argument("simulated platform: the initial pose is not reachable");
+    throw SetupError("simulated platform: the initial pose is not reachable");
   }
   lengths_m_ = legs.lengths_m;
   power_up_lengths_m_ = lengths_m_;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "teleop/core/demand.hpp"
+#include "teleop/core/setup_error.hpp"
 
 namespace teleop::slave::sim {
 namespace {
@@ -61,13 +62,10 @@ std::expected<InjectedFault, std::string> ParseFault(std::string_view text) {
   const std::string original(text);
   if (const std::size_t at = text.find('@'); at != std::string_view::npos) {
     const std::string time(text.substr(at + 1));
-    try {
-      std::size_t used = 0;
-      fault.from_s = std::stod(time, &used);
-      if (used != time.size() || !std::isfinite(fault.from_s) || fault.from_s < 0.0) {
-        throw std::invalid_argument("bad time");
-      }
-    } catch (const std::exception&) {
+    const char* const last = time.data() + time.size();
+    const auto [end, error] = std::from_chars(time.data(), last, fault.from_s);
+    if (time.empty() || error != std::errc{} || end != last || !std::isfinite(fault.from_s) ||
+        fault.from_s < 0.0) {
       return std::unexpected("fault '" + original + "': '" + time +
                              "' is not a time in seconds >= 0");
     }
@@ -107,6 +105,16 @@ std::expected<InjectedFault, std::string> ParseFault(std::string_view text) {
   return std::unexpected("fault '" + original +
                          "': expected stop:ID, crc:ID, counter:ID, stall or garbage:SENSOR, "
                          "each optionally @TIME_S");
+}
+
+std::vector<InjectedFault> ParseFaults(const std::vector<std::string>& texts) {
+  std::vector<InjectedFault> faults;
+  for (const std::string& text : texts) {
+    const auto fault = ParseFault(text);
+    if (!fault) throw SetupError(fault.error());
+    faults.push_back(*fault);
+  }
+  return faults;
 }
 
 VehicleEmulator::VehicleEmulator(const EmulatorOptions& options, const vehicle::Scenario& scenario,

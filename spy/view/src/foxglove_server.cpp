@@ -13,6 +13,8 @@
 #include <websocketpp/config/asio_no_tls.hpp>
 #include <websocketpp/server.hpp>
 
+#include "teleop/core/setup_error.hpp"
+
 namespace teleop::view {
 
 namespace {
@@ -195,14 +197,14 @@ class FoxgloveServer::Impl {
   void Listen(WsServer& server, std::uint16_t port, const char* what) {
     std::error_code ec;
     const auto address = asio::ip::make_address(options_.address, ec);
-    if (ec) throw std::runtime_error("bad address \"" + options_.address + "\": " + ec.message());
+    if (ec) throw SetupError("bad address \"" + options_.address + "\": " + ec.message());
     server.listen(asio::ip::tcp::endpoint{address, port}, ec);
     if (ec) {
-      throw std::runtime_error(std::string{"cannot serve "} + what + " on " + options_.address +
-                               ":" + std::to_string(port) + ": " + ec.message());
+      throw SetupError(std::string{"cannot serve "} + what + " on " + options_.address +
+                       ":" + std::to_string(port) + ": " + ec.message());
     }
     server.start_accept(ec);
-    if (ec) throw std::runtime_error(std::string{"cannot accept on the "} + what + " port: " + ec.message());
+    if (ec) throw SetupError(std::string{"cannot accept on the "} + what + " port: " + ec.message());
   }
 
   void OnClientMessage(Handle hdl, const WsServer::message_ptr::element_type& message) {

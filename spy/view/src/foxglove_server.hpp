@@ -39,8 +39,8 @@ struct ServerStats {
 class FoxgloveServer {
  public:
   /// Binds both ports and starts serving. `documents`: generated files by URL path (e.g.
-  /// "/config/platform.json"), served before the web root. Throws std::runtime_error when a
-  /// port cannot be bound.
+  /// "/config/platform.json"), served before the web root. Throws SetupError when a port
+  /// cannot be bound.
   FoxgloveServer(ServerOptions options, std::vector<Channel> channels,
                  std::map<std::string, std::string> documents);
   ~FoxgloveServer();

@@ -33,7 +33,7 @@ class PlatformRig {
   /// with `ideal_sensors`), the CAN interfaces, the IIO channels. `config` is the one
   /// ConfigForHardware() gave. Throws can::CanSetupError, hw::CanopenSetupError (a bus plan
   /// over its limit), hw::IioSetupError (a missing device or channel, naming its path) or
-  /// std::invalid_argument (an unreachable rest pose, the CANopen ADC without CANopen drives).
+  /// SetupError (an unreachable rest pose, the CANopen ADC without CANopen drives).
   PlatformRig(const PlatformConfig& config, const PlatformHardwareConfig& hardware,
               const kinematics::PoseVector& rest_pose, bool ideal_sensors);
   ~PlatformRig();

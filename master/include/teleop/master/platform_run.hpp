@@ -87,14 +87,14 @@ struct RunSummary {
   double first_fault_unix_s = -1.0;
 };
 
-/// Runs one experiment on the simulated platform. Throws std::invalid_argument for unknown
-/// option values.
+/// Runs one experiment on the simulated platform. Throws SetupError for unknown option
+/// values.
 [[nodiscard]] RunSummary RunPlatformExperiment(const PlatformConfig& config,
                                                const RunOptions& options);
 
 /// Runs one experiment on the hardware `hardware` chooses: the simulated platform as above, or
-/// the CANopen drives on SocketCAN in real time. Throws std::invalid_argument for unknown
-/// option values and hw::CanopenSetupError / can::CanSetupError for a bus plan that does not
+/// the CANopen drives on SocketCAN in real time. Throws SetupError for unknown option
+/// values and its subtypes hw::CanopenSetupError / can::CanSetupError for a bus plan that does not
 /// fit, a missing interface, a drive that does not boot or refuses its configuration.
 [[nodiscard]] RunSummary RunPlatformExperiment(const PlatformConfig& config,
                                                const PlatformHardwareConfig& hardware,

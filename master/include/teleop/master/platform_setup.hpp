@@ -9,7 +9,7 @@
 
 namespace teleop::master {
 
-/// The controller of the configured platform. Throws std::invalid_argument when the PID gains
+/// The controller of the configured platform. Throws SetupError when the PID gains
 /// or the motion limits are unusable (the loader's ranges make that a bug, not bad input).
 [[nodiscard]] PlatformControllerConfig MakeControllerConfig(const PlatformConfig& config);
 

@@ -47,7 +47,7 @@ struct KinematicVehicle {
   FilterSection derivative{};
 };
 
-/// Throws std::invalid_argument on an invalid config. Not real-time safe.
+/// Throws SetupError on an invalid config. Not real-time safe.
 [[nodiscard]] KinematicVehicle MakeKinematicVehicle(const KinematicVehicleConfig& config);
 
 struct KinematicVehicleState {

@@ -147,8 +147,8 @@ struct Washout {
   FilterSection tilt_low_pass{};
 };
 
-/// Designs the filters. Throws std::invalid_argument with WashoutConfigError's message when
-/// `config` is invalid (bad setup). Not real-time safe.
+/// Designs the filters. Throws SetupError with WashoutConfigError's message when `config`
+/// is invalid. Not real-time safe.
 [[nodiscard]] Washout MakeWashout(const WashoutConfig& config);
 
 struct TranslationAxisState {

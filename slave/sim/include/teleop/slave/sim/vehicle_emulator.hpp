@@ -29,6 +29,7 @@
 #include <expected>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "teleop/can/can_port.hpp"
 #include "teleop/can/e2e.hpp"
@@ -61,6 +62,8 @@ struct InjectedFault {
 /// the emulator sends, hex with 0x or decimal), `stall`, `garbage:laser|ultrasonic|imu|wheels`,
 /// each optionally followed by `@TIME_S`. An error message names what is wrong.
 [[nodiscard]] std::expected<InjectedFault, std::string> ParseFault(std::string_view text);
+/// ParseFault of every `--fault` of a command line; throws SetupError with the first error.
+[[nodiscard]] std::vector<InjectedFault> ParseFaults(const std::vector<std::string>& texts);
 
 struct EmulatorOptions {
   vehicle::VehicleConfig vehicle;
