@@ -35,6 +35,7 @@
 #include "estop_publisher.hpp"
 #include "station_button.hpp"
 #include "teleop/core/run_until.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/dds/cli_options.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/core/version.hpp"
@@ -97,10 +98,10 @@ int main(int argc, char** argv) {
 
   try {
     if (station.empty() || station.size() > 32) {
-      throw std::invalid_argument("--station must have 1 to 32 characters");
+      throw teleop::SetupError("--station must have 1 to 32 characters");
     }
     if (station == "master") {
-      throw std::invalid_argument("--station master is the master's own stop: choose another");
+      throw teleop::SetupError("--station master is the master's own stop: choose another");
     }
     using teleop::master::estop::ButtonSpec;
     using teleop::master::estop::ParseButtonSpec;
@@ -112,7 +113,7 @@ int main(int argc, char** argv) {
           std::tuple{&release_button, &release_spec, "--release-button"}}) {
       if (text->empty()) continue;
       const auto parsed = ParseButtonSpec(*text);
-      if (!parsed) throw std::invalid_argument(std::string{option} + ": " + parsed.error());
+      if (!parsed) throw teleop::SetupError(std::string{option} + ": " + parsed.error());
       *spec = *parsed;
     }
     // One reader per node: both buttons on one device share it.
@@ -237,9 +238,11 @@ int main(int argc, char** argv) {
     }
     say(std::string{"ending; the vehicle keeps this station's last word: "} +
         (engaged ? "ENGAGED" : "released"));
+  } catch (const teleop::SetupError& error) {
+    return teleop::ReportSetupError("teleop-estop", error);
   } catch (const std::exception& error) {
     std::cerr << "teleop-estop: error: " << error.what() << '\n';
-    return 2;
+    return 1;
   }
   return 0;
 }

@@ -37,6 +37,7 @@
 #include "teleop/core/default_paths.hpp"
 #include "teleop/core/realtime_priority.hpp"
 #include "teleop/core/run_until.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/master/hw/can_adc_potentiometers.hpp"
 #include "teleop/master/hw/canopen_platform_emulator.hpp"
 #include "teleop/master/platform_config.hpp"
@@ -69,7 +70,7 @@ unsigned long ParseNumber(const std::string& text, const std::string& spec, int 
   unsigned long value = 0;
   const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value, base);
   if (digits.empty() || error != std::errc{} || end != digits.data() + digits.size()) {
-    throw std::invalid_argument("--fault " + spec + ": '" + text + "' is not a number");
+    throw teleop::SetupError("--fault " + spec + ": '" + text + "' is not a number");
   }
   return value;
 }
@@ -80,14 +81,12 @@ Fault ParseFault(const std::string& spec) {
   Fault fault;
   if (const auto at = spec.find('@'); at != std::string::npos) {
     body = spec.substr(0, at);
-    try {
-      std::size_t used = 0;
-      fault.at_s = std::stod(spec.substr(at + 1), &used);
-      if (used != spec.size() - at - 1 || !(fault.at_s >= 0.0) || fault.at_s > 3600.0) {
-        throw std::invalid_argument("");
-      }
-    } catch (const std::exception&) {
-      throw std::invalid_argument("--fault " + spec + ": the time after @ must be 0..3600 s");
+    const std::string time = spec.substr(at + 1);
+    const char* const last = time.data() + time.size();
+    const auto [end, error] = std::from_chars(time.data(), last, fault.at_s);
+    if (time.empty() || error != std::errc{} || end != last || !(fault.at_s >= 0.0) ||
+        fault.at_s > 3600.0) {
+      throw teleop::SetupError("--fault " + spec + ": the time after @ must be 0..3600 s");
     }
   }
   std::vector<std::string> parts;
@@ -98,17 +97,17 @@ Fault ParseFault(const std::string& spec) {
     begin = colon + 1;
   }
   if (parts.size() < 2) {
-    throw std::invalid_argument("--fault " + spec + ": KIND:LEG[:ARG][@TIME_S] expected");
+    throw teleop::SetupError("--fault " + spec + ": KIND:LEG[:ARG][@TIME_S] expected");
   }
   const unsigned long leg = ParseNumber(parts[1], spec, 10);
   if (leg < 1 || leg > kLegCount) {
-    throw std::invalid_argument("--fault " + spec + ": the leg is 1..6");
+    throw teleop::SetupError("--fault " + spec + ": the leg is 1..6");
   }
   fault.leg = leg - 1;
   const std::string& kind = parts[0];
   const auto expect_args = [&](std::size_t min, std::size_t max) {
     if (parts.size() < 2 + min || parts.size() > 2 + max) {
-      throw std::invalid_argument("--fault " + spec + ": wrong number of arguments for " + kind);
+      throw teleop::SetupError("--fault " + spec + ": wrong number of arguments for " + kind);
     }
   };
   if (kind == "drive-fault") {
@@ -117,7 +116,7 @@ Fault ParseFault(const std::string& spec) {
     if (parts.size() == 3) {
       const unsigned long code = ParseNumber(parts[2], spec, 16);
       if (code == 0 || code > 0xFFFF) {
-        throw std::invalid_argument("--fault " + spec + ": the error code is 0x0001..0xFFFF");
+        throw teleop::SetupError("--fault " + spec + ": the error code is 0x0001..0xFFFF");
       }
       fault.error_code = static_cast<std::uint16_t>(code);
     }
@@ -133,7 +132,7 @@ Fault ParseFault(const std::string& spec) {
     const unsigned long index = ParseNumber(parts[2], spec, 16);
     const unsigned long sub = parts.size() == 4 ? ParseNumber(parts[3], spec, 16) : 0;
     if (index > 0xFFFF || sub > 0xFF) {
-      throw std::invalid_argument("--fault " + spec + ": index 0..0xFFFF, sub-index 0..0xFF");
+      throw teleop::SetupError("--fault " + spec + ": index 0..0xFFFF, sub-index 0..0xFF");
     }
     fault.object = {static_cast<std::uint16_t>(index), static_cast<std::uint8_t>(sub)};
   } else if (kind == "limit-switch") {
@@ -144,12 +143,12 @@ Fault ParseFault(const std::string& spec) {
     } else if (parts[2] == "max") {
       fault.inputs = 1U << 1;
     } else {
-      throw std::invalid_argument("--fault " + spec + ": the limit switch is min or max");
+      throw teleop::SetupError("--fault " + spec + ": the limit switch is min or max");
     }
   } else {
-    throw std::invalid_argument("--fault " + spec +
-                                ": unknown kind (drive-fault, following-error, heartbeat, "
-                                "sdo-abort, limit-switch)");
+    throw teleop::SetupError("--fault " + spec +
+                             ": unknown kind (drive-fault, following-error, heartbeat, "
+                             "sdo-abort, limit-switch)");
   }
   return fault;
 }
@@ -224,7 +223,7 @@ int Run(const Options& options) {
         buses[drive.bus].bus->Attach("drive " + std::to_string(leg + 1), 1024)));
     const std::vector<can::CanFilter> filters = DriveFilters(drive.node_id);
     if (node_ports.back()->SetReceiveFilters(filters) != can::CanStatus::kOk) {
-      throw std::runtime_error("cannot set the receive filters of drive " + std::to_string(leg + 1));
+      throw teleop::SetupError("cannot set the receive filters of drive " + std::to_string(leg + 1));
     }
     drive_ports[leg] = node_ports.back().get();
   }
@@ -239,7 +238,7 @@ int Run(const Options& options) {
   can::InProcessCanPort adc_port = buses[hardware.adc_bus].bus->Attach("adc", 1024);
   const std::array<can::CanFilter, 1> sync_only = {can::CanFilter::Standard(canopen::kSyncCobId)};
   if (adc_port.SetReceiveFilters(sync_only) != can::CanStatus::kOk) {
-    throw std::runtime_error("cannot set the receive filters of the ADC module");
+    throw teleop::SetupError("cannot set the receive filters of the ADC module");
   }
   canopen::CanPortSink adc_sink(adc_port);
 
@@ -404,8 +403,10 @@ int main(int argc, char** argv) {
   BlockTerminationSignals();
   try {
     return Run(options);
+  } catch (const teleop::SetupError& error) {
+    return teleop::ReportSetupError("teleop-drive-emulator", error);
   } catch (const std::exception& error) {
     std::cerr << "teleop-drive-emulator: error: " << error.what() << '\n';
-    return 2;
+    return 1;
   }
 }

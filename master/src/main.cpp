@@ -23,14 +23,15 @@
 #include "teleop/master/platform_run.hpp"
 #include "teleop/core/default_paths.hpp"
 #include "teleop/core/output_file.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/master/platform_config.hpp"
 #include "teleop/master/platform_hardware.hpp"
 #include "teleop/core/version.hpp"
 
 namespace {
 
+// Also the status of an error that is neither a bad setup nor a failed output.
 constexpr int kExitLinesFailed = 1;
-constexpr int kExitSetupError = 2;
 constexpr int kExitSomeAnswerNo = 3;
 
 int LinesStatus(const teleop::master::LinesTally& tally) {
@@ -406,9 +407,11 @@ int main(int argc, char** argv) {
   } catch (const teleop::OutputError& error) {
     std::cerr << "teleop-master: error: " << error.what() << '\n';
     return teleop::kExitOutputFailed;
+  } catch (const teleop::SetupError& error) {
+    return teleop::ReportSetupError("teleop-master", error);
   } catch (const std::exception& error) {
     std::cerr << "teleop-master: error: " << error.what() << '\n';
-    return kExitSetupError;
+    return kExitLinesFailed;
   }
   return status;
 }

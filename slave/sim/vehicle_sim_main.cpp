@@ -18,6 +18,7 @@
 #include "teleop/can/socket_can_port.hpp"
 #include "teleop/core/default_paths.hpp"
 #include "teleop/core/periodic_loop.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/slave/config_bounds.hpp"
 #include "teleop/core/run_until.hpp"
 #include "teleop/slave/sim/vehicle_emulator.hpp"
@@ -47,13 +48,11 @@ int Run(const Options& options) {
                                      : std::filesystem::path{options.vehicle_config});
   emulator_options.seed = options.seed;
   emulator_options.timeout_scale = options.timeout_scale;
+  // Every option is checked before the bus is touched.
+  const std::vector<slave::sim::InjectedFault> faults = slave::sim::ParseFaults(options.faults);
   can::SocketCanPort port(options.can_interface);
   slave::sim::VehicleEmulator emulator(emulator_options, scenario, port);
-  for (const std::string& text : options.faults) {
-    const auto fault = slave::sim::ParseFault(text);
-    if (!fault) throw std::runtime_error(fault.error());
-    emulator.AddFault(*fault);
-  }
+  for (const slave::sim::InjectedFault& fault : faults) emulator.AddFault(fault);
   const double duration_s = options.duration_s.value_or(scenario.duration_s);
   PeriodicLoop loop(std::chrono::milliseconds{5}, [&](double now_s) { emulator.Step(now_s); },
                     options.priority, options.priority > 0);
@@ -119,8 +118,10 @@ int main(int argc, char** argv) {
   teleop::BlockTerminationSignals();
   try {
     return Run(options);
+  } catch (const teleop::SetupError& error) {
+    return teleop::ReportSetupError("teleop-vehicle-sim", error);
   } catch (const std::exception& error) {
-    std::cerr << "teleop-vehicle-sim: " << error.what() << '\n';
-    return 2;
+    std::cerr << "teleop-vehicle-sim: error: " << error.what() << '\n';
+    return 1;
   }
 }

@@ -33,6 +33,7 @@
 #include "teleop/core/latest_value.hpp"
 #include "teleop/core/output_file.hpp"
 #include "teleop/core/periodic_loop.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/core/wall_clock.hpp"
 #include "teleop/core/wakeup.hpp"
 #include "teleop/dds/cli_options.hpp"
@@ -47,8 +48,6 @@
 #include "teleop/core/version.hpp"
 
 namespace {
-
-constexpr int kExitSetupError = 2;
 
 struct Options {
   std::string config;
@@ -92,7 +91,7 @@ std::string MissingScenario(const Options& options) {
 std::filesystem::path OutputPath(const std::string& requested, const char* option) {
   std::error_code error;
   if (std::filesystem::is_directory(requested, error)) {
-    throw std::runtime_error(std::string{option} + " " + requested + " is a folder: give a file");
+    throw teleop::SetupError(std::string{option} + " " + requested + " is a folder: give a file");
   }
   const std::filesystem::path path = teleop::FreshPath(requested, std::chrono::system_clock::now());
   if (path != std::filesystem::path{requested}) {
@@ -120,6 +119,12 @@ int Run(const Options& options) {
   // With neither a scenario nor --duration the run lasts until SIGINT / SIGTERM (a service).
   const double duration_s = options.duration_s.value_or(
       scenario ? scenario->duration_s : std::numeric_limits<double>::infinity());
+
+  // Every option is checked before the bus is touched.
+  if (!options.faults.empty() && options.can_interface) {
+    throw SetupError("--fault needs --sim (the emulator runs elsewhere)");
+  }
+  const std::vector<slave::sim::InjectedFault> faults = slave::sim::ParseFaults(options.faults);
 
   std::optional<slave::sim::ScriptedDriverSource> driver;
   if (scenario) {
@@ -166,12 +171,7 @@ int Run(const Options& options) {
     logging_port.emplace(*slave_port, *can_log, !emulator);
   }
   can::CanPort& bus_port = logging_port ? static_cast<can::CanPort&>(*logging_port) : *slave_port;
-  for (const std::string& text : options.faults) {
-    if (!emulator) throw std::runtime_error("--fault needs --sim (the emulator runs elsewhere)");
-    const auto fault = slave::sim::ParseFault(text);
-    if (!fault) throw std::runtime_error(fault.error());
-    emulator->AddFault(*fault);
-  }
+  for (const slave::sim::InjectedFault& fault : faults) emulator->AddFault(fault);
   // Over DDS: driver controls from the master instead of the scenario's timeline, and the
   // vehicle state, ranges and health published for it.
   std::optional<dds::Participant> participant;
@@ -381,8 +381,10 @@ int main(int argc, char** argv) {
   }
   try {
     return Run(options);
+  } catch (const teleop::SetupError& error) {
+    return teleop::ReportSetupError("teleop-slave", error);
   } catch (const std::exception& error) {
-    std::cerr << "teleop-slave: " << error.what() << '\n';
-    return kExitSetupError;
+    std::cerr << "teleop-slave: error: " << error.what() << '\n';
+    return 1;
   }
 }

@@ -30,6 +30,7 @@
 #include "stream_stats.hpp"
 #include "teleop/core/output_file.hpp"
 #include "teleop/core/run_until.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/dds/cli_options.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/dds/reader.hpp"
@@ -349,10 +350,7 @@ int main(int argc, char** argv) {
       return teleop::spy::RunReplay(MakeParticipantOptions(common), replay_options, stop);
     }
     const auto id = tdds::FindTopic(stream.topic);
-    if (!id) {
-      std::cerr << "teleop-spy: unknown topic \"" << stream.topic << "\"\n";
-      return 2;
-    }
+    if (!id) throw teleop::SetupError("unknown topic \"" + stream.topic + "\"");
     const StreamMode mode = echo->parsed() ? StreamMode::kEcho
                             : hz->parsed() ? StreamMode::kHz
                                            : StreamMode::kLatency;
@@ -368,8 +366,10 @@ int main(int argc, char** argv) {
   } catch (const teleop::OutputError& error) {
     std::cerr << "teleop-spy: error: " << error.what() << '\n';
     return teleop::kExitOutputFailed;
+  } catch (const teleop::SetupError& error) {
+    return teleop::ReportSetupError("teleop-spy", error);
   } catch (const std::exception& error) {
-    std::cerr << "teleop-spy: " << error.what() << '\n';
+    std::cerr << "teleop-spy: error: " << error.what() << '\n';
     return 1;
   }
 }

@@ -27,3 +27,10 @@ add_test(NAME deploy.packages
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_BINARY_DIR}
     ${TELEOP_INSTALLED_CONFIG_DIR} ${PROJECT_VERSION})
 set_tests_properties(deploy.packages PROPERTIES TIMEOUT 300)
+# Every program's bad setup: one line "NAME: error: WHAT" on standard error and exit 2.
+add_test(NAME deploy.setup_errors
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/setup_errors_test.sh ${PROJECT_SOURCE_DIR}
+    $<TARGET_FILE:teleop-master> $<TARGET_FILE:teleop-slave> $<TARGET_FILE:teleop-spy>
+    $<TARGET_FILE:teleop-view> $<TARGET_FILE:teleop-estop> $<TARGET_FILE:teleop-drive-emulator>
+    $<TARGET_FILE:teleop-vehicle-sim> $<TARGET_FILE:teleop-can-dbc>)
+set_tests_properties(deploy.setup_errors PROPERTIES TIMEOUT 120)

@@ -26,6 +26,7 @@
 #include "stream_stats.hpp"
 #include "teleop/dds/cli_options.hpp"
 #include "teleop/core/default_paths.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/dds/reader.hpp"
 #include "teleop/dds/topics.hpp"
@@ -280,8 +281,10 @@ int main(int argc, char** argv) {
   std::signal(SIGPIPE, SIG_IGN);
   try {
     return Run(options);
+  } catch (const teleop::SetupError& error) {
+    return teleop::ReportSetupError("teleop-view", error);
   } catch (const std::exception& error) {
-    std::cerr << "teleop-view: " << error.what() << '\n';
+    std::cerr << "teleop-view: error: " << error.what() << '\n';
     return 1;
   }
 }
