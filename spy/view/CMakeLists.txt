@@ -14,7 +14,7 @@ target_include_directories(teleop_view_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sr
 target_compile_definitions(teleop_view_lib PRIVATE ASIO_STANDALONE)
 target_link_libraries(teleop_view_lib
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE websocketpp::websocketpp Threads::Threads)
+  PRIVATE teleop::core websocketpp::websocketpp Threads::Threads)
 teleop_set_warnings(teleop_view_lib)
 
 # The platform for Foxglove's 3D panel (C++23 like the rest: it reads the message structs).

@@ -25,7 +25,7 @@ expect() {  # CASE TEXT COMMAND...: exit 2, stderr's first line "NAME: error: ..
   [[ $status -eq 2 ]] || fail "$name: exit $status, not 2 ($(cat "$work/err"))"
   [[ $first == "$program: error: "* ]] || fail "$name: stderr began '$first', not '$program: error: '"
   [[ $first == *"$text"* ]] || fail "$name: '$first' does not say '$text'"
-  echo "$name: 2, $first"
+  echo "$name: $status, $first"
 }
 
 expect master_config "$work/broken.yaml:2: YAML syntax error" \
