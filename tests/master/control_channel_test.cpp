@@ -15,6 +15,7 @@
 #include "scratch_dir.hpp"
 #include "control_channel.hpp"
 #include "teleop/core/unique_fd.hpp"
+#include "teleop/core/setup_error.hpp"
 
 namespace teleop::master {
 namespace {
@@ -78,7 +79,7 @@ TEST(ControlServer, AnswersEachCommandWithTheHandlersWord) {
     EXPECT_THROW((ControlServer{path, [](ControlCommand) {
                    return std::expected<std::string, std::string>{"x"};
                  }}),
-                 std::runtime_error);
+                 SetupError);
     EXPECT_EQ(SendControlCommand(path, ControlCommand::kEstopEngage).value(), "engaged");
   }
   EXPECT_FALSE(std::filesystem::exists(path));  // unlinked at the end

@@ -14,7 +14,6 @@
 #include <optional>
 #include <set>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -22,6 +21,7 @@
 
 #include "scratch_dir.hpp"
 #include "drive_record.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/master/platform_config.hpp"
 
 namespace teleop::master {
@@ -47,7 +47,7 @@ template <class F>
 std::string ErrorOf(F make) {
   try {
     make();
-  } catch (const std::runtime_error& error) {
+  } catch (const SetupError& error) {
     return error.what();
   }
   return "(no error)";

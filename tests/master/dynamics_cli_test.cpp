@@ -11,7 +11,6 @@
 #include <fstream>
 #include <optional>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -25,6 +24,7 @@
 #include "analyze_command.hpp"
 #include "subprocess.hpp"
 #include "dynamics_command.hpp"
+#include "teleop/core/setup_error.hpp"
 #include "teleop/dynamics/inverse_dynamics.hpp"
 #include "teleop/kinematics/inverse_kinematics.hpp"
 #include "teleop/master/dynamics_model.hpp"
@@ -327,7 +327,7 @@ TEST_F(AnalyzeCommandTest, UnknownMotionIsASetupError) {
   AnalyzeOptions options;
   options.motion = "figure-eight";
   int status = -1;
-  EXPECT_THROW(Run(options, status), std::invalid_argument);
+  EXPECT_THROW(Run(options, status), SetupError);
 }
 
 // Runs `teleop-master <arguments>` through the shell (for its quoting and redirections) with
