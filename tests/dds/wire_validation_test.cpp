@@ -93,12 +93,19 @@ std::vector<Mutator<m::Health>> NumbersOf(const m::Health&) {
 #undef TELEOP_ARRAY
 #undef TELEOP_POSE
 
-template <class Msg>
-SampleVerdict VerdictOf(const Msg& message) {
+// The verdict on `message` sent with one wire field changed by `set`.
+template <class Msg, class Set>
+SampleVerdict VerdictWithWire(const Msg& message, Set set) {
   typename internal::Wire<Msg>::Type wire;
   internal::Wire<Msg>::ToWire(message, wire);
+  set(wire);
   Msg back{};
   return internal::Wire<Msg>::FromWire(wire, back);
+}
+
+template <class Msg>
+SampleVerdict VerdictOf(const Msg& message) {
+  return VerdictWithWire(message, [](auto&) {});
 }
 
 template <class Msg>
@@ -144,6 +151,49 @@ TEST(WireDeserialization, ABoolByteOtherThanZeroOrOneIsAMalformedSample) {
 
   SerializedSample described;
   EXPECT_FALSE(DescribeSerialized(TopicId::kDriverControls, cdr, described));
+}
+
+// An enumeration field with a number past the last value its type defines (another vendor's
+// writer can send any number) is refused as out of range, in every enumerated field of every
+// message; the last value defined passes.
+TEST(WireValidationEnums, AValuePastTheLastOneDefinedIsOutOfRange) {
+  const auto expect_bounded = [](const auto& message, std::uint32_t last, auto set,
+                                 const char* field) {
+    EXPECT_EQ(VerdictWithWire(message, [&](auto& w) { set(w, last); }), SampleVerdict::kValid)
+        << field << " = " << last;
+    for (const std::uint32_t past : {last + 1, last + 2, 255u, 0xFFFFFFFFu}) {
+      EXPECT_EQ(VerdictWithWire(message, [&](auto& w) { set(w, past); }),
+                SampleVerdict::kOutOfRange)
+          << field << " = " << past;
+    }
+  };
+  expect_bounded(test::SampleMessage<m::DriverControls>(),
+                 static_cast<std::uint32_t>(m::Gear::kDrive),
+                 [](teleop::msg::DriverControls& w, std::uint32_t raw) {
+                   w.gear(static_cast<teleop::msg::Gear>(raw));
+                 },
+                 "gear");
+  expect_bounded(test::SampleMessage<m::VehicleState>(), m::kSupervisorModeCount - 1,
+                 [](teleop::msg::VehicleState& w, std::uint32_t raw) {
+                   w.supervisor_mode(static_cast<teleop::msg::SupervisorMode>(raw));
+                 },
+                 "supervisor_mode");
+  expect_bounded(test::SampleMessage<m::VehicleState>(), m::kStopCauseCount - 1,
+                 [](teleop::msg::VehicleState& w, std::uint32_t raw) {
+                   w.stop_cause(static_cast<teleop::msg::StopCause>(raw));
+                 },
+                 "stop_cause");
+  expect_bounded(test::SampleMessage<m::PlatformState>(),
+                 static_cast<std::uint32_t>(m::PlatformMode::kFault),
+                 [](teleop::msg::PlatformState& w, std::uint32_t raw) {
+                   w.mode(static_cast<teleop::msg::PlatformMode>(raw));
+                 },
+                 "mode");
+  expect_bounded(test::SampleMessage<m::Health>(), static_cast<std::uint32_t>(m::Role::kTool),
+                 [](teleop::msg::Health& w, std::uint32_t raw) {
+                   w.role(static_cast<teleop::msg::Role>(raw));
+                 },
+                 "role");
 }
 
 }  // namespace
