@@ -3,11 +3,13 @@
 
 #include "teleop/cueing/washout.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <random>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -428,6 +430,57 @@ TEST(Washout, RandomInputNeverLeavesTable2) {
     EXPECT_GT(recorder.max_excess(), -0.05) << "T = " << period;
     EXPECT_LE(recorder.max_excess(), 1e-6) << "T = " << period;
   }
+}
+
+// Hard braking and hard cornering, each past what the tilt may show: the tilt stops at
+// max_tilt_rad (20 deg by default, below Table 2's 25 deg) and stays there.
+TEST(Washout, ASustainedForcePastTheMaximumTiltEndsAtTheMaximumTilt) {
+  const WashoutConfig config{};
+  const double max_tilt = config.tilt.max_tilt_rad;
+  ASSERT_GT(std::asin(6.0 / kG), max_tilt + DegToRad(10.0));
+  for (const auto& [cue, axis] : {std::pair{Force(-6.0, 0.0), 1}, std::pair{Force(0.0, 6.0), 0}}) {
+    const Washout washout = MakeWashout(config);
+    WashoutState state = WashoutStart(washout);
+    Recorder recorder(washout);
+    Engage(recorder, state, 3.0, config.period_s);
+    double largest = 0.0;
+    for (int k = 0; k < 30000; ++k) {
+      const WashoutOutput out = recorder.Step(state, cue, true);
+      largest = std::max(largest, std::abs(out.tilt_rad[axis]));
+    }
+    EXPECT_NEAR(std::abs(state.tilt_rad[axis]), max_tilt, 1e-9) << "axis " << axis;
+    EXPECT_LE(largest, max_tilt * (1.0 + 1e-12)) << "axis " << axis;
+  }
+}
+
+// The translational and rotational inputs are clamped before the high-passes: every input
+// past the clamp moves the platform exactly as the clamp itself does, and one below it less.
+TEST(Washout, InputsPastTheirClampMoveThePlatformAsTheClampDoes) {
+  const WashoutConfig config{};
+  const double force_at_clamp = config.translation[0].input_limit_mps2 / config.translation[0].gain;
+  const double rate_at_clamp = config.rotation[2].input_limit_radps / config.rotation[2].gain;
+  // The x position and yaw angle of the channels, 10 s after a step of `scale` times the clamp.
+  const auto run = [&](double scale) {
+    const Washout washout = MakeWashout(config);
+    WashoutState state = WashoutStart(washout);
+    Recorder recorder(washout);
+    Engage(recorder, state, 3.0, config.period_s);
+    VehicleCue cue = Force(scale * force_at_clamp, 0.0);
+    cue.angular_rate_V_radps = Eigen::Vector3d(0.0, 0.0, scale * rate_at_clamp);
+    std::vector<double> trace;
+    for (int k = 0; k < 10000; ++k) {
+      recorder.Step(state, cue, true);
+      if (k % 100 == 0) {
+        trace.push_back(state.translation[0].position_m);
+        trace.push_back(state.rotation[2].angle_rad);
+      }
+    }
+    return trace;
+  };
+  const std::vector<double> at_clamp = run(1.0);
+  EXPECT_EQ(run(2.0), at_clamp);
+  EXPECT_EQ(run(50.0), at_clamp);
+  EXPECT_NE(run(0.5), at_clamp);
 }
 
 }  // namespace
