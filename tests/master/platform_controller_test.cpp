@@ -277,6 +277,105 @@ TEST(PlatformController, AStepOfTheLoopDoesNotAllocate) {
   EXPECT_EQ(after - before, 0) << "allocations over 5000 cycles of controller and plant";
 }
 
+// Homes and engages the platform, then drives it 20 mm along y from home for 2 s.
+void EngageAndMoveAway(Rig& rig, kinematics::PoseVector& target) {
+  rig.controller.RequestStart();
+  ASSERT_TRUE(rig.RunUntil(PlatformMode::kParked));
+  rig.controller.RequestEngage();
+  rig.Step();
+  ASSERT_EQ(rig.controller.status().mode, PlatformMode::kEngaged);
+  target = rig.config.home;
+  target[1] += 0.02;
+  for (int i = 0; i < 2000; ++i) {
+    rig.controller.SetPoseRequest(target, rig.t_s);
+    rig.Step();
+  }
+  ASSERT_EQ(rig.controller.status().mode, PlatformMode::kEngaged);
+  ASSERT_GT((rig.plant.true_pose() - rig.config.home).head<3>().norm(), 0.015);
+}
+
+// A fault that holds the platform where it is, away from home; then a reset and an engage in
+// the same cycle: the engage is refused (engaging starts from home only), the platform goes
+// home by itself, and there it engages again.
+TEST(PlatformController, AnEngageAwayFromHomeIsRefusedAndThePlatformGoesHomeFirst) {
+  Rig rig;
+  kinematics::PoseVector target;
+  ASSERT_NO_FATAL_FAILURE(EngageAndMoveAway(rig, target));
+  rig.plant.InjectFault(hw::SimulatedFault::kDriveFault, 2);
+  for (int i = 0; i < 500 && (rig.controller.status().faults & kFaultDrive) == 0; ++i) {
+    rig.controller.SetPoseRequest(target, rig.t_s);
+    rig.Step();
+  }
+  ASSERT_NE(rig.controller.status().faults & kFaultDrive, 0u);
+  ASSERT_EQ(rig.controller.status().mode, PlatformMode::kParked);
+  ASSERT_GT((rig.plant.true_pose() - rig.config.home).head<3>().norm(), 0.015);
+  rig.plant.ClearFaults();  // the drive no longer reports its trip
+  rig.controller.RequestReset();
+  rig.controller.RequestEngage();
+  rig.Step();
+  EXPECT_EQ(rig.controller.status().mode, PlatformMode::kParking);
+  ASSERT_TRUE(rig.RunUntil(PlatformMode::kParked));
+  EXPECT_EQ(rig.controller.status().faults, kFaultNone);
+  EXPECT_NEAR((rig.plant.true_pose() - rig.config.home).head<3>().norm(), 0.0, 0.5e-3);
+  rig.controller.RequestEngage();
+  rig.Step();
+  EXPECT_EQ(rig.controller.status().mode, PlatformMode::kEngaged);
+}
+
+// The simulated drives with encoders that did not start counting at zero: each leg's count
+// carries its own offset (a drive's position register holds whatever it held at power-up).
+class OffsetEncoderDrives final : public hw::LegDrives {
+ public:
+  OffsetEncoderDrives(hw::LegDrives& inner, const kinematics::LegLengths& offsets_m)
+      : inner_(inner), offsets_m_(offsets_m) {}
+  void Enable(bool on) noexcept override { inner_.Enable(on); }
+  void Read(hw::LegDriveFeedbacks& out) noexcept override {
+    inner_.Read(out);
+    for (int i = 0; i < kinematics::kLegCount; ++i) {
+      out[static_cast<std::size_t>(i)].encoder_travel_m += offsets_m_[i];
+    }
+  }
+  void Write(const hw::LegDriveCommands& commands) noexcept override { inner_.Write(commands); }
+  void QuickStop() noexcept override { inner_.QuickStop(); }
+
+ private:
+  hw::LegDrives& inner_;
+  kinematics::LegLengths offsets_m_;
+};
+
+// Homing relates the encoder counts to the leg lengths read by the potentiometers, wherever
+// the counts started: with encoders 0.1 m to -0.25 m off, the encoder legs after homing are
+// the true leg lengths, and the platform parks at home and tracks a pose.
+TEST(PlatformController, HomingFindsTheLegLengthsWhereverTheEncodersStartedCounting) {
+  const PlatformConfig config = LoadPlatformConfig(TELEOP_DEFAULT_PLATFORM_CONFIG);
+  kinematics::PoseVector rest = config.home;
+  rest[2] -= 0.03;
+  hw::SimulatedPlatform plant{MakeSimulatedPlatformConfig(config, rest)};
+  kinematics::LegLengths offsets_m;
+  offsets_m << 0.1, -0.25, 0.05, -0.05, 0.2, -0.1;
+  OffsetEncoderDrives drives{plant, offsets_m};
+  PlatformController controller{MakeControllerConfig(config), drives, plant};
+  double t_s = 0.0;
+  kinematics::PoseVector target = config.home;
+  const auto step = [&] {
+    controller.SetPoseRequest(target, t_s);
+    controller.Step(t_s);
+    plant.Advance(config.controller.period_s);
+    t_s += config.controller.period_s;
+  };
+  controller.RequestStart();
+  for (int i = 0; i < 20000 && controller.status().mode != PlatformMode::kParked; ++i) step();
+  ASSERT_EQ(controller.status().mode, PlatformMode::kParked);
+  ASSERT_EQ(controller.status().faults, kFaultNone);
+  EXPECT_NEAR((plant.true_pose() - config.home).head<3>().norm(), 0.0, 0.5e-3);
+  EXPECT_LT((controller.status().encoder_legs_m - plant.true_leg_lengths_m()).cwiseAbs().maxCoeff(),
+            2e-3);
+  controller.RequestEngage();
+  target[1] += 0.02;
+  for (int i = 0; i < 2000; ++i) step();
+  EXPECT_EQ(controller.status().mode, PlatformMode::kEngaged);
+  EXPECT_NEAR((plant.true_pose() - target).head<3>().norm(), 0.0, 1e-3);
+}
 
 // Given the controller on six CiA 402 drives over the in-process CAN bus (emulated around the
 // simulated platform's physics, at the drives' 4 ms SYNC period) homed and engaged, when one
