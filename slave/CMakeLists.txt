@@ -2,6 +2,7 @@
 # behind the CAN protocol (its own library: the slave's control code never links it), and the
 # two executables.
 add_library(teleop_slave_lib
+  src/attitude_estimator.cpp
   src/config_bounds.cpp
   src/safety_supervisor.cpp
   src/vehicle_io.cpp

@@ -14,9 +14,9 @@ namespace {
 control::PidGains ReadPid(ConfigMap map, const bounds::PidBounds& limits, double output_min,
                           double output_max) {
   control::PidGains gains;
-  gains.kp = map.Number("kp", NumberRange::Closed(0.0, limits.kp_max));
-  gains.ki = map.Number("ki", NumberRange::Closed(0.0, limits.ki_max));
-  gains.kd = map.Number("kd", NumberRange::Closed(0.0, limits.kd_max));
+  gains.kp = map.Number(limits.kp_key, NumberRange::Closed(0.0, limits.kp_max));
+  gains.ki = map.Number(limits.ki_key, NumberRange::Closed(0.0, limits.ki_max));
+  gains.kd = map.Number(limits.kd_key, NumberRange::Closed(0.0, limits.kd_max));
   gains.derivative_filter_time_constant_s =
       map.Number("derivative_filter_time_constant_s",
                  NumberRange::Closed(0.0, limits.derivative_filter_time_constant_max_s));

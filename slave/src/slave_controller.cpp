@@ -280,8 +280,11 @@ void SlaveController::Decide(double now_s, double dt_s) noexcept {
 
 void SlaveController::FillOutputs(double now_s, double dt_s) noexcept {
   const MeasuredVehicle& m = io_.measured();
-  if (m.has_imu) yaw_rad_ = std::remainder(yaw_rad_ + m.imu_angular_rate.w_z_radps * dt_s,
-                                           2.0 * std::numbers::pi);
+  if (m.has_imu) {
+    yaw_rad_ = std::remainder(yaw_rad_ + m.imu_angular_rate.w_z_radps * dt_s,
+                              2.0 * std::numbers::pi);
+    attitude_.Update(m.imu_specific_force, m.imu_angular_rate, result_.speed_mps, dt_s);
+  }
   messages::VehicleState& state = result_.vehicle_state;
   state.header.sequence_number = steps_ + 1;
   state.speed_mps = result_.speed_mps;
@@ -289,6 +292,8 @@ void SlaveController::FillOutputs(double now_s, double dt_s) noexcept {
                                  m.imu_specific_force.f_z_mps2};
   state.angular_rate_V_radps = {m.imu_angular_rate.w_x_radps, m.imu_angular_rate.w_y_radps,
                                 m.imu_angular_rate.w_z_radps};
+  state.roll_rad = attitude_.roll_rad();
+  state.pitch_rad = attitude_.pitch_rad();
   state.yaw_rad = yaw_rad_;
   state.steering_angle_rad = m.steering.road_wheel_angle_rad;
   state.brake_position_fraction =

@@ -100,7 +100,6 @@ json ToJson(const messages::VehicleState& m) {
   j["applied_throttle_fraction"] = m.applied_throttle_fraction;
   j["motor_speed_radps"] = m.motor_speed_radps;
   j["motor_current_a"] = m.motor_current_a;
-  j["motor_temperature_degc"] = m.motor_temperature_degc;
   j["battery_voltage_v"] = m.battery_voltage_v;
   j["battery_current_a"] = m.battery_current_a;
   j["battery_charge_fraction"] = m.battery_charge_fraction;

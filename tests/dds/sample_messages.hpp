@@ -50,7 +50,6 @@ inline messages::VehicleState SampleMessage() {
   m.applied_throttle_fraction = 0.4;
   m.motor_speed_radps = 250.0;
   m.motor_current_a = 35.0;
-  m.motor_temperature_degc = 41.5;
   m.battery_voltage_v = 48.2;
   m.battery_current_a = 21.0;
   m.battery_charge_fraction = 0.87;

@@ -49,7 +49,7 @@ std::vector<Mutator<m::VehicleState>> NumbersOf(const m::VehicleState&) {
       TELEOP_FIELD(pitch_rad),          TELEOP_FIELD(yaw_rad),
       TELEOP_FIELD(steering_angle_rad), TELEOP_FIELD(brake_position_fraction),
       TELEOP_FIELD(applied_throttle_fraction), TELEOP_FIELD(motor_speed_radps),
-      TELEOP_FIELD(motor_current_a),    TELEOP_FIELD(motor_temperature_degc),
+      TELEOP_FIELD(motor_current_a),
       TELEOP_FIELD(battery_voltage_v),  TELEOP_FIELD(battery_current_a),
       TELEOP_FIELD(battery_charge_fraction), TELEOP_FIELD(last_command_age_s)};
   TELEOP_ARRAY(specific_force_V_mps2)

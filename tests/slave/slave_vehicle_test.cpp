@@ -248,6 +248,57 @@ TEST(SlaveVehicle, TheImuFramesCarryTheBumpsHeaveAndPitch) {
   EXPECT_LT(flat.roll_rate_abs, 0.02);
 }
 
+// The vehicle state's roll and pitch (the slave's estimate from the IMU frames) against the
+// simulated body's ride over the first 8 s; the vehicle drives east from x = 0 with the
+// throttle at 0.5 and crosses a bump at 8 m.
+struct AttitudeTrack {
+  double model_pitch_abs = 0.0, model_roll_abs = 0.0;
+  double pitch_error_abs = 0.0, roll_error_abs = 0.0;
+  double x_at_end_m = 0.0;
+};
+
+AttitudeTrack TrackAttitude(const std::string& bumps) {
+  Rig rig(Scenario("{}" + bumps, ""));
+  AttitudeTrack track;
+  rig.RunUntil(8.0, [&](const SlaveStepResult& r) {
+    // The ride model's coordinates: [heave, pitch (nose down), roll (left side up), ...].
+    const double model_pitch_rad = rig.emulator().ride().body.position[1];
+    const double model_roll_rad = rig.emulator().ride().body.position[2];
+    track.model_pitch_abs = std::max(track.model_pitch_abs, std::abs(model_pitch_rad));
+    track.model_roll_abs = std::max(track.model_roll_abs, std::abs(model_roll_rad));
+    track.pitch_error_abs =
+        std::max(track.pitch_error_abs, std::abs(r.vehicle_state.pitch_rad - model_pitch_rad));
+    track.roll_error_abs =
+        std::max(track.roll_error_abs, std::abs(r.vehicle_state.roll_rad - model_roll_rad));
+  });
+  track.x_at_end_m = rig.vehicle().x_W_m;
+  return track;
+}
+
+TEST(SlaveVehicle, TheVehicleStatesRollAndPitchFollowTheBodysRide) {
+  // Given the thesis' bump under the left wheels only (it pitches and rolls the body), and
+  // the same road without it (accelerating from standstill to about 4 m/s: the IMU's x axis
+  // reads that acceleration, which is not a tilt).
+  const AttitudeTrack left = TrackAttitude(
+      "\nbumps:\n  bump_1: {from_m: [8, -2.5], to_m: [8, 2.5], length_m: 1.0, height_m: 0.05, "
+      "side: left}");
+  const AttitudeTrack flat = TrackAttitude("");
+  ASSERT_GT(left.x_at_end_m, 12.0);
+  // Then on the flat road the model stays level and the estimate within what the sensor's
+  // biases leave (0.02 m/s^2 and 0.015 m/s^2 against g: 2 mrad; the gyro's 1 mrad/s over the
+  // 1 s levelling: 1 mrad); over the bump the model pitches and rolls by tens of milliradians
+  // and the estimate follows it within a tenth of that beyond the same bias (the IMU frames
+  // are up to 10 ms old).
+  EXPECT_EQ(flat.model_pitch_abs, 0.0);
+  EXPECT_EQ(flat.model_roll_abs, 0.0);
+  EXPECT_LT(flat.pitch_error_abs, 0.005);
+  EXPECT_LT(flat.roll_error_abs, 0.005);
+  EXPECT_GT(left.model_pitch_abs, 0.01);
+  EXPECT_GT(left.model_roll_abs, 0.01);
+  EXPECT_LT(left.pitch_error_abs, flat.pitch_error_abs + 0.1 * left.model_pitch_abs);
+  EXPECT_LT(left.roll_error_abs, flat.roll_error_abs + 0.1 * left.model_roll_abs);
+}
+
 // The demo's scenario (deploy/scenarios/demo.yaml) through the slave's real cycle in
 // simulated time, as `teleop-slave --sim --scenario deploy/scenarios/demo.yaml` drives it:
 // drive off, a left turn of about 90 deg onto the road north, the bump, the parked van the

@@ -198,7 +198,6 @@ struct Wire<m::VehicleState> {
     w.applied_throttle_fraction(d.applied_throttle_fraction);
     w.motor_speed_radps(d.motor_speed_radps);
     w.motor_current_a(d.motor_current_a);
-    w.motor_temperature_degc(d.motor_temperature_degc);
     w.battery_voltage_v(d.battery_voltage_v);
     w.battery_current_a(d.battery_current_a);
     w.battery_charge_fraction(d.battery_charge_fraction);
@@ -223,7 +222,6 @@ struct Wire<m::VehicleState> {
     d.applied_throttle_fraction = w.applied_throttle_fraction();
     d.motor_speed_radps = w.motor_speed_radps();
     d.motor_current_a = w.motor_current_a();
-    d.motor_temperature_degc = w.motor_temperature_degc();
     d.battery_voltage_v = w.battery_voltage_v();
     d.battery_current_a = w.battery_current_a();
     d.battery_charge_fraction = w.battery_charge_fraction();
@@ -245,7 +243,6 @@ struct Wire<m::VehicleState> {
     check.Within(d.applied_throttle_fraction, 0.0, 1.0);
     check.Finite(d.motor_speed_radps);
     check.Finite(d.motor_current_a);
-    check.Finite(d.motor_temperature_degc);
     check.Finite(d.battery_voltage_v);
     check.Finite(d.battery_current_a);
     check.Within(d.battery_charge_fraction, 0.0, 1.0);

@@ -105,9 +105,13 @@ inline constexpr double kMaxThrottleFallRate_per_s = 1000.0;
 
 // ---- PID gains --------------------------------------------------------------------------------
 
-/// The largest gains of one of the slave's PID loops, each > 0 (the lower bounds are zero,
-/// the back-calculation gain's exclusive).
+/// The gains' keys of one of the slave's PID loops (each with the unit the loop's error and
+/// output give it) and their largest values, each > 0 (the lower bounds are zero, the
+/// back-calculation gain's exclusive).
 struct PidBounds {
+  std::string_view kp_key;
+  std::string_view ki_key;
+  std::string_view kd_key;
   double kp_max;
   double ki_max;
   double kd_max;
@@ -118,11 +122,15 @@ struct PidBounds {
 /// setpoint fed forward. A proportional correction of more than twice the error overshoots by
 /// more than the error was and rings through the ECU's own position loop; an integral above
 /// 50 /s integrates a quarter of the error per 5 ms cycle, and a back-calculation gain above
-/// 100 /s unwinds half the excess per cycle: beyond these the 200 Hz loop oscillates.
-inline constexpr PidBounds kPositionPidBounds{2.0, 50.0, 0.05, 0.5, 100.0};
+/// 100 /s unwinds half the excess per cycle: beyond these the 200 Hz loop oscillates. Keys:
+/// kp dimensionless (output per unit of error), ki in 1/s, kd in s.
+inline constexpr PidBounds kPositionPidBounds{"kp", "ki_per_s", "kd_s", 2.0, 50.0, 0.05, 0.5,
+                                              100.0};
 /// The deceleration loop turns m/s^2 of error into a brake fraction: 1 per m/s^2 already asks
-/// for full braking at 1 m/s^2 of error (bang-bang on the brake beyond it).
-inline constexpr PidBounds kDecelerationPidBounds{1.0, 20.0, 0.05, 0.5, 100.0};
+/// for full braking at 1 m/s^2 of error (bang-bang on the brake beyond it). Keys: brake
+/// fraction per m/s^2 of error (kp, s^2/m), per m/s^2 s (ki, s/m), per m/s^3 (kd, s^3/m).
+inline constexpr PidBounds kDecelerationPidBounds{"kp_s2pm", "ki_spm", "kd_s3pm", 1.0, 20.0,
+                                                  0.05, 0.5, 100.0};
 
 // ---- the limits the CAN protocol carries (read from its table) -------------------------------
 

@@ -27,6 +27,7 @@
 #include "teleop/control/pid.hpp"
 #include "teleop/messages/ranges.hpp"
 #include "teleop/messages/vehicle_state.hpp"
+#include "teleop/slave/attitude_estimator.hpp"
 #include "teleop/slave/driver_controls_source.hpp"
 #include "teleop/slave/safety_supervisor.hpp"
 #include "teleop/slave/slave_config.hpp"
@@ -119,6 +120,7 @@ class SlaveController {
   std::uint64_t last_command_sequence_ = 0;
   double last_command_source_time_s_ = 0.0;
   double yaw_rad_ = 0.0;
+  AttitudeEstimator attitude_;
   std::uint64_t imu_frames_seen_ = 0;
   bool remote_stop_seen_ = false;
 };

@@ -66,7 +66,10 @@ struct VehicleState {
   double speed_mps = 0.0;
   std::array<double, 3> specific_force_V_mps2{};  ///< accelerometer, in V
   std::array<double, 3> angular_rate_V_radps{};   ///< gyro, in V
-  double roll_rad = 0.0;                          ///< attitude of V, ZYX
+  /// Attitude of V in the local level frame, ZYX: roll positive left side up, pitch positive
+  /// nose down (the slave's estimate from the IMU, attitude_estimator.hpp); yaw the integrated
+  /// yaw rate from 0 at the slave's start.
+  double roll_rad = 0.0;
   double pitch_rad = 0.0;
   double yaw_rad = 0.0;
   double steering_angle_rad = 0.0;                ///< measured road-wheel angle, positive left
@@ -74,7 +77,6 @@ struct VehicleState {
   double applied_throttle_fraction = 0.0;         ///< after the supervisor, [0, 1]
   double motor_speed_radps = 0.0;
   double motor_current_a = 0.0;
-  double motor_temperature_degc = 0.0;
   double battery_voltage_v = 0.0;
   double battery_current_a = 0.0;                 ///< positive = discharging
   double battery_charge_fraction = 0.0;           ///< [0, 1]
