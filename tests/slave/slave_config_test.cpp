@@ -66,7 +66,7 @@ TEST(SlaveConfig, UnknownKeyIsAnError) {
 }
 
 TEST(SlaveConfig, MissingKeyIsAnError) {
-  ExpectError(Replace(ShippedText(), "  tracking_error_rad: 0.1\n", ""),
+  ExpectError(Replace(ShippedText(), "  tracking_error_rad: 0.1", "  # tracking_error_rad: 0.1"),
               "steering.tracking_error_rad", "");
 }
 
@@ -81,6 +81,18 @@ TEST(SlaveConfig, OutOfRangeValueIsAnError) {
 
 TEST(SlaveConfig, WrongTypeIsAnError) {
   ExpectError(Replace(ShippedText(), "kp: 0.3", "kp: fast"), "brake.cable_pid.kp", "");
+}
+
+TEST(SlaveConfig, AGainWithoutItsUnitIsAnError) {
+  // The deceleration loop's gains have units (brake fraction per m/s^2 ...): a bare `kp`
+  // there is not taken for them.
+  try {
+    (void)ParseSlaveConfig(Replace(ShippedText(), "kp_s2pm: 0.1", "kp: 0.1"), "slave.yaml");
+    FAIL() << "a bare kp accepted";
+  } catch (const ConfigError& error) {
+    EXPECT_EQ(error.key().rfind("brake.deceleration_pid.", 0), 0U) << error.what();
+    EXPECT_NE(std::string(error.what()).find("kp_s2pm"), std::string::npos) << error.what();
+  }
 }
 
 // --- Hard bounds ------------------------------------------------------------------------------
@@ -199,12 +211,12 @@ const DangerousSetting kDangerousSettings[] = {
      "out of range"},
     {{kBrake, "tracking_time_s: 0.8", "tracking_time_s: 1e9"}, "brake.tracking_time_s",
      "out of range"},
-    {{kDecelerationPid, "kp: 0.1", "kp: 1e300"}, "brake.deceleration_pid.kp", "out of range"},
-    {{kDecelerationPid, "kp: 0.1", "kp: 1.01"}, "brake.deceleration_pid.kp", "out of range"},
-    {{kDecelerationPid, "ki: 1.5", "ki: 20.1"}, "brake.deceleration_pid.ki", "out of range"},
+    {{kDecelerationPid, "kp_s2pm: 0.1", "kp_s2pm: 1e300"}, "brake.deceleration_pid.kp_s2pm", "out of range"},
+    {{kDecelerationPid, "kp_s2pm: 0.1", "kp_s2pm: 1.01"}, "brake.deceleration_pid.kp_s2pm", "out of range"},
+    {{kDecelerationPid, "ki_spm: 1.5", "ki_spm: 20.1"}, "brake.deceleration_pid.ki_spm", "out of range"},
     {{kCablePid, "kp: 0.3", "kp: 2.01"}, "brake.cable_pid.kp", "out of range"},
-    {{kCablePid, "ki: 4.0", "ki: 50.1"}, "brake.cable_pid.ki", "out of range"},
-    {{kCablePid, "kd: 0.0", "kd: 0.051"}, "brake.cable_pid.kd", "out of range"},
+    {{kCablePid, "ki_per_s: 4.0", "ki_per_s: 50.1"}, "brake.cable_pid.ki_per_s", "out of range"},
+    {{kCablePid, "kd_s: 0.0", "kd_s: 0.051"}, "brake.cable_pid.kd_s", "out of range"},
     {{kCablePid, "derivative_filter_time_constant_s: 0.02",
       "derivative_filter_time_constant_s: 0.51"},
      "brake.cable_pid.derivative_filter_time_constant_s", "out of range"},
@@ -213,7 +225,7 @@ const DangerousSetting kDangerousSettings[] = {
     {{kSteering, "max_rate_radps: 0.6", "max_rate_radps: 2.01"}, "steering.max_rate_radps",
      "out of range"},
     {{kSteering, "kp: 0.3", "kp: 1e300"}, "steering.pid.kp", "out of range"},
-    {{kSteering, "ki: 3.0", "ki: 1e9"}, "steering.pid.ki", "out of range"},
+    {{kSteering, "ki_per_s: 3.0", "ki_per_s: 1e9"}, "steering.pid.ki_per_s", "out of range"},
     {{kSteering, "tracking_error_rad: 0.1", "tracking_error_rad: 0.21"},
      "steering.tracking_error_rad", "out of range"},
     {{kSteering, "tracking_time_s: 0.5", "tracking_time_s: 1.01"}, "steering.tracking_time_s",
@@ -270,11 +282,11 @@ TEST(SlaveConfigBounds, ValuesAtTheirBoundsLoad) {
       {{kThrottle, "fall_rate_per_s: 4.0", "fall_rate_per_s: 1000"}},
       {{kBrake, "tracking_error_m: 0.01", "tracking_error_m: 0.02"},
        {kBrake, "tracking_time_s: 0.8", "tracking_time_s: 1"}},
-      {{kDecelerationPid, "kp: 0.1", "kp: 1"},
-       {kDecelerationPid, "ki: 1.5", "ki: 20"},
+      {{kDecelerationPid, "kp_s2pm: 0.1", "kp_s2pm: 1"},
+       {kDecelerationPid, "ki_spm: 1.5", "ki_spm: 20"},
        {kCablePid, "kp: 0.3", "kp: 2"},
-       {kCablePid, "ki: 4.0", "ki: 50"},
-       {kCablePid, "kd: 0.0", "kd: 0.05"},
+       {kCablePid, "ki_per_s: 4.0", "ki_per_s: 50"},
+       {kCablePid, "kd_s: 0.0", "kd_s: 0.05"},
        {kCablePid, "derivative_filter_time_constant_s: 0.02",
         "derivative_filter_time_constant_s: 0.5"},
        {kCablePid, "back_calculation_gain_per_s: 10.0", "back_calculation_gain_per_s: 100"}},

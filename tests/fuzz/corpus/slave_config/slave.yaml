@@ -4,6 +4,7 @@ can:
   interface: vcan0
   startup_grace_s: 1.0
   timeout_scale: 1.0
+  command_min_spacing_s: 0.001
 throttle:
   rise_rate_per_s: 0.5
   fall_rate_per_s: 4.0
@@ -13,15 +14,15 @@ brake:
   full_stroke_m: 0.05
   max_deceleration_mps2: 3.5
   deceleration_pid:
-    kp: 0.1
-    ki: 1.5
-    kd: 0.0
+    kp_s2pm: 0.1
+    ki_spm: 1.5
+    kd_s3pm: 0.0
     derivative_filter_time_constant_s: 0.02
     back_calculation_gain_per_s: 5.0
   cable_pid:
     kp: 0.3
-    ki: 4.0
-    kd: 0.0
+    ki_per_s: 4.0
+    kd_s: 0.0
     derivative_filter_time_constant_s: 0.02
     back_calculation_gain_per_s: 10.0
   tracking_error_m: 0.01
@@ -30,8 +31,8 @@ steering:
   max_rate_radps: 0.6
   pid:
     kp: 0.3
-    ki: 3.0
-    kd: 0.0
+    ki_per_s: 3.0
+    kd_s: 0.0
     derivative_filter_time_constant_s: 0.02
     back_calculation_gain_per_s: 10.0
   tracking_error_rad: 0.1
