@@ -10,11 +10,11 @@
 # spans 5 % to 95 % of full scale (0.165 V to 3.135 V): a broken wire or wiper then reads at
 # a rail (0 or 4095), which no position of the stroke does.
 # Every key is required (scale_mV_per_raw and offset_raw only with scale_source: configured);
-# unknown keys are errors.
+# unknown keys are errors. Every key with its unit and bounds: master/hw/README.md.
 
 potentiometers_iio:
   adc_min_raw: 0               # codes: the ADC's lowest and highest output
-  adc_max_raw: 4095
+  adc_max_raw: 4095            # codes
   rail_margin_raw: 8           # codes: readings this close to 0 or 4095 are at a rail
   range_margin_m: 0.003        # a length past the calibrated stroke by more is out of range
   # Frozen: no change of raw value while the commanded length moved this far, over at least
@@ -22,13 +22,13 @@ potentiometers_iio:
   # follows its command within a few cycles. 1 mm of one potentiometer is about 0.4 deg of
   # pose: below the encoder/potentiometer disagreement (0.6 deg), so that a frozen channel is
   # named before the poses disagree.
-  frozen_travel_m: 0.001
-  frozen_min_reads: 10
+  frozen_travel_m: 0.001       # m: commanded travel without a change of raw value ...
+  frozen_min_reads: 10         # reads: ... over at least this many reads: frozen
   # The ADC121C driver takes its scale from a regulator that a board without one (and
   # user-mode Linux) does not have, so `in_voltage_scale` fails: 3300 mV over 4096 codes.
-  scale_source: configured     # sysfs | configured
-  scale_mV_per_raw: 0.8056640625
-  offset_raw: 0
+  scale_source: configured     # sysfs (in_voltage_scale, in_voltage_offset) | configured (below)
+  scale_mV_per_raw: 0.8056640625  # mV per code: volts = (raw + offset_raw) x this / 1000
+  offset_raw: 0                # codes: added to the raw value before the scale
   # Per leg: the IIO device (its name, iio:deviceN or a sysfs path), the raw attribute, and
   # the two-point calibration: leg lengths (m) and what the ADC read there (volts_at_ends_V,
   # through the scale; or raw_at_ends in codes).

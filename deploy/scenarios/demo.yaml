@@ -4,12 +4,21 @@
 # y north, metres; the vehicle starts at the origin facing east. Format:
 # common/vehicle/include/teleop/vehicle/scenario.hpp. Tuned against the slave's real cycle
 # (tests/slave/slave_vehicle_test.cpp plays it and checks each step).
+# Keys (every one: docs/configuration.md): time_s (s) of an event; throttle_fraction and
+# brake_fraction (fractions of full travel, [0, 1]); steering_angle_deg (deg of road-wheel angle,
+# positive left); gear (park | reverse | neutral | drive); enable (bool: the dead-man held);
+# emergency_stop (bool: the operator's stop held); reset_request (bool: a reset press). What an
+# event does not set keeps its earlier value.
+# Obstacles: circle {center_m, radius_m}, box {center_m, half_extents_m (m, along and across
+# its yaw), yaw_deg (deg from x_W, counter-clockwise)}, segment {from_m, to_m}; points (m) in W.
+# Bumps: a (1 - cos) ridge from_m -> to_m (m in W, the lane's right edge to its left as the
+# driver sees them), length_m (m, along the road), height_m (m), side (both | left | right).
 
-name: demo
-description: "Drive off, turn left, cross a bump, stop for the parked van ahead, emergency stop."
-duration_s: 25
+name: demo                # text: the scenario's name
+description: "Drive off, turn left, cross a bump, stop for the parked van ahead, emergency stop."  # text
+duration_s: 25          # s: how long the scenario runs
 
-start: {x_m: 0, y_m: 0, yaw_deg: 0}
+start: {x_m: 0, y_m: 0, yaw_deg: 0}   # m, m, deg: the start pose in W (yaw from x_W, counter-clockwise)
 
 obstacles:
   # Kerbs of the first straight, east-bound.

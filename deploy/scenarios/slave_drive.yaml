@@ -3,12 +3,19 @@
 # stops for it. World frame W: x east, y north, metres; start at the origin facing east.
 # Run with teleop-slave --link-loss-at S for the link-loss stop. Format:
 # common/vehicle/include/teleop/vehicle/scenario.hpp.
+# Keys (every one: docs/configuration.md): time_s (s) of an event; throttle_fraction and
+# brake_fraction (fractions of full travel, [0, 1]); steering_angle_deg (deg of road-wheel angle,
+# positive left); gear (park | reverse | neutral | drive); enable (bool: the dead-man held);
+# emergency_stop (bool: the operator's stop held); reset_request (bool: a reset press). What an
+# event does not set keeps its earlier value.
+# Obstacles: circle {center_m, radius_m}, box {center_m, half_extents_m (m, along and across
+# its yaw), yaw_deg (deg from x_W, counter-clockwise)}, segment {from_m, to_m}; points (m) in W.
 
-name: slave_drive
-description: "Accelerate, S-bend, brake to a stop, drive on into an obstacle stop."
-duration_s: 24
+name: slave_drive                # text: the scenario's name
+description: "Accelerate, S-bend, brake to a stop, drive on into an obstacle stop."  # text
+duration_s: 24          # s: how long the scenario runs
 
-start: {x_m: 0, y_m: 0, yaw_deg: 0}
+start: {x_m: 0, y_m: 0, yaw_deg: 0}   # m, m, deg: the start pose in W (yaw from x_W, counter-clockwise)
 
 obstacles:
   # A wall across the road, 8 m wide (wide enough whatever the S-bend leaves of the lateral

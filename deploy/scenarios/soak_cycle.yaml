@@ -6,12 +6,17 @@
 # Each event is one line `event_N: {time_s: T, ...}` (deploy/soak.sh shifts time_s per cycle);
 # duration_s is the cycle's length.
 # Format: common/vehicle/include/teleop/vehicle/scenario.hpp.
+# Keys (every one: docs/configuration.md): time_s (s) of an event; throttle_fraction and
+# brake_fraction (fractions of full travel, [0, 1]); steering_angle_deg (deg of road-wheel angle,
+# positive left); gear (park | reverse | neutral | drive); enable (bool: the dead-man held);
+# emergency_stop (bool: the operator's stop held); reset_request (bool: a reset press). What an
+# event does not set keeps its earlier value.
 
-name: soak_cycle
-description: "Drive a circle, stop, drive, emergency stop, release, reset, re-arm."
-duration_s: 30
+name: soak_cycle                # text: the scenario's name
+description: "Drive a circle, stop, drive, emergency stop, release, reset, re-arm."  # text
+duration_s: 30          # s: how long the scenario runs
 
-start: {x_m: 0, y_m: 0, yaw_deg: 0}
+start: {x_m: 0, y_m: 0, yaw_deg: 0}   # m, m, deg: the start pose in W (yaw from x_W, counter-clockwise)
 
 obstacles: {}
 
