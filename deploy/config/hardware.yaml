@@ -11,7 +11,7 @@ potentiometers: simulated    # simulated (with simulated drives) | canopen_adc (
 # folder) and the sysfs folder of the IIO devices. Required with `potentiometers: iio`, and
 # read and checked whenever present.
 iio:
-  config_file: potentiometers_iio.yaml   # path: the channels and calibration, relative to this folder
+  config_file: potentiometers_iio.yaml   # path, relative to this file's folder
   sysfs_root: /sys/bus/iio/devices       # path: the sysfs folder of the IIO devices
 
 # Read and checked whatever `drives` says, so that a site switches with one word.

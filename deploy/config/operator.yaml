@@ -23,8 +23,8 @@ axes:
   # much travel from released; the wheel this much of each half-travel around the centre.
   # inverted (bool): raw max means released / full left.
   steering: {device: 1, code: 0, dead_zone_fraction: 0.01, inverted: true}   # ABS_X: the wheel
-  throttle: {device: 1, code: 2, dead_zone_fraction: 0.03, inverted: true}   # ABS_Z: the throttle pedal
-  brake: {device: 1, code: 5, dead_zone_fraction: 0.03, inverted: true}      # ABS_RZ: the brake pedal
+  throttle: {device: 1, code: 2, dead_zone_fraction: 0.03, inverted: true}   # ABS_Z: the throttle
+  brake: {device: 1, code: 5, dead_zone_fraction: 0.03, inverted: true}      # ABS_RZ: the brake
 
 # deg: road-wheel angle at full lock either way (positive left); at most 31.51 (0.55 rad, the
 # largest a driver-controls sample may carry).

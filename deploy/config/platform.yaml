@@ -56,7 +56,7 @@ drive:
 
 encoder:
   pulses_per_rev: 2500        # pulses per motor revolution
-  counts_per_pulse: 4         # counts per pulse, quadrature: 10000 counts/rev, 1 um of leg per count
+  counts_per_pulse: 4         # counts per pulse, quadrature: 10000 counts/rev, 1 um of leg/count
 
 envelope:
   # Table 2: displacement about home (m, deg), top velocity (m/s, deg/s), top acceleration
@@ -89,7 +89,7 @@ controller:
   # Parking (after a fault or on request) moves home at this fraction of Table 2's velocity
   # and acceleration.
   parking_fraction: 0.25       # dimensionless: of Table 2's velocity and acceleration
-  soft_limit_margin_m: 0.002   # m: a leg this close to its stroke's end is at its soft limit (fault)
+  soft_limit_margin_m: 0.002   # m: a leg this close to its stroke's end is at a soft limit (fault)
   max_following_error_m: 0.005 # m: a leg further from its setpoint is not following (fault)
   max_disagreement_m: 0.003    # m: encoder and potentiometer poses further apart disagree ...
   max_disagreement_deg: 0.6    # deg: ... in translation or in rotation (fault)

@@ -16,7 +16,7 @@ can:
 throttle:
   rise_rate_per_s: 0.5      # throttle fraction per s while opening: 0 -> full throttle in 2 s
   fall_rate_per_s: 4.0      # throttle fraction per s while closing
-  speed_limit_mps: 5.5      # m/s: the DriveCommand's speed limit, about the vehicle's top speed (Table 5)
+  speed_limit_mps: 5.5      # m/s: the DriveCommand's speed limit, about the top speed (Table 5)
 
 brake:
   cable_slack_m: 0.005      # m: the drum brakes' cable slack (see vehicle.yaml)
@@ -55,7 +55,7 @@ steering:
 
 supervisor:
   link_loss_timeout_s: 0.100     # s: no valid command for this long: link loss, controlled stop
-  loop_stall_timeout_s: 0.250    # s: a cycle this late after the one before: stop (x can.timeout_scale)
+  loop_stall_timeout_s: 0.250    # s: a cycle this late after the one before: stop (x timeout_scale)
   controlled_stop_deceleration_mps2: 2.5  # m/s^2: the controlled (link-loss) stop's deceleration
   max_brake_deceleration_mps2: 3.0  # m/s^2: what full braking reaches at least (stopping distance)
   obstacle_margin_m: 0.5         # m: the distance kept to an obstacle
@@ -63,7 +63,7 @@ supervisor:
   obstacle_clear_hysteresis_m: 0.1  # m: how much further an obstacle must be before its stop ends
   max_command_age_s: 0.100       # s: an older driver-controls sample is not acted on
   max_command_lead_s: 0.020      # s: a sample stamped further in the future is not acted on
-  max_consecutive_e2e_errors: 3  # frames: E2E (counter or CRC) errors in a row from one ECU: CAN fault
+  max_consecutive_e2e_errors: 3  # frames: E2E (counter, CRC) errors in a row from an ECU: CAN fault
   arm_max_throttle_fraction: 0.02  # throttle fraction: the safe first command's throttle at most
   arm_min_brake_fraction: 0.2    # brake fraction: the safe first command's brake at least
   hold_brake_fraction: 0.6       # brake fraction: held in standby and at standstill

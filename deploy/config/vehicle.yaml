@@ -20,7 +20,7 @@ body:
 
 tyres:
   rolling_radius_m: 0.229              # m: 18x8.5-8 (reference assumption)
-  rolling_resistance_coefficient: 0.015  # dimensionless, assumption: small pneumatic tyres on pavement
+  rolling_resistance_coefficient: 0.015  # dimensionless, assumption: small pneumatic tyres, paved
 
 aero:
   drag_area_m2: 0.9           # m^2, assumption: C_d * A of an open cart of 1.195 m x 1.14 m
@@ -45,7 +45,8 @@ motor:
   speed_limit_taper_mps: 0.2  # m/s: the controller's speed limit cuts throttle over this band
 
 transmission:
-  gear_ratio: 12.3            # dimensionless: motor speed / wheel speed, double-reduction helical gear (reference assumption)
+  # A double-reduction helical gear (reference assumption).
+  gear_ratio: 12.3            # dimensionless: motor speed / wheel speed
   efficiency: 0.95            # dimensionless, assumption: applied to the wheel force both ways
 
 brake:
@@ -69,7 +70,8 @@ steering:
   max_motor_current_A: 20     # A, assumption: steering motor current limit
 
 imu:
-  position_m: [0.8, 0.0]      # m, x and y in V, assumption: mid-wheelbase on the centre line, axes along V
+  # Assumption: mid-wheelbase on the centre line, the sensor's axes along V.
+  position_m: [0.8, 0.0]      # m, x and y in V
   accel_bias_mps2: [0.02, -0.015, 0.03]      # m/s^2: accelerometer bias on x, y, z
   gyro_bias_radps: [0.001, -0.0005, 0.0008]  # rad/s: gyro bias on x, y, z
   accel_noise_sigma_mps2: 0.02   # m/s^2: accelerometer noise, standard deviation per sample
@@ -82,7 +84,8 @@ wheel_speeds:
   full_scale_mps: 8           # m/s: readings saturate at +-this
 
 laser:
-  position_m: [1.95, 0.0]     # m, x and y in V: front bumper centre (equal overhangs of 0.35 m assumed)
+  # The front bumper's centre (equal overhangs of 0.35 m assumed).
+  position_m: [1.95, 0.0]     # m, x and y in V
   yaw_deg: 0                  # deg: the beam's direction from x_V, positive left
   min_range_m: 0.05           # m: closer targets are not seen
   max_range_m: 30             # m: further targets are not seen (no echo: invalid)

@@ -15,10 +15,12 @@
 # driver sees them), length_m (m, along the road), height_m (m), side (both | left | right).
 
 name: demo                # text: the scenario's name
-description: "Drive off, turn left, cross a bump, stop for the parked van ahead, emergency stop."  # text
+# text: one line for people
+description: "Drive off, turn left, cross a bump, stop for the parked van ahead, emergency stop."
 duration_s: 25          # s: how long the scenario runs
 
-start: {x_m: 0, y_m: 0, yaw_deg: 0}   # m, m, deg: the start pose in W (yaw from x_W, counter-clockwise)
+# The start pose in W: x_m, y_m (m) and yaw_deg (deg from x_W, counter-clockwise).
+start: {x_m: 0, y_m: 0, yaw_deg: 0}
 
 obstacles:
   # Kerbs of the first straight, east-bound.

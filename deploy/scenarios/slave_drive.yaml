@@ -12,10 +12,12 @@
 # its yaw), yaw_deg (deg from x_W, counter-clockwise)}, segment {from_m, to_m}; points (m) in W.
 
 name: slave_drive                # text: the scenario's name
-description: "Accelerate, S-bend, brake to a stop, drive on into an obstacle stop."  # text
+# text: one line for people
+description: "Accelerate, S-bend, brake to a stop, drive on into an obstacle stop."
 duration_s: 24          # s: how long the scenario runs
 
-start: {x_m: 0, y_m: 0, yaw_deg: 0}   # m, m, deg: the start pose in W (yaw from x_W, counter-clockwise)
+# The start pose in W: x_m, y_m (m) and yaw_deg (deg from x_W, counter-clockwise).
+start: {x_m: 0, y_m: 0, yaw_deg: 0}
 
 obstacles:
   # A wall across the road, 8 m wide (wide enough whatever the S-bend leaves of the lateral

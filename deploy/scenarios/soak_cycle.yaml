@@ -13,10 +13,12 @@
 # event does not set keeps its earlier value.
 
 name: soak_cycle                # text: the scenario's name
-description: "Drive a circle, stop, drive, emergency stop, release, reset, re-arm."  # text
+# text: one line for people
+description: "Drive a circle, stop, drive, emergency stop, release, reset, re-arm."
 duration_s: 30          # s: how long the scenario runs
 
-start: {x_m: 0, y_m: 0, yaw_deg: 0}   # m, m, deg: the start pose in W (yaw from x_W, counter-clockwise)
+# The start pose in W: x_m, y_m (m) and yaw_deg (deg from x_W, counter-clockwise).
+start: {x_m: 0, y_m: 0, yaw_deg: 0}
 
 obstacles: {}
 

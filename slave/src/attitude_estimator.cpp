@@ -10,16 +10,10 @@
 namespace teleop::slave {
 namespace {
 
-struct Tilt {
-  double roll_rad;
-  double pitch_rad;
-};
-
-// The tilt of V that puts the specific force `f` (gravity's reaction only, in V) along the
-// level frame's +z: f = |f| (-sin(pitch), cos(pitch) sin(roll), cos(pitch) cos(roll)).
-Tilt GravityTilt(double f_x, double f_y, double f_z) noexcept {
-  return {std::atan2(f_y, f_z), std::atan2(-f_x, std::hypot(f_y, f_z))};
-}
+// Below this much specific force in the level plane's vertical (half of g: the vehicle is
+// airborne, or the IMU reads garbage) the accelerometer says nothing about gravity's
+// direction, and the gyro alone carries the estimate.
+constexpr double kMinVerticalForce_mps2 = 0.5 * kStandardGravity_mps2;
 
 double WrapAngle(double angle_rad) noexcept {
   return std::remainder(angle_rad, 2.0 * std::numbers::pi);
@@ -36,19 +30,25 @@ AttitudeEstimator::AttitudeEstimator(double levelling_time_constant_s) noexcept
 void AttitudeEstimator::Update(const can::ImuSpecificForce& force,
                                const can::ImuAngularRate& rate, double speed_mps,
                                double dt_s) noexcept {
-  // The vehicle's own acceleration at the IMU as far as the slave measures it: across, the
-  // centripetal v r; along x, the rate of change of the speed. That one enters as the speed's
-  // step over the time constant (its small-angle share of the pitch, a_x dt / (g tau)): the
-  // steps telescope over the filter, so the wheel speeds' noise and their frames arriving
-  // less often than the steps are not amplified into spikes of acceleration.
+  // Gravity's reaction in V, f = |f| (-sin(pitch), cos(pitch) sin(roll), cos(pitch) cos(roll)),
+  // plus the vehicle's own acceleration at the IMU as far as the slave measures it: across,
+  // the centripetal v r; along x, the rate of change of the speed a_x. Roll is the direction of
+  // f across; pitch has tan(pitch) = (a_x - f_x) / vertical, exactly (also while the body
+  // heaves, which scales f). a_x enters that sum linearly, as the speed's step over the
+  // vertical force and the time constant: the steps telescope over the filter, so the wheel
+  // speeds' noise and their frames arriving less often than the steps do not become spikes.
   const double speed_step_mps = initialised_ ? speed_mps - last_speed_mps_ : 0.0;
   last_speed_mps_ = speed_mps;
-  const Tilt measured = GravityTilt(force.f_x_mps2, force.f_y_mps2 - speed_mps * rate.w_z_radps,
-                                    force.f_z_mps2);
+  const double across_mps2 = force.f_y_mps2 - speed_mps * rate.w_z_radps;
+  const double vertical_mps2 = std::hypot(across_mps2, force.f_z_mps2);
+  const bool sees_gravity = vertical_mps2 >= kMinVerticalForce_mps2;
+  const double measured_roll_rad = std::atan2(across_mps2, force.f_z_mps2);
+  const double measured_tan_pitch = sees_gravity ? -force.f_x_mps2 / vertical_mps2 : 0.0;
   if (!initialised_) {
+    if (!sees_gravity) return;
     initialised_ = true;
-    roll_rad_ = measured.roll_rad;
-    pitch_rad_ = std::clamp(measured.pitch_rad, -kMaxPitch_rad, kMaxPitch_rad);
+    roll_rad_ = measured_roll_rad;
+    pitch_rad_ = std::clamp(std::atan(measured_tan_pitch), -kMaxPitch_rad, kMaxPitch_rad);
     return;
   }
   if (!(dt_s > 0.0)) return;
@@ -59,14 +59,21 @@ void AttitudeEstimator::Update(const can::ImuSpecificForce& force,
   const double roll_rate_radps =
       rate.w_x_radps + tan_pitch * (sin_roll * rate.w_y_radps + cos_roll * rate.w_z_radps);
   const double pitch_rate_radps = cos_roll * rate.w_y_radps - sin_roll * rate.w_z_radps;
+  const double roll_rad = WrapAngle(roll_rad_ + roll_rate_radps * dt_s);
+  const double pitch_rad =
+      std::clamp(pitch_rad_ + pitch_rate_radps * dt_s, -kMaxPitch_rad, kMaxPitch_rad);
+  if (!sees_gravity) {
+    roll_rad_ = roll_rad;
+    pitch_rad_ = pitch_rad;
+    return;
+  }
   const double gain = std::min(dt_s / time_constant_s_, 1.0);
-  const double roll_rad = roll_rad_ + roll_rate_radps * dt_s;
-  const double pitch_rad = pitch_rad_ + pitch_rate_radps * dt_s;
-  roll_rad_ = WrapAngle(roll_rad + gain * WrapAngle(measured.roll_rad - roll_rad));
-  const double acceleration_share_rad = speed_step_mps / (kStandardGravity_mps2 * time_constant_s_);
-  pitch_rad_ = std::clamp(
-      pitch_rad + gain * (measured.pitch_rad - pitch_rad) + acceleration_share_rad,
-      -kMaxPitch_rad, kMaxPitch_rad);
+  roll_rad_ = WrapAngle(roll_rad + gain * WrapAngle(measured_roll_rad - roll_rad));
+  const double predicted_tan_pitch = std::tan(pitch_rad);
+  const double levelled_tan_pitch =
+      predicted_tan_pitch + gain * (measured_tan_pitch - predicted_tan_pitch) +
+      speed_step_mps / (vertical_mps2 * time_constant_s_);
+  pitch_rad_ = std::clamp(std::atan(levelled_tan_pitch), -kMaxPitch_rad, kMaxPitch_rad);
 }
 
 }  // namespace teleop::slave

@@ -79,13 +79,25 @@ TEST(AttitudeEstimator, TheVehiclesOwnAccelerationIsNotATilt) {
     turning.Update({true, 0.0, 4.0 * 0.3, g}, {true, 0.0, 0.0, 0.3}, 4.0, kDt_s);
   }
   // Then neither reads as a tilt (without taking the acceleration out, 2 m/s^2 would be a
-  // pitch of 0.2 rad and the turn a roll of 0.12 rad). What is left: the accelerometer's tilt
-  // is atan(a / g) where the speed's share is a / g (3 m/s^2: 9 mrad), and the speed known
-  // up to 20 ms late.
-  EXPECT_LT(worst_pitch_rad, 0.012);
-  EXPECT_NEAR(straight.pitch_rad(), 0.0, 0.012);
+  // pitch of 0.2 rad and the turn a roll of 0.12 rad). What is left comes from the speed
+  // known up to 20 ms late: a lag of 10 ms at 3 m/s^2 is 3 mrad over the 1 s levelling.
+  EXPECT_LT(worst_pitch_rad, 0.005);
+  EXPECT_NEAR(straight.pitch_rad(), 0.0, 0.005);
   EXPECT_NEAR(turning.roll_rad(), 0.0, 1e-9);
   EXPECT_NEAR(turning.pitch_rad(), 0.0, 1e-9);
+}
+
+TEST(AttitudeEstimator, WithoutGravityTheGyroAloneCarriesTheEstimate) {
+  // Given a level vehicle, then 0.1 s in which the specific force vanishes (airborne) while
+  // the gyro reads a pitch rate of 0.2 rad/s.
+  AttitudeEstimator estimator;
+  estimator.Update(Tilted(0.0, 0.0), {}, 0.0, kDt_s);
+  for (int i = 0; i < 20; ++i) {
+    estimator.Update({true, 0.0, 0.0, 0.0}, {true, 0.0, 0.2, 0.0}, 0.0, kDt_s);
+  }
+  // Then the estimate is the integrated rate, not pulled towards a direction of gravity.
+  EXPECT_NEAR(estimator.pitch_rad(), 0.02, 1e-9);
+  EXPECT_NEAR(estimator.roll_rad(), 0.0, 1e-9);
 }
 
 TEST(AttitudeEstimator, GarbageReadingsKeepTheEstimateInItsRange) {

@@ -10,8 +10,11 @@
 /// level with the time constant `levelling_time_constant_s`, so that the gyro's bias does not
 /// drift it (a bias b leaves an error of about b times the time constant). The acceleration
 /// taken out is the one the slave can measure: along x the rate of change of the speed, across
-/// the speed times the yaw rate. What remains (the yaw motion's lever-arm terms at the IMU's
-/// mount, the accelerometer's bias) shows as a small tilt.
+/// the speed times the yaw rate; pitch is levelled through its tangent, in which that
+/// acceleration is a plain sum. What remains (the yaw motion's lever-arm terms at the IMU's
+/// mount, the accelerometer's bias, the speed known up to a wheel-speed frame late) shows as a
+/// small tilt. While the specific force's vertical part is below half of g (airborne, a failed
+/// IMU) the gyro alone carries the estimate.
 ///
 /// Real-time safe: no allocation, no exceptions. Every input is finite (the CAN codecs
 /// validate their ranges); roll stays in [-pi, pi] and pitch in [-kMaxPitch_rad,
