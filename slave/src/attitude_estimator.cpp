@@ -10,9 +10,9 @@
 namespace teleop::slave {
 namespace {
 
-// Below this much specific force in the level plane's vertical (half of g: the vehicle is
-// airborne, or the IMU reads garbage) the accelerometer says nothing about gravity's
-// direction, and the gyro alone carries the estimate.
+// Below this much specific force in V's y-z plane (gravity gives g cos(pitch) there; half of
+// g: the vehicle is airborne, or the IMU reads garbage) the accelerometer says nothing about
+// gravity's direction, and the gyro alone carries the estimate.
 constexpr double kMinVerticalForce_mps2 = 0.5 * kStandardGravity_mps2;
 
 double WrapAngle(double angle_rad) noexcept {
@@ -39,9 +39,13 @@ void AttitudeEstimator::Update(const can::ImuSpecificForce& force,
   // speeds' noise and their frames arriving less often than the steps do not become spikes.
   const double speed_step_mps = initialised_ ? speed_mps - last_speed_mps_ : 0.0;
   last_speed_mps_ = speed_mps;
-  const double across_mps2 = force.f_y_mps2 - speed_mps * rate.w_z_radps;
+  // A frame its sensor marks invalid reads as no rotation and no gravity.
+  const double w_x_radps = rate.valid ? rate.w_x_radps : 0.0;
+  const double w_y_radps = rate.valid ? rate.w_y_radps : 0.0;
+  const double w_z_radps = rate.valid ? rate.w_z_radps : 0.0;
+  const double across_mps2 = force.f_y_mps2 - speed_mps * w_z_radps;
   const double vertical_mps2 = std::hypot(across_mps2, force.f_z_mps2);
-  const bool sees_gravity = vertical_mps2 >= kMinVerticalForce_mps2;
+  const bool sees_gravity = force.valid && vertical_mps2 >= kMinVerticalForce_mps2;
   const double measured_roll_rad = std::atan2(across_mps2, force.f_z_mps2);
   const double measured_tan_pitch = sees_gravity ? -force.f_x_mps2 / vertical_mps2 : 0.0;
   if (!initialised_) {
@@ -57,8 +61,8 @@ void AttitudeEstimator::Update(const can::ImuSpecificForce& force,
   const double cos_roll = std::cos(roll_rad_);
   const double tan_pitch = std::tan(pitch_rad_);
   const double roll_rate_radps =
-      rate.w_x_radps + tan_pitch * (sin_roll * rate.w_y_radps + cos_roll * rate.w_z_radps);
-  const double pitch_rate_radps = cos_roll * rate.w_y_radps - sin_roll * rate.w_z_radps;
+      w_x_radps + tan_pitch * (sin_roll * w_y_radps + cos_roll * w_z_radps);
+  const double pitch_rate_radps = cos_roll * w_y_radps - sin_roll * w_z_radps;
   const double roll_rad = WrapAngle(roll_rad_ + roll_rate_radps * dt_s);
   const double pitch_rad =
       std::clamp(pitch_rad_ + pitch_rate_radps * dt_s, -kMaxPitch_rad, kMaxPitch_rad);

@@ -80,14 +80,15 @@ TEST(AttitudeEstimator, TheVehiclesOwnAccelerationIsNotATilt) {
   }
   // Then neither reads as a tilt (without taking the acceleration out, 2 m/s^2 would be a
   // pitch of 0.2 rad and the turn a roll of 0.12 rad). What is left comes from the speed
-  // known up to 20 ms late: a lag of 10 ms at 3 m/s^2 is 3 mrad over the 1 s levelling.
-  EXPECT_LT(worst_pitch_rad, 0.005);
+  // known up to 15 ms late: at 3 m/s^2 that is 0.045 m/s, 4.6 mrad over g and the 1 s
+  // levelling, where the 2 m/s^2 before has left its own share.
+  EXPECT_LT(worst_pitch_rad, 0.008);
   EXPECT_NEAR(straight.pitch_rad(), 0.0, 0.005);
   EXPECT_NEAR(turning.roll_rad(), 0.0, 1e-9);
   EXPECT_NEAR(turning.pitch_rad(), 0.0, 1e-9);
 }
 
-TEST(AttitudeEstimator, WithoutGravityTheGyroAloneCarriesTheEstimate) {
+TEST(AttitudeEstimator, WithoutGravityTheGyroAloneCarriesTheEstimateAndInvalidFramesNothing) {
   // Given a level vehicle, then 0.1 s in which the specific force vanishes (airborne) while
   // the gyro reads a pitch rate of 0.2 rad/s.
   AttitudeEstimator estimator;
@@ -96,6 +97,14 @@ TEST(AttitudeEstimator, WithoutGravityTheGyroAloneCarriesTheEstimate) {
     estimator.Update({true, 0.0, 0.0, 0.0}, {true, 0.0, 0.2, 0.0}, 0.0, kDt_s);
   }
   // Then the estimate is the integrated rate, not pulled towards a direction of gravity.
+  EXPECT_NEAR(estimator.pitch_rad(), 0.02, 1e-9);
+  EXPECT_NEAR(estimator.roll_rad(), 0.0, 1e-9);
+  // And frames their sensor marks invalid (a tilt of 0.3 rad, a rate of 1 rad/s) move nothing.
+  can::ImuSpecificForce invalid_force = Tilted(0.3, 0.3);
+  invalid_force.valid = false;
+  for (int i = 0; i < 20; ++i) {
+    estimator.Update(invalid_force, {false, 1.0, 1.0, 1.0}, 0.0, kDt_s);
+  }
   EXPECT_NEAR(estimator.pitch_rad(), 0.02, 1e-9);
   EXPECT_NEAR(estimator.roll_rad(), 0.0, 1e-9);
 }

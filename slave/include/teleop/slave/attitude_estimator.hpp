@@ -13,8 +13,9 @@
 /// the speed times the yaw rate; pitch is levelled through its tangent, in which that
 /// acceleration is a plain sum. What remains (the yaw motion's lever-arm terms at the IMU's
 /// mount, the accelerometer's bias, the speed known up to a wheel-speed frame late) shows as a
-/// small tilt. While the specific force's vertical part is below half of g (airborne, a failed
-/// IMU) the gyro alone carries the estimate.
+/// small tilt. While the specific force in V's y-z plane is below half of g (airborne, a
+/// failed IMU) or its frame is marked invalid the gyro alone carries the estimate; an invalid
+/// rate frame reads as no rotation.
 ///
 /// Real-time safe: no allocation, no exceptions. Every input is finite (the CAN codecs
 /// validate their ranges); roll stays in [-pi, pi] and pitch in [-kMaxPitch_rad,
