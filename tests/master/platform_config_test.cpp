@@ -129,7 +129,7 @@ TEST(PlatformConfig, HomeIsLevelWithEveryLegAtMidStroke) {
 }
 
 TEST(PlatformConfig, UnknownKeyIsAnError) {
-  const std::string text = Mutated("  mass_kg: 5\n", "  mass_kg: 5\n  colour: red\n");
+  const std::string text = Mutated("\nplatform:\n", "\nplatform:\n  colour: red\n");
   const ConfigError error = ErrorOf(text);
   EXPECT_EQ(error.key(), "platform.colour");
   EXPECT_EQ(error.line(), LineOf(text, "colour"));
@@ -138,7 +138,7 @@ TEST(PlatformConfig, UnknownKeyIsAnError) {
 }
 
 TEST(PlatformConfig, MissingKeyIsAnError) {
-  const ConfigError error = ErrorOf(Mutated("  screw_efficiency: 0.9\n", ""));
+  const ConfigError error = ErrorOf(Mutated("  screw_efficiency: 0.9", "  # screw_efficiency: 0.9"));
   EXPECT_EQ(error.key(), "drive.screw_efficiency");
   EXPECT_NE(std::string{error.what()}.find("missing key"), std::string::npos);
 }
@@ -218,7 +218,7 @@ TEST(PlatformConfigBounds, EachDangerousSettingIsRefusedNamingItsFileLineAndKey)
       {"kp_per_s: 40", "kp_per_s: 1e300", "controller.leg_pid.kp_per_s"},
       {"kp_per_s: 40", "kp_per_s: 200.1", "controller.leg_pid.kp_per_s"},
       {"ki_per_s2: 400", "ki_per_s2: 10001", "controller.leg_pid.ki_per_s2"},
-      {"kd_s: 0\n", "kd_s: 0.011\n", "controller.leg_pid.kd_s"},
+      {"kd_s: 0 ", "kd_s: 0.011 ", "controller.leg_pid.kd_s"},
       {"derivative_filter_s: 0.002", "derivative_filter_s: 0.11",
        "controller.leg_pid.derivative_filter_s"},
       {"output_limit_mps: 0.5", "output_limit_mps: 0.51", "controller.leg_pid.output_limit_mps"},
@@ -250,7 +250,7 @@ TEST(PlatformConfigBounds, EachDangerousSettingIsRefusedNamingItsFileLineAndKey)
 TEST(PlatformConfigBounds, ValuesAtTheirBoundsLoad) {
   const std::vector<std::vector<std::pair<const char*, const char*>>> at_bounds = {
       {{"kp_per_s: 40", "kp_per_s: 200"}, {"ki_per_s2: 400", "ki_per_s2: 10000"},
-       {"kd_s: 0\n", "kd_s: 0.01\n"}, {"derivative_filter_s: 0.002", "derivative_filter_s: 0.1"},
+       {"kd_s: 0 ", "kd_s: 0.01 "}, {"derivative_filter_s: 0.002", "derivative_filter_s: 0.1"},
        {"back_calculation_gain_per_s: 20", "back_calculation_gain_per_s: 1000"}},
       {{"max_following_error_m: 0.005", "max_following_error_m: 0.02"},
        {"max_disagreement_m: 0.003", "max_disagreement_m: 0.01"},
