@@ -45,10 +45,14 @@ PlatformSafetyVerdict PlatformSafety::Check(const PlatformSafetyTick& tick) noex
   bool not_following = false;
   const double shortest_m = config_.min_length_m + config_.soft_limit_margin_m;
   const double longest_m = config_.max_length_m - config_.soft_limit_margin_m;
+  // A drive's trip stays in its feedback until the drive has been enabled again (a CiA 402
+  // fault until its fault reset), and the feedback of the cycle that enables it was read
+  // before: within the enable grace a tripped or not yet enabled drive is one on its way on.
+  // A tripped drive gives no torque (its brake holds the leg), so the grace moves nothing.
+  const bool past_enable_grace = tick.cycles_since_enable > config_.enable_grace_cycles;
   for (int i = 0; i < kLegCount; ++i) {
     const hw::LegDriveFeedback& drive = tick.drives[static_cast<std::size_t>(i)];
-    drive_fault = drive_fault || drive.fault ||
-                  (tick.cycles_since_enable > config_.enable_grace_cycles && !drive.enabled);
+    drive_fault = drive_fault || (past_enable_grace && (drive.fault || !drive.enabled));
     limit_switch = limit_switch || drive.at_min_switch || drive.at_max_switch;
     // Written so that a NaN length fails the check too.
     const double length_m = tick.encoder_legs_m[i];

@@ -105,6 +105,11 @@ TEST(PlatformSafety, ADriveFaultOrADriveNotEnabledAfterItsGraceHolds) {
   PlatformSafetyTick tripped = GoodTick();
   tripped.drives[1].fault = true;
   EXPECT_EQ(CheckRepeatedly(tripped, 1).hold, kFaultDrive);
+  // Just enabled: the trip read before the enable is the one the enable clears.
+  tripped.cycles_since_enable = 1;
+  EXPECT_TRUE(CheckRepeatedly(tripped, 1).ok());
+  tripped.cycles_since_enable = 2;
+  EXPECT_EQ(CheckRepeatedly(tripped, 1).hold, kFaultDrive);
 
   PlatformSafetyTick not_enabled = GoodTick();
   not_enabled.drives[4].enabled = false;
