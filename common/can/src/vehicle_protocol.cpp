@@ -12,39 +12,29 @@ namespace {
 
 using std::chrono::milliseconds;
 
-// ---- signal helpers (the table below is written with these) ---------------------------------
+// ---- signals shared by the messages ---------------------------------------------------------
 
-constexpr SignalSpec Unsigned(std::string_view name, std::uint8_t start, std::uint8_t length,
-                              double factor, double min, double max, std::string_view unit,
-                              std::string_view comment,
-                              std::span<const ValueName> value_names = {}) {
-  return {name, start, length, ByteOrder::kLittleEndian, false, factor, 0.0, min, max, unit,
-          comment, value_names};
-}
-constexpr SignalSpec Signed(std::string_view name, std::uint8_t start, std::uint8_t length,
-                            double factor, double min, double max, std::string_view unit,
-                            std::string_view comment) {
-  return {name, start, length, ByteOrder::kLittleEndian, true, factor, 0.0, min, max, unit,
-          comment, {}};
-}
 // Every one-bit flag names both of its values, so that CAN tools show words rather than 0/1.
 constexpr std::array<ValueName, 2> kEnableNames{ValueName{0, "disabled"}, ValueName{1, "enabled"}};
 constexpr std::array<ValueName, 2> kFaultFlagNames{ValueName{0, "ok"}, ValueName{1, "fault"}};
 constexpr std::array<ValueName, 2> kValidNames{ValueName{0, "invalid"}, ValueName{1, "valid"}};
 constexpr std::array<ValueName, 2> kActiveNames{ValueName{0, "inactive"}, ValueName{1, "active"}};
 
-constexpr SignalSpec Flag(std::string_view name, std::uint8_t bit, std::string_view comment,
-                          std::span<const ValueName> value_names) {
-  return Unsigned(name, bit, 1, 1.0, 0.0, 1.0, "", comment, value_names);
+// A one-bit flag at `bit`: raw 0 or 1, no unit, both values named.
+constexpr SignalSpec FlagSignal(std::string_view name, std::uint8_t bit, std::string_view comment,
+                                std::span<const ValueName> value_names) {
+  return {.name = name, .start_bit = bit, .length = 1, .min = 0.0, .max = 1.0,
+          .comment = comment, .value_names = value_names};
 }
 
-constexpr SignalSpec kCrc =
-    Unsigned("crc", 0, 8, 1.0, 0.0, 255.0, "",
-             "CRC-8 SAE J1850 (poly 0x1D, init 0xFF, xor-out 0xFF) over the data ID (low byte, "
-             "high byte) and bytes 1..dlc-1");
-constexpr SignalSpec kCounter =
-    Unsigned("alive_counter", 8, 4, 1.0, 0.0, 14.0, "",
-             "Alive counter 0..14, +1 per frame; the message's comment states the receiver's rule");
+constexpr SignalSpec kCrcSignal{
+    .name = "crc", .start_bit = 0, .length = 8, .min = 0.0, .max = 255.0,
+    .comment = "CRC-8 SAE J1850 (poly 0x1D, init 0xFF, xor-out 0xFF) over the data ID (low byte, "
+               "high byte) and bytes 1..dlc-1"};
+constexpr SignalSpec kAliveCounterSignal{
+    .name = "alive_counter", .start_bit = 8, .length = 4, .min = 0.0, .max = 14.0,
+    .comment =
+        "Alive counter 0..14, +1 per frame; the message's comment states the receiver's rule"};
 
 constexpr std::array<ValueName, 3> kDirectionNames{
     ValueName{0, "neutral"}, ValueName{1, "forward"}, ValueName{2, "reverse"}};
@@ -68,101 +58,160 @@ constexpr std::array<ValueName, 4> kSeverityNames{
 // ---- signals of each message, in the order of the typed struct's fields ---------------------
 
 constexpr std::array kSteeringCommandSignals{
-    kCrc, kCounter, Flag("enable", 12, "1: hold the angle; 0: motor off", kEnableNames),
-    Signed("road_wheel_angle_rad", 16, 16, 0.0001, -0.55, 0.55, "rad",
-           "Road-wheel angle to hold, positive left"),
-    Unsigned("max_rate_radps", 32, 8, 0.01, 0.0, 2.0, "rad/s", "Rate limit of the road-wheel angle")};
+    kCrcSignal, kAliveCounterSignal,
+    FlagSignal("enable", 12, "1: hold the angle; 0: motor off", kEnableNames),
+    SignalSpec{.name = "road_wheel_angle_rad", .start_bit = 16, .length = 16, .is_signed = true,
+               .factor = 0.0001, .min = -0.55, .max = 0.55, .unit = "rad",
+               .comment = "Road-wheel angle to hold, positive left"},
+    SignalSpec{.name = "max_rate_radps", .start_bit = 32, .length = 8, .factor = 0.01,
+               .min = 0.0, .max = 2.0, .unit = "rad/s",
+               .comment = "Rate limit of the road-wheel angle"}};
 
 constexpr std::array kBrakeCommandSignals{
-    kCrc, kCounter, Flag("enable", 12, "1: hold the position; 0: motor off (cable released)", kEnableNames),
-    Flag("emergency_brake", 13, "1: pull to full stroke at once", kActiveNames),
-    Unsigned("cable_position_m", 16, 16, 0.00001, 0.0, 0.05, "m",
-             "Brake cable position to hold, 0 = released")};
+    kCrcSignal, kAliveCounterSignal,
+    FlagSignal("enable", 12, "1: hold the position; 0: motor off (cable released)", kEnableNames),
+    FlagSignal("emergency_brake", 13, "1: pull to full stroke at once", kActiveNames),
+    SignalSpec{.name = "cable_position_m", .start_bit = 16, .length = 16, .factor = 0.00001,
+               .min = 0.0, .max = 0.05, .unit = "m",
+               .comment = "Brake cable position to hold, 0 = released"}};
 
 constexpr std::array kDriveCommandSignals{
-    kCrc, kCounter, Flag("enable", 12, "1: drive; 0: no torque", kEnableNames),
-    Unsigned("direction", 13, 2, 1.0, 0.0, 2.0, "", "Direction selector", kDirectionNames),
-    Unsigned("accelerator", 16, 16, 0.0001, 0.0, 1.0, "", "Accelerator, fraction of full throttle"),
-    Unsigned("speed_limit_mps", 32, 8, 0.05, 0.0, 6.0, "m/s",
-             "The motor controller cuts throttle above this speed")};
+    kCrcSignal, kAliveCounterSignal,
+    FlagSignal("enable", 12, "1: drive; 0: no torque", kEnableNames),
+    SignalSpec{.name = "direction", .start_bit = 13, .length = 2, .min = 0.0, .max = 2.0,
+               .comment = "Direction selector", .value_names = kDirectionNames},
+    SignalSpec{.name = "accelerator", .start_bit = 16, .length = 16, .factor = 0.0001,
+               .min = 0.0, .max = 1.0, .comment = "Accelerator, fraction of full throttle"},
+    SignalSpec{.name = "speed_limit_mps", .start_bit = 32, .length = 8, .factor = 0.05,
+               .min = 0.0, .max = 6.0, .unit = "m/s",
+               .comment = "The motor controller cuts throttle above this speed"}};
 
 constexpr std::array kSteeringFeedbackSignals{
-    kCrc, kCounter, Flag("enabled", 12, "The steering motor is enabled", kEnableNames),
-    Flag("fault", 13, "The steering ECU has an active fault", kFaultFlagNames),
-    Signed("road_wheel_angle_rad", 16, 16, 0.0001, -0.6, 0.6, "rad",
-           "Measured road-wheel angle, positive left"),
-    Signed("motor_current_a", 32, 16, 0.01, -50.0, 50.0, "A", "Steering motor current")};
+    kCrcSignal, kAliveCounterSignal,
+    FlagSignal("enabled", 12, "The steering motor is enabled", kEnableNames),
+    FlagSignal("fault", 13, "The steering ECU has an active fault", kFaultFlagNames),
+    SignalSpec{.name = "road_wheel_angle_rad", .start_bit = 16, .length = 16, .is_signed = true,
+               .factor = 0.0001, .min = -0.6, .max = 0.6, .unit = "rad",
+               .comment = "Measured road-wheel angle, positive left"},
+    SignalSpec{.name = "motor_current_a", .start_bit = 32, .length = 16, .is_signed = true,
+               .factor = 0.01, .min = -50.0, .max = 50.0, .unit = "A",
+               .comment = "Steering motor current"}};
 
 constexpr std::array kBrakeFeedbackSignals{
-    kCrc, kCounter, Flag("enabled", 12, "The brake motor is enabled", kEnableNames),
-    Flag("fault", 13, "The brake ECU has an active fault", kFaultFlagNames),
-    Unsigned("cable_position_m", 16, 16, 0.00001, 0.0, 0.06, "m", "Measured cable position"),
-    Signed("motor_current_a", 32, 16, 0.01, -50.0, 50.0, "A", "Brake motor current")};
+    kCrcSignal, kAliveCounterSignal,
+    FlagSignal("enabled", 12, "The brake motor is enabled", kEnableNames),
+    FlagSignal("fault", 13, "The brake ECU has an active fault", kFaultFlagNames),
+    SignalSpec{.name = "cable_position_m", .start_bit = 16, .length = 16, .factor = 0.00001,
+               .min = 0.0, .max = 0.06, .unit = "m", .comment = "Measured cable position"},
+    SignalSpec{.name = "motor_current_a", .start_bit = 32, .length = 16, .is_signed = true,
+               .factor = 0.01, .min = -50.0, .max = 50.0, .unit = "A",
+               .comment = "Brake motor current"}};
 
 constexpr std::array kDriveFeedbackSignals{
-    kCrc, kCounter, Flag("enabled", 12, "The motor controller is enabled", kEnableNames),
-    Flag("fault", 13, "The motor controller has an active fault", kFaultFlagNames),
-    Unsigned("direction", 14, 2, 1.0, 0.0, 2.0, "", "Engaged direction", kDirectionNames),
-    Signed("motor_speed_radps", 16, 16, 0.02, -400.0, 400.0, "rad/s",
-           "Traction motor speed, positive forward (2800 rpm = 293 rad/s)"),
-    Signed("motor_current_a", 32, 16, 0.01, -300.0, 300.0, "A",
-           "Traction motor current, negative when regenerating")};
+    kCrcSignal, kAliveCounterSignal,
+    FlagSignal("enabled", 12, "The motor controller is enabled", kEnableNames),
+    FlagSignal("fault", 13, "The motor controller has an active fault", kFaultFlagNames),
+    SignalSpec{.name = "direction", .start_bit = 14, .length = 2, .min = 0.0, .max = 2.0,
+               .comment = "Engaged direction", .value_names = kDirectionNames},
+    SignalSpec{.name = "motor_speed_radps", .start_bit = 16, .length = 16, .is_signed = true,
+               .factor = 0.02, .min = -400.0, .max = 400.0, .unit = "rad/s",
+               .comment = "Traction motor speed, positive forward (2800 rpm = 293 rad/s)"},
+    SignalSpec{.name = "motor_current_a", .start_bit = 32, .length = 16, .is_signed = true,
+               .factor = 0.01, .min = -300.0, .max = 300.0, .unit = "A",
+               .comment = "Traction motor current, negative when regenerating"}};
 
 constexpr std::array kBatteryStatusSignals{
-    kCrc, kCounter,
-    Unsigned("voltage_v", 16, 16, 0.01, 0.0, 70.0, "V", "Traction battery voltage (48 V nominal)"),
-    Signed("current_a", 32, 16, 0.01, -300.0, 300.0, "A",
-           "Traction battery current, positive discharging"),
-    Unsigned("state_of_charge", 48, 8, 0.005, 0.0, 1.0, "", "State of charge, fraction")};
+    kCrcSignal, kAliveCounterSignal,
+    SignalSpec{.name = "voltage_v", .start_bit = 16, .length = 16, .factor = 0.01, .min = 0.0,
+               .max = 70.0, .unit = "V", .comment = "Traction battery voltage (48 V nominal)"},
+    SignalSpec{.name = "current_a", .start_bit = 32, .length = 16, .is_signed = true,
+               .factor = 0.01, .min = -300.0, .max = 300.0, .unit = "A",
+               .comment = "Traction battery current, positive discharging"},
+    SignalSpec{.name = "state_of_charge", .start_bit = 48, .length = 8, .factor = 0.005,
+               .min = 0.0, .max = 1.0, .comment = "State of charge, fraction"}};
 
+// The four wheels share their scaling; only the name and the position differ.
+constexpr SignalSpec WheelSpeedSignal(std::string_view name, std::uint8_t start_bit) {
+  return {.name = name, .start_bit = start_bit, .length = 12, .is_signed = true, .factor = 0.005,
+          .min = -8.0, .max = 8.0, .unit = "m/s", .comment = "Wheel speed at the rolling radius"};
+}
 constexpr std::array kWheelSpeedsSignals{
-    kCrc, kCounter,
-    Signed("front_left_mps", 12, 12, 0.005, -8.0, 8.0, "m/s", "Wheel speed at the rolling radius"),
-    Signed("front_right_mps", 24, 12, 0.005, -8.0, 8.0, "m/s", "Wheel speed at the rolling radius"),
-    Signed("rear_left_mps", 36, 12, 0.005, -8.0, 8.0, "m/s", "Wheel speed at the rolling radius"),
-    Signed("rear_right_mps", 48, 12, 0.005, -8.0, 8.0, "m/s", "Wheel speed at the rolling radius")};
+    kCrcSignal, kAliveCounterSignal, WheelSpeedSignal("front_left_mps", 12),
+    WheelSpeedSignal("front_right_mps", 24), WheelSpeedSignal("rear_left_mps", 36),
+    WheelSpeedSignal("rear_right_mps", 48)};
 
 constexpr std::array kImuSpecificForceSignals{
-    kCrc, kCounter, Flag("valid", 12, "The IMU's self-test passes", kValidNames),
-    Signed("f_x_mps2", 16, 16, 0.001, -30.0, 30.0, "m/s^2", "Specific force along x of V (forward)"),
-    Signed("f_y_mps2", 32, 16, 0.001, -30.0, 30.0, "m/s^2", "Specific force along y of V (left)"),
-    Signed("f_z_mps2", 48, 16, 0.001, -30.0, 30.0, "m/s^2", "Specific force along z of V (up)")};
+    kCrcSignal, kAliveCounterSignal,
+    FlagSignal("valid", 12, "The IMU's self-test passes", kValidNames),
+    SignalSpec{.name = "f_x_mps2", .start_bit = 16, .length = 16, .is_signed = true,
+               .factor = 0.001, .min = -30.0, .max = 30.0, .unit = "m/s^2",
+               .comment = "Specific force along x of V (forward)"},
+    SignalSpec{.name = "f_y_mps2", .start_bit = 32, .length = 16, .is_signed = true,
+               .factor = 0.001, .min = -30.0, .max = 30.0, .unit = "m/s^2",
+               .comment = "Specific force along y of V (left)"},
+    SignalSpec{.name = "f_z_mps2", .start_bit = 48, .length = 16, .is_signed = true,
+               .factor = 0.001, .min = -30.0, .max = 30.0, .unit = "m/s^2",
+               .comment = "Specific force along z of V (up)"}};
 
 constexpr std::array kImuAngularRateSignals{
-    kCrc, kCounter, Flag("valid", 12, "The IMU's self-test passes", kValidNames),
-    Signed("w_x_radps", 16, 16, 0.0002, -6.5, 6.5, "rad/s", "Angular rate about x of V"),
-    Signed("w_y_radps", 32, 16, 0.0002, -6.5, 6.5, "rad/s", "Angular rate about y of V"),
-    Signed("w_z_radps", 48, 16, 0.0002, -6.5, 6.5, "rad/s", "Angular rate about z of V")};
+    kCrcSignal, kAliveCounterSignal,
+    FlagSignal("valid", 12, "The IMU's self-test passes", kValidNames),
+    SignalSpec{.name = "w_x_radps", .start_bit = 16, .length = 16, .is_signed = true,
+               .factor = 0.0002, .min = -6.5, .max = 6.5, .unit = "rad/s",
+               .comment = "Angular rate about x of V"},
+    SignalSpec{.name = "w_y_radps", .start_bit = 32, .length = 16, .is_signed = true,
+               .factor = 0.0002, .min = -6.5, .max = 6.5, .unit = "rad/s",
+               .comment = "Angular rate about y of V"},
+    SignalSpec{.name = "w_z_radps", .start_bit = 48, .length = 16, .is_signed = true,
+               .factor = 0.0002, .min = -6.5, .max = 6.5, .unit = "rad/s",
+               .comment = "Angular rate about z of V"}};
 
 constexpr std::array kLaserRangeSignals{
-    kCrc, kCounter, Flag("forward_valid", 12, "0: no echo within range, range reads 0", kValidNames),
-    Unsigned("forward_range_m", 16, 16, 0.001, 0.0, 60.0, "m", "Forward laser range")};
+    kCrcSignal, kAliveCounterSignal,
+    FlagSignal("forward_valid", 12, "0: no echo within range, range reads 0", kValidNames),
+    SignalSpec{.name = "forward_range_m", .start_bit = 16, .length = 16, .factor = 0.001,
+               .min = 0.0, .max = 60.0, .unit = "m", .comment = "Forward laser range"}};
 
+// The four ultrasonic sensors share their scaling; each has a validity flag in byte 1.
+constexpr SignalSpec UltrasonicValidSignal(std::string_view name, std::uint8_t bit) {
+  return FlagSignal(name, bit, "0: no echo within 5 m, range reads 0", kValidNames);
+}
+constexpr SignalSpec UltrasonicRangeSignal(std::string_view name, std::uint8_t start_bit,
+                                           std::string_view comment) {
+  return {.name = name, .start_bit = start_bit, .length = 12, .factor = 0.002, .min = 0.0,
+          .max = 5.0, .unit = "m", .comment = comment};
+}
 constexpr std::array kUltrasonicRangesSignals{
-    kCrc,
-    kCounter,
-    Flag("front_left_valid", 12, "0: no echo within 5 m, range reads 0", kValidNames),
-    Unsigned("front_left_range_m", 16, 12, 0.002, 0.0, 5.0, "m", "Ultrasonic range, front left"),
-    Flag("front_right_valid", 13, "0: no echo within 5 m, range reads 0", kValidNames),
-    Unsigned("front_right_range_m", 28, 12, 0.002, 0.0, 5.0, "m", "Ultrasonic range, front right"),
-    Flag("rear_left_valid", 14, "0: no echo within 5 m, range reads 0", kValidNames),
-    Unsigned("rear_left_range_m", 40, 12, 0.002, 0.0, 5.0, "m", "Ultrasonic range, rear left"),
-    Flag("rear_right_valid", 15, "0: no echo within 5 m, range reads 0", kValidNames),
-    Unsigned("rear_right_range_m", 52, 12, 0.002, 0.0, 5.0, "m", "Ultrasonic range, rear right")};
+    kCrcSignal,
+    kAliveCounterSignal,
+    UltrasonicValidSignal("front_left_valid", 12),
+    UltrasonicRangeSignal("front_left_range_m", 16, "Ultrasonic range, front left"),
+    UltrasonicValidSignal("front_right_valid", 13),
+    UltrasonicRangeSignal("front_right_range_m", 28, "Ultrasonic range, front right"),
+    UltrasonicValidSignal("rear_left_valid", 14),
+    UltrasonicRangeSignal("rear_left_range_m", 40, "Ultrasonic range, rear left"),
+    UltrasonicValidSignal("rear_right_valid", 15),
+    UltrasonicRangeSignal("rear_right_range_m", 52, "Ultrasonic range, rear right")};
 
 constexpr std::array kHeartbeatSignals{
-    kCrc, kCounter,
-    Unsigned("ecu_state", 12, 4, 1.0, 0.0, 4.0, "", "State of the sending node", kEcuStateNames),
-    Unsigned("uptime_s", 16, 16, 1.0, 0.0, 65535.0, "s", "Whole seconds since the node started")};
+    kCrcSignal, kAliveCounterSignal,
+    SignalSpec{.name = "ecu_state", .start_bit = 12, .length = 4, .min = 0.0, .max = 4.0,
+               .comment = "State of the sending node", .value_names = kEcuStateNames},
+    SignalSpec{.name = "uptime_s", .start_bit = 16, .length = 16, .min = 0.0, .max = 65535.0,
+               .unit = "s", .comment = "Whole seconds since the node started"}};
 
 constexpr std::array kFaultSignals{
-    kCrc, kCounter,
-    Unsigned("severity", 12, 2, 1.0, 0.0, 3.0, "", "Worst active fault", kSeverityNames),
-    Unsigned("active_faults", 16, 32, 1.0, 0.0, 4294967295.0, "",
-             "Bit flags: 0 supply voltage, 1 overtemperature, 2 overcurrent, 3 sensor, "
-             "4 command timeout, 5 command E2E error, 6 position error, 7 internal",
-             kFaultBitNames),
-    Unsigned("fault_code", 48, 16, 1.0, 0.0, 65535.0, "", "Most recent fault, node-specific")};
+    kCrcSignal, kAliveCounterSignal,
+    SignalSpec{.name = "severity", .start_bit = 12, .length = 2, .min = 0.0, .max = 3.0,
+               .comment = "Worst active fault", .value_names = kSeverityNames},
+    SignalSpec{.name = "active_faults", .start_bit = 16, .length = 32, .min = 0.0,
+               .max = 4294967295.0,
+               .comment = "Bit flags: 0 supply voltage, 1 overtemperature, 2 overcurrent, "
+                          "3 sensor, 4 command timeout, 5 command E2E error, 6 position error, "
+                          "7 internal",
+               .value_names = kFaultBitNames},
+    SignalSpec{.name = "fault_code", .start_bit = 48, .length = 16, .min = 0.0, .max = 65535.0,
+               .comment = "Most recent fault, node-specific"}};
 
 // ---- receivers -------------------------------------------------------------------------------
 
@@ -172,97 +221,126 @@ constexpr std::array kToBrake{Ecu::kBrake};
 constexpr std::array kToDrive{Ecu::kDrive};
 constexpr std::array kToEcus{Ecu::kSteering, Ecu::kBrake, Ecu::kDrive, Ecu::kSensor, Ecu::kImu};
 
-constexpr MessageSpec HeartbeatSpec(Ecu ecu, std::string_view name) {
-  const bool slave = ecu == Ecu::kSlave;
-  return {message_id::Heartbeat(ecu),
-          name,
-          4,
-          ecu,
-          slave ? std::span<const Ecu>(kToEcus) : std::span<const Ecu>(kToSlave),
-          SendType::kCyclic,
-          milliseconds{100},
-          milliseconds{300},
-          static_cast<std::uint16_t>(0x0D00U + static_cast<unsigned>(ecu)),
-          2,
-          kHeartbeatSignals,
-          "Node alive and its state"};
+// The slave's per-node messages go to every ECU, an ECU's to the slave.
+constexpr std::span<const Ecu> PerNodeReceivers(Ecu sender) {
+  return sender == Ecu::kSlave ? std::span<const Ecu>(kToEcus) : std::span<const Ecu>(kToSlave);
 }
 
-constexpr MessageSpec FaultSpec(Ecu ecu, std::string_view name) {
-  const bool slave = ecu == Ecu::kSlave;
-  return {message_id::Fault(ecu),
-          name,
-          8,
-          ecu,
-          slave ? std::span<const Ecu>(kToEcus) : std::span<const Ecu>(kToSlave),
-          SendType::kOnChangeCyclicWhileActive,
-          milliseconds{100},
-          milliseconds{0},
-          static_cast<std::uint16_t>(0x0E00U + static_cast<unsigned>(ecu)),
-          1,
-          kFaultSignals,
-          "Active faults of the node: on change, then every 100 ms while any is active"};
+// The heartbeat of `ecu`, one per node (id 0x700 + node id, data ID 0x0D00 + node id).
+constexpr MessageSpec HeartbeatMessage(Ecu ecu, std::string_view name) {
+  return {.id = message_id::Heartbeat(ecu),
+          .name = name,
+          .dlc = 4,
+          .sender = ecu,
+          .receivers = PerNodeReceivers(ecu),
+          .send_type = SendType::kCyclic,
+          .cycle = milliseconds{100},
+          .timeout = milliseconds{300},
+          .data_id = static_cast<std::uint16_t>(0x0D00U + static_cast<unsigned>(ecu)),
+          .max_delta_counter = 2,
+          .signals = kHeartbeatSignals,
+          .comment = "Node alive and its state"};
+}
+
+// The fault report of `ecu`, one per node (id 0x080 + node id, data ID 0x0E00 + node id).
+constexpr MessageSpec FaultMessage(Ecu ecu, std::string_view name) {
+  return {.id = message_id::Fault(ecu),
+          .name = name,
+          .dlc = 8,
+          .sender = ecu,
+          .receivers = PerNodeReceivers(ecu),
+          .send_type = SendType::kOnChangeCyclicWhileActive,
+          .cycle = milliseconds{100},
+          .timeout = milliseconds{0},
+          .data_id = static_cast<std::uint16_t>(0x0E00U + static_cast<unsigned>(ecu)),
+          .max_delta_counter = 1,
+          .signals = kFaultSignals,
+          .comment = "Active faults of the node: on change, then every 100 ms while any is active"};
 }
 
 // ---- THE TABLE: the single source of truth of the vehicle bus --------------------------------
-// Each MessageSpec: id, name, dlc, sender, receivers, send type, cycle, timeout, data ID and
-// the largest accepted counter step, which is TightestMaxDeltaCounter(cycle, timeout) (checked
-// below): 1 for the 10 and 20 ms messages and the fault reports, 2 for the 50 and 100 ms ones.
+// The largest accepted counter step of each message is TightestMaxDeltaCounter(cycle, timeout)
+// (checked below): 1 for the 10 and 20 ms messages and the fault reports, 2 for the 50 and
+// 100 ms ones.
 constexpr std::array kMessages{
-    FaultSpec(Ecu::kSlave, "SlaveFault"),
-    FaultSpec(Ecu::kSteering, "SteeringFault"),
-    FaultSpec(Ecu::kBrake, "BrakeFault"),
-    FaultSpec(Ecu::kDrive, "DriveFault"),
-    FaultSpec(Ecu::kSensor, "SensorFault"),
-    FaultSpec(Ecu::kImu, "ImuFault"),
-    MessageSpec{message_id::kSteeringCommand, "SteeringCommand", 5, Ecu::kSlave, kToSteering,
-                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0A01, 1,
-                kSteeringCommandSignals, "Steering setpoint"},
-    MessageSpec{message_id::kBrakeCommand, "BrakeCommand", 4, Ecu::kSlave, kToBrake,
-                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0A02, 1,
-                kBrakeCommandSignals, "Brake setpoint"},
-    MessageSpec{message_id::kDriveCommand, "DriveCommand", 5, Ecu::kSlave, kToDrive,
-                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0A03, 1,
-                kDriveCommandSignals, "Accelerator and direction"},
-    MessageSpec{message_id::kSteeringFeedback, "SteeringFeedback", 6, Ecu::kSteering, kToSlave,
-                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0B01, 1,
-                kSteeringFeedbackSignals, "Steering actuator state"},
-    MessageSpec{message_id::kBrakeFeedback, "BrakeFeedback", 6, Ecu::kBrake, kToSlave,
-                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0B02, 1,
-                kBrakeFeedbackSignals, "Brake actuator state"},
-    MessageSpec{message_id::kDriveFeedback, "DriveFeedback", 6, Ecu::kDrive, kToSlave,
-                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0B03, 1,
-                kDriveFeedbackSignals, "Traction motor state"},
-    MessageSpec{message_id::kBatteryStatus, "BatteryStatus", 7, Ecu::kDrive, kToSlave,
-                SendType::kCyclic, milliseconds{100}, milliseconds{300}, 0x0B04, 2,
-                kBatteryStatusSignals, "Traction battery"},
-    MessageSpec{message_id::kWheelSpeeds, "WheelSpeeds", 8, Ecu::kSensor, kToSlave,
-                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0C01, 1,
-                kWheelSpeedsSignals, "Wheel speeds"},
-    MessageSpec{message_id::kImuSpecificForce, "ImuSpecificForce", 8, Ecu::kImu, kToSlave,
-                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0C02, 1,
-                kImuSpecificForceSignals, "IMU specific force in the body frame"},
-    MessageSpec{message_id::kImuAngularRate, "ImuAngularRate", 8, Ecu::kImu, kToSlave,
-                SendType::kCyclic, milliseconds{10}, milliseconds{50}, 0x0C03, 1,
-                kImuAngularRateSignals, "IMU angular rate in the body frame"},
-    MessageSpec{message_id::kLaserRange, "LaserRange", 4, Ecu::kSensor, kToSlave,
-                SendType::kCyclic, milliseconds{20}, milliseconds{100}, 0x0C04, 1,
-                kLaserRangeSignals, "Forward laser range finder"},
-    MessageSpec{message_id::kUltrasonicRanges, "UltrasonicRanges", 8, Ecu::kSensor, kToSlave,
-                SendType::kCyclic, milliseconds{50}, milliseconds{150}, 0x0C05, 2,
-                kUltrasonicRangesSignals, "Four ultrasonic range sensors"},
-    HeartbeatSpec(Ecu::kSlave, "SlaveHeartbeat"),
-    HeartbeatSpec(Ecu::kSteering, "SteeringHeartbeat"),
-    HeartbeatSpec(Ecu::kBrake, "BrakeHeartbeat"),
-    HeartbeatSpec(Ecu::kDrive, "DriveHeartbeat"),
-    HeartbeatSpec(Ecu::kSensor, "SensorHeartbeat"),
-    HeartbeatSpec(Ecu::kImu, "ImuHeartbeat"),
+    FaultMessage(Ecu::kSlave, "SlaveFault"),
+    FaultMessage(Ecu::kSteering, "SteeringFault"),
+    FaultMessage(Ecu::kBrake, "BrakeFault"),
+    FaultMessage(Ecu::kDrive, "DriveFault"),
+    FaultMessage(Ecu::kSensor, "SensorFault"),
+    FaultMessage(Ecu::kImu, "ImuFault"),
+    MessageSpec{.id = message_id::kSteeringCommand, .name = "SteeringCommand", .dlc = 5,
+                .sender = Ecu::kSlave, .receivers = kToSteering, .send_type = SendType::kCyclic,
+                .cycle = milliseconds{10}, .timeout = milliseconds{50}, .data_id = 0x0A01,
+                .max_delta_counter = 1, .signals = kSteeringCommandSignals,
+                .comment = "Steering setpoint"},
+    MessageSpec{.id = message_id::kBrakeCommand, .name = "BrakeCommand", .dlc = 4,
+                .sender = Ecu::kSlave, .receivers = kToBrake, .send_type = SendType::kCyclic,
+                .cycle = milliseconds{10}, .timeout = milliseconds{50}, .data_id = 0x0A02,
+                .max_delta_counter = 1, .signals = kBrakeCommandSignals,
+                .comment = "Brake setpoint"},
+    MessageSpec{.id = message_id::kDriveCommand, .name = "DriveCommand", .dlc = 5,
+                .sender = Ecu::kSlave, .receivers = kToDrive, .send_type = SendType::kCyclic,
+                .cycle = milliseconds{10}, .timeout = milliseconds{50}, .data_id = 0x0A03,
+                .max_delta_counter = 1, .signals = kDriveCommandSignals,
+                .comment = "Accelerator and direction"},
+    MessageSpec{.id = message_id::kSteeringFeedback, .name = "SteeringFeedback", .dlc = 6,
+                .sender = Ecu::kSteering, .receivers = kToSlave, .send_type = SendType::kCyclic,
+                .cycle = milliseconds{10}, .timeout = milliseconds{50}, .data_id = 0x0B01,
+                .max_delta_counter = 1, .signals = kSteeringFeedbackSignals,
+                .comment = "Steering actuator state"},
+    MessageSpec{.id = message_id::kBrakeFeedback, .name = "BrakeFeedback", .dlc = 6,
+                .sender = Ecu::kBrake, .receivers = kToSlave, .send_type = SendType::kCyclic,
+                .cycle = milliseconds{10}, .timeout = milliseconds{50}, .data_id = 0x0B02,
+                .max_delta_counter = 1, .signals = kBrakeFeedbackSignals,
+                .comment = "Brake actuator state"},
+    MessageSpec{.id = message_id::kDriveFeedback, .name = "DriveFeedback", .dlc = 6,
+                .sender = Ecu::kDrive, .receivers = kToSlave, .send_type = SendType::kCyclic,
+                .cycle = milliseconds{10}, .timeout = milliseconds{50}, .data_id = 0x0B03,
+                .max_delta_counter = 1, .signals = kDriveFeedbackSignals,
+                .comment = "Traction motor state"},
+    MessageSpec{.id = message_id::kBatteryStatus, .name = "BatteryStatus", .dlc = 7,
+                .sender = Ecu::kDrive, .receivers = kToSlave, .send_type = SendType::kCyclic,
+                .cycle = milliseconds{100}, .timeout = milliseconds{300}, .data_id = 0x0B04,
+                .max_delta_counter = 2, .signals = kBatteryStatusSignals,
+                .comment = "Traction battery"},
+    MessageSpec{.id = message_id::kWheelSpeeds, .name = "WheelSpeeds", .dlc = 8,
+                .sender = Ecu::kSensor, .receivers = kToSlave, .send_type = SendType::kCyclic,
+                .cycle = milliseconds{10}, .timeout = milliseconds{50}, .data_id = 0x0C01,
+                .max_delta_counter = 1, .signals = kWheelSpeedsSignals,
+                .comment = "Wheel speeds"},
+    MessageSpec{.id = message_id::kImuSpecificForce, .name = "ImuSpecificForce", .dlc = 8,
+                .sender = Ecu::kImu, .receivers = kToSlave, .send_type = SendType::kCyclic,
+                .cycle = milliseconds{10}, .timeout = milliseconds{50}, .data_id = 0x0C02,
+                .max_delta_counter = 1, .signals = kImuSpecificForceSignals,
+                .comment = "IMU specific force in the body frame"},
+    MessageSpec{.id = message_id::kImuAngularRate, .name = "ImuAngularRate", .dlc = 8,
+                .sender = Ecu::kImu, .receivers = kToSlave, .send_type = SendType::kCyclic,
+                .cycle = milliseconds{10}, .timeout = milliseconds{50}, .data_id = 0x0C03,
+                .max_delta_counter = 1, .signals = kImuAngularRateSignals,
+                .comment = "IMU angular rate in the body frame"},
+    MessageSpec{.id = message_id::kLaserRange, .name = "LaserRange", .dlc = 4,
+                .sender = Ecu::kSensor, .receivers = kToSlave, .send_type = SendType::kCyclic,
+                .cycle = milliseconds{20}, .timeout = milliseconds{100}, .data_id = 0x0C04,
+                .max_delta_counter = 1, .signals = kLaserRangeSignals,
+                .comment = "Forward laser range finder"},
+    MessageSpec{.id = message_id::kUltrasonicRanges, .name = "UltrasonicRanges", .dlc = 8,
+                .sender = Ecu::kSensor, .receivers = kToSlave, .send_type = SendType::kCyclic,
+                .cycle = milliseconds{50}, .timeout = milliseconds{150}, .data_id = 0x0C05,
+                .max_delta_counter = 2, .signals = kUltrasonicRangesSignals,
+                .comment = "Four ultrasonic range sensors"},
+    HeartbeatMessage(Ecu::kSlave, "SlaveHeartbeat"),
+    HeartbeatMessage(Ecu::kSteering, "SteeringHeartbeat"),
+    HeartbeatMessage(Ecu::kBrake, "BrakeHeartbeat"),
+    HeartbeatMessage(Ecu::kDrive, "DriveHeartbeat"),
+    HeartbeatMessage(Ecu::kSensor, "SensorHeartbeat"),
+    HeartbeatMessage(Ecu::kImu, "ImuHeartbeat"),
 };
 
 static_assert(std::all_of(kMessages.begin(), kMessages.end(),
-                          [](const MessageSpec& m) {
-                            return m.max_delta_counter ==
-                                   TightestMaxDeltaCounter(m.cycle, m.timeout);
+                          [](const MessageSpec& message) {
+                            return message.max_delta_counter ==
+                                   TightestMaxDeltaCounter(message.cycle, message.timeout);
                           }),
               "every message's counter rule is the tightest its cycle and timeout allow");
 
@@ -372,227 +450,245 @@ std::optional<CodecError> Unpack(const MessageSpec& spec, const CanFrame& frame,
 
 // ---- per-message mapping between the typed struct and the table's value order ---------------
 
-const MessageSpec* Exact(std::uint32_t id) noexcept { return FindMessage(id); }
-
-double B(bool flag) noexcept { return flag ? 1.0 : 0.0; }
-bool Bit(double value) noexcept { return value != 0.0; }
+// A flag's physical value (0 or 1) and back.
+double FlagValue(bool flag) noexcept { return flag ? 1.0 : 0.0; }
+bool IsSet(double value) noexcept { return value != 0.0; }
+// An enumerated signal's physical value (the enumerator's number) and back; the codec has
+// checked the value against the signal's range, which lists only defined enumerators.
 template <class Enum>
-Enum E(double value) noexcept {
-  return static_cast<Enum>(static_cast<std::uint8_t>(value));
-}
-template <class Enum>
-double D(Enum value) noexcept {
+double EnumValue(Enum value) noexcept {
   return static_cast<double>(static_cast<std::uint8_t>(value));
 }
-// A range reading: an invalid one is sent as 0.
-double Range(const RangeReading& reading) noexcept { return reading.valid ? reading.range_m : 0.0; }
-RangeReading Reading(double valid, double range_m) noexcept {
-  return Bit(valid) ? RangeReading{true, range_m} : RangeReading{false, 0.0};
+template <class Enum>
+Enum EnumFromValue(double value) noexcept {
+  return static_cast<Enum>(static_cast<std::uint8_t>(value));
+}
+// A range reading as sent: an invalid one is sent as 0, and read back as invalid with 0.
+double SentRange(const RangeReading& reading) noexcept {
+  return reading.valid ? reading.range_m : 0.0;
+}
+RangeReading ReceivedReading(double valid, double range_m) noexcept {
+  return IsSet(valid) ? RangeReading{true, range_m} : RangeReading{false, 0.0};
 }
 
-bool IsNode(std::uint32_t id, std::uint32_t base) noexcept {
+// Whether `id` is one of the per-node ids base + 1 .. base + 6 (heartbeats, fault reports).
+bool IsPerNodeId(std::uint32_t id, std::uint32_t base) noexcept {
   return id > base && id <= base + static_cast<std::uint32_t>(Ecu::kImu);
 }
 
+// MessageFields<Message>: the message's table entry (Spec), the ids it decodes (Accepts), and
+// its fields in the order of the entry's value signals (ToValues, FromValues).
 template <class Message>
-struct Traits;
+struct MessageFields;
 
 template <>
-struct Traits<SteeringCommand> {
+struct MessageFields<SteeringCommand> {
   static const MessageSpec* Spec(const SteeringCommand&) noexcept {
-    return Exact(message_id::kSteeringCommand);
+    return FindMessage(message_id::kSteeringCommand);
   }
   static bool Accepts(std::uint32_t id) noexcept { return id == message_id::kSteeringCommand; }
-  static Values ToValues(const SteeringCommand& m) noexcept {
-    return {B(m.enable), m.road_wheel_angle_rad, m.max_rate_radps};
+  static Values ToValues(const SteeringCommand& message) noexcept {
+    return {FlagValue(message.enable), message.road_wheel_angle_rad, message.max_rate_radps};
   }
-  static SteeringCommand FromValues(const MessageSpec&, const Values& v) noexcept {
-    return {Bit(v[0]), v[1], v[2]};
+  static SteeringCommand FromValues(const MessageSpec&, const Values& values) noexcept {
+    return {IsSet(values[0]), values[1], values[2]};
   }
 };
 
 template <>
-struct Traits<BrakeCommand> {
+struct MessageFields<BrakeCommand> {
   static const MessageSpec* Spec(const BrakeCommand&) noexcept {
-    return Exact(message_id::kBrakeCommand);
+    return FindMessage(message_id::kBrakeCommand);
   }
   static bool Accepts(std::uint32_t id) noexcept { return id == message_id::kBrakeCommand; }
-  static Values ToValues(const BrakeCommand& m) noexcept {
-    return {B(m.enable), B(m.emergency_brake), m.cable_position_m};
+  static Values ToValues(const BrakeCommand& message) noexcept {
+    return {FlagValue(message.enable), FlagValue(message.emergency_brake),
+            message.cable_position_m};
   }
-  static BrakeCommand FromValues(const MessageSpec&, const Values& v) noexcept {
-    return {Bit(v[0]), Bit(v[1]), v[2]};
+  static BrakeCommand FromValues(const MessageSpec&, const Values& values) noexcept {
+    return {IsSet(values[0]), IsSet(values[1]), values[2]};
   }
 };
 
 template <>
-struct Traits<DriveCommand> {
+struct MessageFields<DriveCommand> {
   static const MessageSpec* Spec(const DriveCommand&) noexcept {
-    return Exact(message_id::kDriveCommand);
+    return FindMessage(message_id::kDriveCommand);
   }
   static bool Accepts(std::uint32_t id) noexcept { return id == message_id::kDriveCommand; }
-  static Values ToValues(const DriveCommand& m) noexcept {
-    return {B(m.enable), D(m.direction), m.accelerator, m.speed_limit_mps};
+  static Values ToValues(const DriveCommand& message) noexcept {
+    return {FlagValue(message.enable), EnumValue(message.direction), message.accelerator,
+            message.speed_limit_mps};
   }
-  static DriveCommand FromValues(const MessageSpec&, const Values& v) noexcept {
-    return {Bit(v[0]), E<DriveDirection>(v[1]), v[2], v[3]};
+  static DriveCommand FromValues(const MessageSpec&, const Values& values) noexcept {
+    return {IsSet(values[0]), EnumFromValue<DriveDirection>(values[1]), values[2], values[3]};
   }
 };
 
 template <>
-struct Traits<SteeringFeedback> {
+struct MessageFields<SteeringFeedback> {
   static const MessageSpec* Spec(const SteeringFeedback&) noexcept {
-    return Exact(message_id::kSteeringFeedback);
+    return FindMessage(message_id::kSteeringFeedback);
   }
   static bool Accepts(std::uint32_t id) noexcept { return id == message_id::kSteeringFeedback; }
-  static Values ToValues(const SteeringFeedback& m) noexcept {
-    return {B(m.enabled), B(m.fault), m.road_wheel_angle_rad, m.motor_current_a};
+  static Values ToValues(const SteeringFeedback& message) noexcept {
+    return {FlagValue(message.enabled), FlagValue(message.fault), message.road_wheel_angle_rad,
+            message.motor_current_a};
   }
-  static SteeringFeedback FromValues(const MessageSpec&, const Values& v) noexcept {
-    return {Bit(v[0]), Bit(v[1]), v[2], v[3]};
+  static SteeringFeedback FromValues(const MessageSpec&, const Values& values) noexcept {
+    return {IsSet(values[0]), IsSet(values[1]), values[2], values[3]};
   }
 };
 
 template <>
-struct Traits<BrakeFeedback> {
+struct MessageFields<BrakeFeedback> {
   static const MessageSpec* Spec(const BrakeFeedback&) noexcept {
-    return Exact(message_id::kBrakeFeedback);
+    return FindMessage(message_id::kBrakeFeedback);
   }
   static bool Accepts(std::uint32_t id) noexcept { return id == message_id::kBrakeFeedback; }
-  static Values ToValues(const BrakeFeedback& m) noexcept {
-    return {B(m.enabled), B(m.fault), m.cable_position_m, m.motor_current_a};
+  static Values ToValues(const BrakeFeedback& message) noexcept {
+    return {FlagValue(message.enabled), FlagValue(message.fault), message.cable_position_m,
+            message.motor_current_a};
   }
-  static BrakeFeedback FromValues(const MessageSpec&, const Values& v) noexcept {
-    return {Bit(v[0]), Bit(v[1]), v[2], v[3]};
+  static BrakeFeedback FromValues(const MessageSpec&, const Values& values) noexcept {
+    return {IsSet(values[0]), IsSet(values[1]), values[2], values[3]};
   }
 };
 
 template <>
-struct Traits<DriveFeedback> {
+struct MessageFields<DriveFeedback> {
   static const MessageSpec* Spec(const DriveFeedback&) noexcept {
-    return Exact(message_id::kDriveFeedback);
+    return FindMessage(message_id::kDriveFeedback);
   }
   static bool Accepts(std::uint32_t id) noexcept { return id == message_id::kDriveFeedback; }
-  static Values ToValues(const DriveFeedback& m) noexcept {
-    return {B(m.enabled), B(m.fault), D(m.direction), m.motor_speed_radps, m.motor_current_a};
+  static Values ToValues(const DriveFeedback& message) noexcept {
+    return {FlagValue(message.enabled), FlagValue(message.fault), EnumValue(message.direction),
+            message.motor_speed_radps, message.motor_current_a};
   }
-  static DriveFeedback FromValues(const MessageSpec&, const Values& v) noexcept {
-    return {Bit(v[0]), Bit(v[1]), E<DriveDirection>(v[2]), v[3], v[4]};
+  static DriveFeedback FromValues(const MessageSpec&, const Values& values) noexcept {
+    return {IsSet(values[0]), IsSet(values[1]), EnumFromValue<DriveDirection>(values[2]), values[3],
+            values[4]};
   }
 };
 
 template <>
-struct Traits<BatteryStatus> {
+struct MessageFields<BatteryStatus> {
   static const MessageSpec* Spec(const BatteryStatus&) noexcept {
-    return Exact(message_id::kBatteryStatus);
+    return FindMessage(message_id::kBatteryStatus);
   }
   static bool Accepts(std::uint32_t id) noexcept { return id == message_id::kBatteryStatus; }
-  static Values ToValues(const BatteryStatus& m) noexcept {
-    return {m.voltage_v, m.current_a, m.state_of_charge};
+  static Values ToValues(const BatteryStatus& message) noexcept {
+    return {message.voltage_v, message.current_a, message.state_of_charge};
   }
-  static BatteryStatus FromValues(const MessageSpec&, const Values& v) noexcept {
-    return {v[0], v[1], v[2]};
+  static BatteryStatus FromValues(const MessageSpec&, const Values& values) noexcept {
+    return {values[0], values[1], values[2]};
   }
 };
 
 template <>
-struct Traits<WheelSpeeds> {
+struct MessageFields<WheelSpeeds> {
   static const MessageSpec* Spec(const WheelSpeeds&) noexcept {
-    return Exact(message_id::kWheelSpeeds);
+    return FindMessage(message_id::kWheelSpeeds);
   }
   static bool Accepts(std::uint32_t id) noexcept { return id == message_id::kWheelSpeeds; }
-  static Values ToValues(const WheelSpeeds& m) noexcept {
-    return {m.front_left_mps, m.front_right_mps, m.rear_left_mps, m.rear_right_mps};
+  static Values ToValues(const WheelSpeeds& message) noexcept {
+    return {message.front_left_mps, message.front_right_mps, message.rear_left_mps,
+            message.rear_right_mps};
   }
-  static WheelSpeeds FromValues(const MessageSpec&, const Values& v) noexcept {
-    return {v[0], v[1], v[2], v[3]};
+  static WheelSpeeds FromValues(const MessageSpec&, const Values& values) noexcept {
+    return {values[0], values[1], values[2], values[3]};
   }
 };
 
 template <>
-struct Traits<ImuSpecificForce> {
+struct MessageFields<ImuSpecificForce> {
   static const MessageSpec* Spec(const ImuSpecificForce&) noexcept {
-    return Exact(message_id::kImuSpecificForce);
+    return FindMessage(message_id::kImuSpecificForce);
   }
   static bool Accepts(std::uint32_t id) noexcept { return id == message_id::kImuSpecificForce; }
-  static Values ToValues(const ImuSpecificForce& m) noexcept {
-    return {B(m.valid), m.f_x_mps2, m.f_y_mps2, m.f_z_mps2};
+  static Values ToValues(const ImuSpecificForce& message) noexcept {
+    return {FlagValue(message.valid), message.f_x_mps2, message.f_y_mps2, message.f_z_mps2};
   }
-  static ImuSpecificForce FromValues(const MessageSpec&, const Values& v) noexcept {
-    return {Bit(v[0]), v[1], v[2], v[3]};
+  static ImuSpecificForce FromValues(const MessageSpec&, const Values& values) noexcept {
+    return {IsSet(values[0]), values[1], values[2], values[3]};
   }
 };
 
 template <>
-struct Traits<ImuAngularRate> {
+struct MessageFields<ImuAngularRate> {
   static const MessageSpec* Spec(const ImuAngularRate&) noexcept {
-    return Exact(message_id::kImuAngularRate);
+    return FindMessage(message_id::kImuAngularRate);
   }
   static bool Accepts(std::uint32_t id) noexcept { return id == message_id::kImuAngularRate; }
-  static Values ToValues(const ImuAngularRate& m) noexcept {
-    return {B(m.valid), m.w_x_radps, m.w_y_radps, m.w_z_radps};
+  static Values ToValues(const ImuAngularRate& message) noexcept {
+    return {FlagValue(message.valid), message.w_x_radps, message.w_y_radps, message.w_z_radps};
   }
-  static ImuAngularRate FromValues(const MessageSpec&, const Values& v) noexcept {
-    return {Bit(v[0]), v[1], v[2], v[3]};
+  static ImuAngularRate FromValues(const MessageSpec&, const Values& values) noexcept {
+    return {IsSet(values[0]), values[1], values[2], values[3]};
   }
 };
 
 template <>
-struct Traits<LaserRange> {
+struct MessageFields<LaserRange> {
   static const MessageSpec* Spec(const LaserRange&) noexcept {
-    return Exact(message_id::kLaserRange);
+    return FindMessage(message_id::kLaserRange);
   }
   static bool Accepts(std::uint32_t id) noexcept { return id == message_id::kLaserRange; }
-  static Values ToValues(const LaserRange& m) noexcept {
-    return {B(m.forward.valid), Range(m.forward)};
+  static Values ToValues(const LaserRange& message) noexcept {
+    return {FlagValue(message.forward.valid), SentRange(message.forward)};
   }
-  static LaserRange FromValues(const MessageSpec&, const Values& v) noexcept {
-    return {Reading(v[0], v[1])};
+  static LaserRange FromValues(const MessageSpec&, const Values& values) noexcept {
+    return {ReceivedReading(values[0], values[1])};
   }
 };
 
 template <>
-struct Traits<UltrasonicRanges> {
+struct MessageFields<UltrasonicRanges> {
   static const MessageSpec* Spec(const UltrasonicRanges&) noexcept {
-    return Exact(message_id::kUltrasonicRanges);
+    return FindMessage(message_id::kUltrasonicRanges);
   }
   static bool Accepts(std::uint32_t id) noexcept { return id == message_id::kUltrasonicRanges; }
-  static Values ToValues(const UltrasonicRanges& m) noexcept {
-    return {B(m.front_left.valid), Range(m.front_left),  B(m.front_right.valid),
-            Range(m.front_right),  B(m.rear_left.valid), Range(m.rear_left),
-            B(m.rear_right.valid), Range(m.rear_right)};
+  static Values ToValues(const UltrasonicRanges& message) noexcept {
+    return {FlagValue(message.front_left.valid),  SentRange(message.front_left),
+            FlagValue(message.front_right.valid), SentRange(message.front_right),
+            FlagValue(message.rear_left.valid),   SentRange(message.rear_left),
+            FlagValue(message.rear_right.valid),  SentRange(message.rear_right)};
   }
-  static UltrasonicRanges FromValues(const MessageSpec&, const Values& v) noexcept {
-    return {Reading(v[0], v[1]), Reading(v[2], v[3]), Reading(v[4], v[5]), Reading(v[6], v[7])};
+  static UltrasonicRanges FromValues(const MessageSpec&, const Values& values) noexcept {
+    return {ReceivedReading(values[0], values[1]), ReceivedReading(values[2], values[3]),
+            ReceivedReading(values[4], values[5]), ReceivedReading(values[6], values[7])};
   }
 };
 
 template <>
-struct Traits<Heartbeat> {
-  static const MessageSpec* Spec(const Heartbeat& m) noexcept {
-    return Exact(message_id::Heartbeat(m.ecu));
+struct MessageFields<Heartbeat> {
+  static const MessageSpec* Spec(const Heartbeat& message) noexcept {
+    return FindMessage(message_id::Heartbeat(message.ecu));
   }
   static bool Accepts(std::uint32_t id) noexcept {
-    return IsNode(id, message_id::kHeartbeatBase);
+    return IsPerNodeId(id, message_id::kHeartbeatBase);
   }
-  static Values ToValues(const Heartbeat& m) noexcept { return {D(m.state), m.uptime_s}; }
-  static Heartbeat FromValues(const MessageSpec& spec, const Values& v) noexcept {
-    return {spec.sender, E<EcuState>(v[0]), v[1]};
+  static Values ToValues(const Heartbeat& message) noexcept {
+    return {EnumValue(message.state), message.uptime_s};
+  }
+  static Heartbeat FromValues(const MessageSpec& spec, const Values& values) noexcept {
+    return {spec.sender, EnumFromValue<EcuState>(values[0]), values[1]};
   }
 };
 
 template <>
-struct Traits<FaultReport> {
-  static const MessageSpec* Spec(const FaultReport& m) noexcept {
-    return Exact(message_id::Fault(m.ecu));
+struct MessageFields<FaultReport> {
+  static const MessageSpec* Spec(const FaultReport& message) noexcept {
+    return FindMessage(message_id::Fault(message.ecu));
   }
-  static bool Accepts(std::uint32_t id) noexcept { return IsNode(id, message_id::kFaultBase); }
-  static Values ToValues(const FaultReport& m) noexcept {
-    return {D(m.severity), static_cast<double>(m.active_faults), static_cast<double>(m.fault_code)};
+  static bool Accepts(std::uint32_t id) noexcept { return IsPerNodeId(id, message_id::kFaultBase); }
+  static Values ToValues(const FaultReport& message) noexcept {
+    return {EnumValue(message.severity), static_cast<double>(message.active_faults),
+            static_cast<double>(message.fault_code)};
   }
-  static FaultReport FromValues(const MessageSpec& spec, const Values& v) noexcept {
-    return {spec.sender, E<FaultSeverity>(v[0]), static_cast<std::uint32_t>(v[1]),
-            static_cast<std::uint16_t>(v[2])};
+  static FaultReport FromValues(const MessageSpec& spec, const Values& values) noexcept {
+    return {spec.sender, EnumFromValue<FaultSeverity>(values[0]),
+            static_cast<std::uint32_t>(values[1]), static_cast<std::uint16_t>(values[2])};
   }
 };
 
@@ -675,16 +771,16 @@ std::string_view ToString(CodecError error) noexcept {
 
 template <VehicleMessage Message>
 std::expected<CanFrame, CodecError> Encode(const Message& message, std::uint8_t counter) noexcept {
-  const MessageSpec* spec = Traits<Message>::Spec(message);
+  const MessageSpec* spec = MessageFields<Message>::Spec(message);
   if (spec == nullptr) {
     return std::unexpected(CodecError::kWrongId);  // a node id outside the Ecu enumeration
   }
-  return Pack(*spec, Traits<Message>::ToValues(message), counter);
+  return Pack(*spec, MessageFields<Message>::ToValues(message), counter);
 }
 
 template <VehicleMessage Message>
 std::expected<Decoded<Message>, CodecError> Decode(const CanFrame& frame) noexcept {
-  const MessageSpec* spec = Traits<Message>::Accepts(frame.id) ? FindMessage(frame.id) : nullptr;
+  const MessageSpec* spec = MessageFields<Message>::Accepts(frame.id) ? FindMessage(frame.id) : nullptr;
   if (spec == nullptr || frame.extended) {
     return std::unexpected(CodecError::kWrongId);
   }
@@ -693,13 +789,13 @@ std::expected<Decoded<Message>, CodecError> Decode(const CanFrame& frame) noexce
   if (const std::optional<CodecError> error = Unpack(*spec, frame, values, counter)) {
     return std::unexpected(*error);
   }
-  return Decoded<Message>{Traits<Message>::FromValues(*spec, values), *counter};
+  return Decoded<Message>{MessageFields<Message>::FromValues(*spec, values), *counter};
 }
 
 template <VehicleMessage Message>
 Checked<Message> DecodeChecked(const CanFrame& frame, E2eReceiver& receiver) noexcept {
   Checked<Message> result;
-  const MessageSpec* spec = Traits<Message>::Accepts(frame.id) ? FindMessage(frame.id) : nullptr;
+  const MessageSpec* spec = MessageFields<Message>::Accepts(frame.id) ? FindMessage(frame.id) : nullptr;
   if (spec == nullptr || frame.extended) {
     result.error = CodecError::kWrongId;
     return result;
@@ -713,7 +809,7 @@ Checked<Message> DecodeChecked(const CanFrame& frame, E2eReceiver& receiver) noe
   }
   result.e2e = receiver.Check(*counter, LoadLittleEndian(frame));
   if (!result.error) {
-    result.message = Traits<Message>::FromValues(*spec, values);
+    result.message = MessageFields<Message>::FromValues(*spec, values);
   }
   return result;
 }

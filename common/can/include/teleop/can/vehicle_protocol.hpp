@@ -6,7 +6,7 @@
 /// One table in code (VehicleMessages()) is the single source of truth: the codecs below pack
 /// and unpack through it, and `teleop-can-dbc` prints it as deploy/can/vehicle.dbc so that
 /// other tools can read the bus. Raw scaling happens only inside these codecs; everything
-/// outside sees typed structs in SI units.
+/// outside sees the typed structs of vehicle_messages.hpp, in SI units.
 ///
 /// Conventions: classic CAN, 11-bit ids, 500 kbit/s; every signal is little-endian (Intel
 /// bit numbering: bit 0 is the least significant bit of byte 0, a signal's start bit is its
@@ -31,6 +31,7 @@
 #include "teleop/can/can_frame.hpp"
 #include "teleop/can/can_port.hpp"
 #include "teleop/can/e2e.hpp"
+#include "teleop/can/vehicle_messages.hpp"
 
 namespace teleop::can {
 
@@ -40,19 +41,6 @@ inline constexpr std::uint32_t kVehicleBusBitrate_bps = 500'000;
 /// or scaling changes (old and new nodes cannot talk), the minor one when only names, value
 /// tables or attributes do.
 inline constexpr std::string_view kVehicleProtocolVersion = "1.2";
-
-/// The nodes on the vehicle bus. The value is the node id used in the heartbeat (0x700 + id)
-/// and fault (0x080 + id) frame ids.
-enum class Ecu : std::uint8_t {
-  kSlave = 1,     ///< The slave computer: the commander of the actuator ECUs.
-  kSteering = 2,  ///< Steering motor controller on the rack and pinion.
-  kBrake = 3,     ///< Brake motor controller pulling the drum-brake cable.
-  kDrive = 4,     ///< Traction motor controller (accelerator, direction, battery).
-  kSensor = 5,    ///< Range sensors (forward laser, four ultrasonic) and wheel speeds.
-  kImu = 6,       ///< Inertial measurement unit.
-};
-inline constexpr std::array<Ecu, 6> kAllEcus{Ecu::kSlave, Ecu::kSteering, Ecu::kBrake,
-                                              Ecu::kDrive, Ecu::kSensor, Ecu::kImu};
 
 /// The node's name in the DBC ("SLAVE", "STEER", ...).
 [[nodiscard]] std::string_view DbcNodeName(Ecu ecu) noexcept;
@@ -90,23 +78,25 @@ enum class ByteOrder : std::uint8_t { kLittleEndian };
 /// A named raw value of an enumerated signal (DBC VAL_).
 struct ValueName {
   std::uint32_t raw;
-  std::string_view name;
+  std::string_view name = {};
 };
 
-/// One signal: physical = raw * factor + offset, valid when within [min, max].
+/// One signal: physical = raw * factor + offset, valid when within [min, max]. The defaults
+/// are the common case (little-endian, unsigned, unscaled, no unit, no value names), so that
+/// the table names only what a signal sets.
 struct SignalSpec {
-  std::string_view name;
-  std::uint8_t start_bit;
-  std::uint8_t length;
-  ByteOrder byte_order;
-  bool is_signed;
-  double factor;
-  double offset;
-  double min;
-  double max;
-  std::string_view unit;
-  std::string_view comment;
-  std::span<const ValueName> value_names;
+  std::string_view name = {};
+  std::uint8_t start_bit = 0;
+  std::uint8_t length = 0;
+  ByteOrder byte_order = ByteOrder::kLittleEndian;
+  bool is_signed = false;
+  double factor = 1.0;
+  double offset = 0.0;
+  double min = 0.0;
+  double max = 0.0;
+  std::string_view unit = {};
+  std::string_view comment = {};
+  std::span<const ValueName> value_names = {};
 };
 
 enum class SendType : std::uint8_t {
@@ -116,22 +106,22 @@ enum class SendType : std::uint8_t {
 
 /// One message. signals[0] is the CRC and signals[1] the alive counter (see e2e.hpp).
 struct MessageSpec {
-  std::uint32_t id;
-  std::string_view name;
-  std::uint8_t dlc;
-  Ecu sender;
-  std::span<const Ecu> receivers;
-  SendType send_type;
-  std::chrono::milliseconds cycle;
+  std::uint32_t id = 0;
+  std::string_view name = {};
+  std::uint8_t dlc = 0;
+  Ecu sender = Ecu::kSlave;
+  std::span<const Ecu> receivers = {};
+  SendType send_type = SendType::kCyclic;
+  std::chrono::milliseconds cycle{0};
   /// A receiver that has had no valid frame for this long treats the data as lost; zero for
   /// event-driven messages that are not monitored.
-  std::chrono::milliseconds timeout;
+  std::chrono::milliseconds timeout{0};
   /// The E2E data ID (never sent; part of the CRC).
-  std::uint16_t data_id;
+  std::uint16_t data_id = 0;
   /// The largest accepted counter step (E2eReceiver): TightestMaxDeltaCounter(cycle, timeout).
-  std::uint8_t max_delta_counter;
-  std::span<const SignalSpec> signals;
-  std::string_view comment;
+  std::uint8_t max_delta_counter = 0;
+  std::span<const SignalSpec> signals = {};
+  std::string_view comment = {};
 };
 
 /// The tightest counter rule for a message sent every `cycle` and monitored with `timeout`
@@ -168,149 +158,6 @@ struct MessageSpec {
 /// Exact-id receive filters for every message `ecu` is a receiver of, for
 /// CanPort::SetReceiveFilters. Allocates: for setup, not for the loop.
 [[nodiscard]] std::vector<CanFilter> ReceiveFiltersFor(Ecu ecu);
-
-// ---------------------------------------------------------------------------------------------
-// Typed messages (SI units).
-
-/// A range measurement. When `valid` is false there was no echo (nothing in range, or the
-/// sensor failed) and `range_m` is 0.
-struct RangeReading {
-  bool valid = false;
-  double range_m = 0.0;
-};
-
-enum class DriveDirection : std::uint8_t { kNeutral = 0, kForward = 1, kReverse = 2 };
-
-/// SLAVE -> STEER: the road-wheel angle to hold (positive turns left).
-struct SteeringCommand {
-  bool enable = false;
-  double road_wheel_angle_rad = 0.0;  ///< [-0.55, 0.55]
-  double max_rate_radps = 0.0;        ///< [0, 2]: the steering ECU's rate limit
-};
-
-/// SLAVE -> BRAKE: the cable position to hold (0 = released).
-struct BrakeCommand {
-  bool enable = false;
-  /// Pull the cable to its full stroke at once, whatever `cable_position_m` says.
-  bool emergency_brake = false;
-  double cable_position_m = 0.0;  ///< [0, 0.05]
-};
-
-/// SLAVE -> DRIVE: the accelerator and the direction selector.
-struct DriveCommand {
-  bool enable = false;
-  DriveDirection direction = DriveDirection::kNeutral;
-  double accelerator = 0.0;      ///< fraction of full throttle, [0, 1]
-  double speed_limit_mps = 0.0;  ///< [0, 6]: the motor controller cuts throttle above it
-};
-
-/// STEER -> SLAVE.
-struct SteeringFeedback {
-  bool enabled = false;
-  bool fault = false;
-  double road_wheel_angle_rad = 0.0;  ///< [-0.6, 0.6], measured
-  double motor_current_a = 0.0;       ///< [-50, 50]
-};
-
-/// BRAKE -> SLAVE.
-struct BrakeFeedback {
-  bool enabled = false;
-  bool fault = false;
-  double cable_position_m = 0.0;  ///< [0, 0.06], measured
-  double motor_current_a = 0.0;   ///< [-50, 50]
-};
-
-/// DRIVE -> SLAVE.
-struct DriveFeedback {
-  bool enabled = false;
-  bool fault = false;
-  DriveDirection direction = DriveDirection::kNeutral;
-  double motor_speed_radps = 0.0;  ///< [-400, 400], positive drives forward
-  double motor_current_a = 0.0;    ///< [-300, 300], negative when regenerating
-};
-
-/// DRIVE -> SLAVE: the traction battery.
-struct BatteryStatus {
-  double voltage_v = 0.0;        ///< [0, 70]
-  double current_a = 0.0;        ///< [-300, 300], positive discharging
-  double state_of_charge = 0.0;  ///< fraction, [0, 1]
-};
-
-/// SENSOR -> SLAVE: wheel speeds at the rolling radius, positive forward.
-struct WheelSpeeds {
-  double front_left_mps = 0.0;  ///< each [-8, 8]
-  double front_right_mps = 0.0;
-  double rear_left_mps = 0.0;
-  double rear_right_mps = 0.0;
-};
-
-/// IMU -> SLAVE: specific force of the IMU in the body frame V.
-struct ImuSpecificForce {
-  bool valid = false;
-  double f_x_mps2 = 0.0;  ///< each [-30, 30]
-  double f_y_mps2 = 0.0;
-  double f_z_mps2 = 0.0;
-};
-
-/// IMU -> SLAVE: angular rate of the body in V.
-struct ImuAngularRate {
-  bool valid = false;
-  double w_x_radps = 0.0;  ///< each [-6.5, 6.5]
-  double w_y_radps = 0.0;
-  double w_z_radps = 0.0;
-};
-
-/// SENSOR -> SLAVE: the forward laser range finder, [0, 60] m.
-struct LaserRange {
-  RangeReading forward;
-};
-
-/// SENSOR -> SLAVE: the four ultrasonic sensors, measuring 0.2 .. 5 m (a target inside the
-/// 0.2 m blind zone reads 0.2 m; none within 5 m reads invalid). Encodable range [0, 5].
-struct UltrasonicRanges {
-  RangeReading front_left;
-  RangeReading front_right;
-  RangeReading rear_left;
-  RangeReading rear_right;
-};
-
-enum class EcuState : std::uint8_t {
-  kInit = 0,
-  kOperational = 1,
-  kDegraded = 2,
-  kFault = 3,
-  kSafeStop = 4,
-};
-
-/// Every node -> the others: alive and in which state. Id 0x700 + node id.
-struct Heartbeat {
-  Ecu ecu = Ecu::kSlave;
-  EcuState state = EcuState::kInit;
-  double uptime_s = 0.0;  ///< whole seconds, [0, 65535]
-};
-
-enum class FaultSeverity : std::uint8_t { kNone = 0, kWarning = 1, kDegraded = 2, kFatal = 3 };
-
-/// Bits of FaultReport::active_faults, the same for every node.
-namespace fault_bit {
-inline constexpr std::uint32_t kSupplyVoltage = 1U << 0U;
-inline constexpr std::uint32_t kOvertemperature = 1U << 1U;
-inline constexpr std::uint32_t kOvercurrent = 1U << 2U;
-inline constexpr std::uint32_t kSensor = 1U << 3U;
-inline constexpr std::uint32_t kCommandTimeout = 1U << 4U;
-inline constexpr std::uint32_t kCommandE2e = 1U << 5U;
-inline constexpr std::uint32_t kPositionError = 1U << 6U;
-inline constexpr std::uint32_t kInternal = 1U << 7U;
-}  // namespace fault_bit
-
-/// Every node -> the others: its active faults. Id 0x080 + node id. Sent when the set of
-/// active faults changes and every 100 ms while one is active.
-struct FaultReport {
-  Ecu ecu = Ecu::kSlave;
-  FaultSeverity severity = FaultSeverity::kNone;
-  std::uint32_t active_faults = 0;  ///< fault_bit::* flags
-  std::uint16_t fault_code = 0;     ///< the most recent fault, node-specific, 0 = none
-};
 
 // ---------------------------------------------------------------------------------------------
 // Codecs.
