@@ -7,10 +7,8 @@
 #include <stdexcept>
 
 #include <pthread.h>
-#include <sys/mman.h>
 #include <time.h>
 
-#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -314,8 +312,8 @@ std::string RequestRealtime(int priority) {
     if (const std::string refusal = SetFifoPriority(pthread_self(), priority); !refusal.empty()) {
       warning += "SCHED_FIFO " + std::to_string(priority) + " refused (" + refusal + "); ";
     }
-    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-      warning += std::string("mlockall refused (") + std::strerror(errno) + "); ";
+    if (const std::string refusal = LockProcessMemory(); !refusal.empty()) {
+      warning += "mlockall refused (" + refusal + "); ";
     }
   }
   return warning;

@@ -1,10 +1,8 @@
 #include "teleop/core/periodic_loop.hpp"
 
-#include <sys/mman.h>
 #include <time.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cstring>
 #include <cmath>
 #include <limits>
@@ -54,13 +52,12 @@ void PeriodicLoop::SetWakeHandler(Wakeup& wakeup, std::function<double(double)> 
 
 LoopSetup PeriodicLoop::Start() {
   LoopSetup setup;
-  // Lock what is mapped now and what will be, so that no page fault stalls a cycle.
-  if (!lock_memory_) {
-    // Nothing asked for.
-  } else if (::mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
-    setup.memory_locked = true;
-  } else {
-    setup.warning += std::string{"mlockall failed ("} + std::strerror(errno) + "); ";
+  if (lock_memory_) {
+    if (const std::string refusal = LockProcessMemory(); refusal.empty()) {
+      setup.memory_locked = true;
+    } else {
+      setup.warning += "mlockall failed (" + refusal + "); ";
+    }
   }
   stop_.store(false);
   cycle_min_ns_.store(std::numeric_limits<std::int64_t>::max());

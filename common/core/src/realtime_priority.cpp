@@ -1,5 +1,8 @@
 #include "teleop/core/realtime_priority.hpp"
 
+#include <sys/mman.h>
+
+#include <cerrno>
 #include <cstring>
 
 namespace teleop {
@@ -11,6 +14,11 @@ std::string SetFifoPriority(pthread_t thread, int priority) {
   const int error = ::pthread_setschedparam(thread, SCHED_FIFO, &parameters);
   if (error == 0) return {};
   return std::strerror(error);
+}
+
+std::string LockProcessMemory() {
+  if (::mlockall(MCL_CURRENT | MCL_FUTURE) == 0) return {};
+  return std::strerror(errno);
 }
 
 ScopedFifoPriority::ScopedFifoPriority(int priority) {

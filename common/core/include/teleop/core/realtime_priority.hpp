@@ -1,8 +1,10 @@
 #pragma once
 /// @file
-/// SCHED_FIFO for one thread (STYLE.md point 7): the one place the project asks the scheduler
-/// for real-time priority. Where it is refused (no CAP_SYS_NICE, no RLIMIT_RTPRIO) the thread
-/// runs at normal priority and the caller gets the reason to log as a warning.
+/// SCHED_FIFO for one thread and locked memory for the process (STYLE.md point 7): the one
+/// place the project asks the scheduler for real-time priority and the kernel to lock memory.
+/// Where either is refused (no CAP_SYS_NICE or RLIMIT_RTPRIO, no CAP_IPC_LOCK or a small
+/// RLIMIT_MEMLOCK) the process runs without it and the caller gets the reason to log as a
+/// warning.
 
 #include <pthread.h>
 #include <sched.h>
@@ -16,6 +18,12 @@ namespace teleop {
 /// (strerror: "Operation not permitted"; a priority above 99 is refused as "Invalid
 /// argument"), for the caller's warning. Not real-time: for setup.
 [[nodiscard]] std::string SetFifoPriority(pthread_t thread, int priority);
+
+/// Locks every page the process has mapped and will map (mlockall(MCL_CURRENT | MCL_FUTURE)),
+/// so that no page fault stalls a real-time cycle. Returns an empty string when locked, else
+/// why not, in the system's words (strerror), for the caller's warning. The lock holds for the
+/// whole process until it exits. Not real-time: for setup.
+[[nodiscard]] std::string LockProcessMemory();
 
 /// SCHED_FIFO `priority` for the calling thread for the object's lifetime; the destructor
 /// restores the thread's scheduling as it was. Threads the calling thread starts meanwhile
