@@ -9,8 +9,8 @@ option(TELEOP_BUILD_TESTS "Build the GoogleTest suites and register them with CT
 option(TELEOP_BUILD_BENCHMARKS "Build the Google Benchmark executables (never run by ctest)" ON)
 option(TELEOP_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; the fuzz preset)" OFF)
 
-set(CMAKE_CXX_STANDARD 23)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# The language level is each target's (target_compile_features: C++23, a few C++17 for
+# third-party headers); no GNU extensions anywhere.
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

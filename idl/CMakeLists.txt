@@ -51,3 +51,6 @@ target_include_directories(teleop_idl PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(teleop_idl PUBLIC fastcdr fastrtps)
 set_target_properties(teleop_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The generated code is C++11; it builds as C++17, which clang 14 (the fuzz build) also accepts
+# for it together with Fast DDS's headers.
+target_compile_features(teleop_idl PRIVATE cxx_std_17)

@@ -9,6 +9,7 @@ add_library(teleop_can
   src/dbc_writer.cpp
   src/candump_log.cpp)
 add_library(teleop::can ALIAS teleop_can)
+target_compile_features(teleop_can PUBLIC cxx_std_23)
 target_include_directories(teleop_can PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(teleop_can PRIVATE teleop::core Threads::Threads)

@@ -11,6 +11,7 @@ add_library(teleop_canopen
   src/cia402.cpp
   src/bus_load.cpp)
 add_library(teleop::canopen ALIAS teleop_canopen)
+target_compile_features(teleop_canopen PUBLIC cxx_std_23)
 target_include_directories(teleop_canopen PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(teleop_canopen PUBLIC teleop::can PRIVATE teleop::core)
@@ -20,5 +21,6 @@ teleop_set_warnings(teleop_canopen)
 # simulated platform. A library of its own so that the master's CAN code does not carry it.
 add_library(teleop_canopen_emulator src/drive_emulator.cpp)
 add_library(teleop::canopen_emulator ALIAS teleop_canopen_emulator)
+target_compile_features(teleop_canopen_emulator PUBLIC cxx_std_23)
 target_link_libraries(teleop_canopen_emulator PUBLIC teleop::canopen)
 teleop_set_warnings(teleop_canopen_emulator)

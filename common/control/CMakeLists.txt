@@ -4,6 +4,7 @@ add_library(teleop_control
   src/motion_limiter.cpp
   src/pid.cpp)
 add_library(teleop::control ALIAS teleop_control)
+target_compile_features(teleop_control PUBLIC cxx_std_23)
 target_include_directories(teleop_control PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # Eigen is PUBLIC: motion_limiter.hpp takes and returns Eigen vectors.

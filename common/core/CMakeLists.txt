@@ -11,6 +11,7 @@ add_library(teleop_core
   src/realtime_priority.cpp
   src/run_until.cpp)
 add_library(teleop::core ALIAS teleop_core)
+target_compile_features(teleop_core PUBLIC cxx_std_23)
 target_include_directories(teleop_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(teleop_core PUBLIC Threads::Threads PRIVATE yaml-cpp)

@@ -8,6 +8,7 @@ add_library(teleop_cueing
   src/ride_cue.cpp
   src/washout.cpp)
 add_library(teleop::cueing ALIAS teleop_cueing)
+target_compile_features(teleop_cueing PUBLIC cxx_std_23)
 target_include_directories(teleop_cueing PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # control and core are PUBLIC: washout.hpp holds a control::MotionLimiterConfig and uses

@@ -3,6 +3,7 @@ add_library(teleop_dynamics
   src/platform_model.cpp
   src/pose_rates.cpp)
 add_library(teleop::dynamics ALIAS teleop_dynamics)
+target_compile_features(teleop_dynamics PUBLIC cxx_std_23)
 target_include_directories(teleop_dynamics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # The public headers use kinematics' types and core's standard gravity.

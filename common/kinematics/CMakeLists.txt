@@ -5,6 +5,7 @@ add_library(teleop_kinematics
   src/forward_kinematics.cpp
   src/workspace.cpp)
 add_library(teleop::kinematics ALIAS teleop_kinematics)
+target_compile_features(teleop_kinematics PUBLIC cxx_std_23)
 target_include_directories(teleop_kinematics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(teleop_kinematics PUBLIC Eigen3::Eigen PRIVATE teleop::core)

@@ -11,6 +11,7 @@ add_library(teleop_mcap
   src/records.cpp
   src/writer.cpp)
 add_library(teleop::mcap ALIAS teleop_mcap)
+target_compile_features(teleop_mcap PUBLIC cxx_std_23)
 target_include_directories(teleop_mcap PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(teleop_mcap PUBLIC teleop::core PRIVATE PkgConfig::ZSTD PkgConfig::LZ4)

@@ -13,6 +13,7 @@ add_library(teleop_vehicle
   src/vehicle_config.cpp
   src/scenario.cpp)
 add_library(teleop::vehicle ALIAS teleop_vehicle)
+target_compile_features(teleop_vehicle PUBLIC cxx_std_23)
 target_include_directories(teleop_vehicle PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # Both PUBLIC: the sensor and world headers take and return Eigen vectors, and the loaders

@@ -32,7 +32,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "estop_publisher.hpp"
+#include "teleop/master/estop_publisher.hpp"
 #include "station_button.hpp"
 #include "teleop/core/run_until.hpp"
 #include "teleop/dds/cli_options.hpp"

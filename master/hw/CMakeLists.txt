@@ -7,6 +7,7 @@ add_library(teleop_master_hw
   src/canopen_platform_emulator.cpp
   src/can_adc_potentiometers.cpp)
 add_library(teleop::master_hw ALIAS teleop_master_hw)
+target_compile_features(teleop_master_hw PUBLIC cxx_std_23)
 target_include_directories(teleop_master_hw PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(teleop_master_hw PUBLIC teleop::kinematics teleop::dynamics teleop::can

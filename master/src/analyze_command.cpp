@@ -1,4 +1,4 @@
-#include "analyze_command.hpp"
+#include "teleop/master/analyze_command.hpp"
 
 #include <algorithm>
 #include <array>

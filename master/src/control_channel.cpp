@@ -1,4 +1,4 @@
-#include "control_channel.hpp"
+#include "teleop/master/control_channel.hpp"
 
 #include <poll.h>
 #include <sys/socket.h>

@@ -1,4 +1,4 @@
-#include "dds_link.hpp"
+#include "teleop/master/dds_link.hpp"
 
 #include <algorithm>
 #include <cmath>

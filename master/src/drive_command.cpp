@@ -1,4 +1,4 @@
-#include "drive_command.hpp"
+#include "teleop/master/drive_command.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -13,14 +13,14 @@
 #include <string>
 #include <thread>
 
-#include "control_channel.hpp"
-#include "dds_link.hpp"
-#include "drive_loop.hpp"
-#include "drive_record.hpp"
+#include "teleop/master/control_channel.hpp"
+#include "teleop/master/dds_link.hpp"
+#include "teleop/master/drive_loop.hpp"
+#include "teleop/master/drive_record.hpp"
 #include "drive_summary.hpp"
-#include "drive_supervisor.hpp"
-#include "estop_publisher.hpp"
-#include "operator_publisher.hpp"
+#include "teleop/master/drive_supervisor.hpp"
+#include "teleop/master/estop_publisher.hpp"
+#include "teleop/master/operator_publisher.hpp"
 #include "platform_word.hpp"
 #include "teleop/core/latest_value.hpp"
 #include "teleop/core/periodic_loop.hpp"

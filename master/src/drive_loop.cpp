@@ -1,4 +1,4 @@
-#include "drive_loop.hpp"
+#include "teleop/master/drive_loop.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "drive_record.hpp"
+#include "teleop/master/drive_record.hpp"
 
 #include <cmath>
 #include <sstream>

@@ -4,7 +4,7 @@
 
 #include <iosfwd>
 
-#include "drive_command.hpp"
+#include "teleop/master/drive_command.hpp"
 
 namespace teleop::master {
 

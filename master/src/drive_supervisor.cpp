@@ -1,4 +1,4 @@
-#include "drive_supervisor.hpp"
+#include "teleop/master/drive_supervisor.hpp"
 
 namespace teleop::master {
 

@@ -1,9 +1,9 @@
-#include "dynamics_command.hpp"
+#include "teleop/master/dynamics_command.hpp"
 
 #include <istream>
 #include <ostream>
 
-#include "json_lines.hpp"
+#include "teleop/master/json_lines.hpp"
 #include "teleop/dynamics/inverse_dynamics.hpp"
 #include "teleop/master/dynamics_model.hpp"
 

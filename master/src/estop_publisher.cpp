@@ -1,4 +1,4 @@
-#include "estop_publisher.hpp"
+#include "teleop/master/estop_publisher.hpp"
 
 #include <utility>
 

@@ -1,4 +1,4 @@
-#include "json_lines.hpp"
+#include "teleop/master/json_lines.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "kinematics_commands.hpp"
+#include "teleop/master/kinematics_commands.hpp"
 
 #include <array>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <ostream>
 #include <string>
 
-#include "json_lines.hpp"
+#include "teleop/master/json_lines.hpp"
 #include "teleop/core/units.hpp"
 #include "teleop/kinematics/forward_kinematics.hpp"
 #include "teleop/kinematics/inverse_kinematics.hpp"

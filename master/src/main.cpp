@@ -14,11 +14,11 @@
 
 #include <CLI/CLI.hpp>
 
-#include "analyze_command.hpp"
-#include "control_channel.hpp"
-#include "drive_command.hpp"
-#include "dynamics_command.hpp"
-#include "kinematics_commands.hpp"
+#include "teleop/master/analyze_command.hpp"
+#include "teleop/master/control_channel.hpp"
+#include "teleop/master/drive_command.hpp"
+#include "teleop/master/dynamics_command.hpp"
+#include "teleop/master/kinematics_commands.hpp"
 #include "teleop/dds/cli_options.hpp"
 #include "teleop/master/platform_run.hpp"
 #include "teleop/core/default_paths.hpp"

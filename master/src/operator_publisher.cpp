@@ -1,4 +1,4 @@
-#include "operator_publisher.hpp"
+#include "teleop/master/operator_publisher.hpp"
 
 #include <chrono>
 

@@ -1,4 +1,4 @@
-#include "operator_stop.hpp"
+#include "teleop/master/operator_stop.hpp"
 
 namespace teleop::master {
 

@@ -1,6 +1,6 @@
 #include "platform_word.hpp"
 
-#include "drive_command.hpp"
+#include "teleop/master/drive_command.hpp"
 
 namespace teleop::master {
 

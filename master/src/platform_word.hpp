@@ -11,8 +11,8 @@
 #include <optional>
 #include <string>
 
-#include "control_channel.hpp"
-#include "drive_loop.hpp"
+#include "teleop/master/control_channel.hpp"
+#include "teleop/master/drive_loop.hpp"
 #include "teleop/master/platform_controller.hpp"
 
 namespace teleop::master {

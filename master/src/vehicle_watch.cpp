@@ -1,4 +1,4 @@
-#include "vehicle_watch.hpp"
+#include "teleop/master/vehicle_watch.hpp"
 
 #include <cstdio>
 

@@ -1,4 +1,4 @@
-#include "dds_link.hpp"
+#include "teleop/slave/dds_link.hpp"
 
 #include <chrono>
 #include <cmath>

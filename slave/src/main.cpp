@@ -22,7 +22,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "dds_link.hpp"
+#include "teleop/slave/dds_link.hpp"
 #include "step_log.hpp"
 #include "teleop/can/candump_log.hpp"
 #include "teleop/can/in_process_can_bus.hpp"

@@ -1,4 +1,4 @@
-#include "run_summary.hpp"
+#include "teleop/slave/run_summary.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -13,7 +13,7 @@
 #include <string>
 #include <thread>
 
-#include "run_summary.hpp"
+#include "teleop/slave/run_summary.hpp"
 #include "teleop/core/output_file.hpp"
 #include "teleop/core/spsc_queue.hpp"
 #include "teleop/slave/slave_controller.hpp"

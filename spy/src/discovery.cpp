@@ -1,4 +1,4 @@
-#include "discovery.hpp"
+#include "teleop/spy/discovery.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/rtps/builtin/data/ParticipantProxyData.h>

@@ -24,10 +24,10 @@
 #include <type_traits>
 #include <vector>
 
-#include "discovery.hpp"
-#include "message_json.hpp"
-#include "recorder.hpp"
-#include "stream_stats.hpp"
+#include "teleop/spy/discovery.hpp"
+#include "teleop/spy/message_json.hpp"
+#include "teleop/spy/recorder.hpp"
+#include "teleop/spy/stream_stats.hpp"
 #include "teleop/core/output_file.hpp"
 #include "teleop/core/run_until.hpp"
 #include "teleop/dds/cli_options.hpp"

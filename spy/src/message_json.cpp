@@ -1,4 +1,4 @@
-#include "message_json.hpp"
+#include "teleop/spy/message_json.hpp"
 
 #include <sstream>
 

@@ -1,4 +1,4 @@
-#include "recorder.hpp"
+#include "teleop/spy/recorder.hpp"
 
 #include <pthread.h>
 

@@ -8,7 +8,7 @@
 #include <optional>
 #include <thread>
 
-#include "recorder.hpp"
+#include "teleop/spy/recorder.hpp"
 #include "teleop/mcap/reader.hpp"
 
 namespace teleop::spy {

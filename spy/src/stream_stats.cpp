@@ -1,4 +1,4 @@
-#include "stream_stats.hpp"
+#include "teleop/spy/stream_stats.hpp"
 
 #include <algorithm>
 #include <cmath>

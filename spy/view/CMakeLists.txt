@@ -7,10 +7,12 @@ add_library(teleop_view_lib STATIC
   src/foxglove_protocol.cpp
   src/foxglove_server.cpp
   src/json_schema.cpp)
+add_library(teleop::view_lib ALIAS teleop_view_lib)
 # websocketpp 0.8.2's headers are C++17 (C++20 forbids their template-id constructors); the
 # library keeps them inside its .cpp files and builds as C++17.
-set_target_properties(teleop_view_lib PROPERTIES CXX_STANDARD 17)
-target_include_directories(teleop_view_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_features(teleop_view_lib PRIVATE cxx_std_17)
+target_include_directories(teleop_view_lib PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_definitions(teleop_view_lib PRIVATE ASIO_STANDALONE)
 target_link_libraries(teleop_view_lib
   PUBLIC nlohmann_json::nlohmann_json
@@ -19,7 +21,10 @@ teleop_set_warnings(teleop_view_lib)
 
 # The platform for Foxglove's 3D panel (C++23 like the rest: it reads the message structs).
 add_library(teleop_view_scene_lib STATIC src/platform_scene.cpp)
-target_include_directories(teleop_view_scene_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+add_library(teleop::view_scene_lib ALIAS teleop_view_scene_lib)
+target_include_directories(teleop_view_scene_lib PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_compile_features(teleop_view_scene_lib PUBLIC cxx_std_23)
 target_link_libraries(teleop_view_scene_lib
   PUBLIC teleop::kinematics teleop::messages nlohmann_json::nlohmann_json)
 teleop_set_warnings(teleop_view_scene_lib)
@@ -31,8 +36,8 @@ add_executable(teleop-view src/main.cpp)
 target_compile_definitions(teleop-view PRIVATE
   TELEOP_VIEW_INSTALLED_WEB_DIR="${TELEOP_VIEW_INSTALLED_WEB_DIR}"
   TELEOP_VIEW_BIN_TO_WEB_DIR="${TELEOP_VIEW_BIN_TO_WEB_DIR}")
-target_link_libraries(teleop-view PRIVATE teleop_view_lib teleop_view_scene_lib teleop_spy_lib teleop::master_lib
-  teleop::core teleop::dds teleop::dds_cli Threads::Threads)
+target_link_libraries(teleop-view PRIVATE teleop::view_lib teleop::view_scene_lib teleop::spy_lib
+  teleop::master_controller teleop::core teleop::dds teleop::dds_cli Threads::Threads)
 teleop_set_warnings(teleop-view)
 install(TARGETS teleop-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT master)
 

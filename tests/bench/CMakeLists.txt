@@ -1,28 +1,27 @@
 # Benchmarks: one executable per topic.
-teleop_add_benchmark(dds_bench SOURCES dds_bench.cpp LIBS teleop::dds teleop::idl fastrtps Threads::Threads)
+teleop_add_benchmark(dds_bench SOURCES dds_bench.cpp
+  LIBS teleop::dds teleop::dds_wire teleop::idl fastrtps Threads::Threads)
 teleop_add_benchmark(kinematics_bench SOURCES kinematics_bench.cpp LIBS teleop::kinematics
   teleop::test_thesis_platform teleop::test_allocation_counter)
-teleop_add_benchmark(dynamics_bench SOURCES dynamics_bench.cpp LIBS teleop::dynamics teleop::master_lib
+teleop_add_benchmark(dynamics_bench SOURCES dynamics_bench.cpp LIBS teleop::dynamics teleop::master_controller
   teleop::test_allocation_counter)
-teleop_add_benchmark(platform_bench SOURCES platform_bench.cpp LIBS teleop::master_lib)
+teleop_add_benchmark(platform_bench SOURCES platform_bench.cpp LIBS teleop::master_controller)
 target_compile_definitions(platform_bench PRIVATE
   TELEOP_DEFAULT_PLATFORM_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml")
 # Not a Google Benchmark: runs the real 1 kHz loop for a while and prints its timing.
 add_executable(platform_loop_bench platform_loop_bench.cpp)
-target_link_libraries(platform_loop_bench PRIVATE teleop::master_lib)
+target_link_libraries(platform_loop_bench PRIVATE teleop::master_controller)
 target_compile_definitions(platform_loop_bench PRIVATE
   TELEOP_DEFAULT_PLATFORM_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml")
 teleop_set_warnings(platform_loop_bench)
 # Not a Google Benchmark: the end-to-end latencies (operator input -> CAN frame, IMU
 # frame -> platform pose setpoint) next to a bare Fast DDS ping-pong, in two processes (it
-# starts itself again as the vehicle side). The slave's real DDS link and the master's drive
-# loop are compiled in from their folders.
-add_executable(e2e_latency_bench e2e_latency_bench.cpp ${PROJECT_SOURCE_DIR}/slave/src/dds_link.cpp)
-target_include_directories(e2e_latency_bench PRIVATE
-  ${PROJECT_SOURCE_DIR}/slave/src ${PROJECT_SOURCE_DIR}/master/src ${PROJECT_SOURCE_DIR}/tests/dds)
-target_link_libraries(e2e_latency_bench PRIVATE teleop::master_lib teleop::cueing
+# starts itself again as the vehicle side), with the slave's real DDS link and the master's
+# drive loop.
+add_executable(e2e_latency_bench e2e_latency_bench.cpp)
+target_link_libraries(e2e_latency_bench PRIVATE teleop::master_lib teleop::slave_dds
   teleop::slave_lib teleop::vehicle_sim teleop::vehicle teleop::can teleop::core teleop::dds
-  teleop::idl fastrtps Threads::Threads)
+  teleop::idl teleop::test_process fastrtps Threads::Threads)
 target_compile_definitions(e2e_latency_bench PRIVATE
   TELEOP_E2E_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/e2e_latency_scenario.yaml")
 teleop_set_warnings(e2e_latency_bench)
@@ -36,8 +35,8 @@ endif()
 # Not a Google Benchmark: the cost of DDS Security (one-way latency off / sign-only /
 # encrypted, discovery time), with site PKIs made by deploy/security/teleop-pki.sh.
 add_executable(security_bench security_bench.cpp)
-target_include_directories(security_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/dds)
-target_link_libraries(security_bench PRIVATE teleop::dds fastrtps Threads::Threads)
+target_link_libraries(security_bench PRIVATE teleop::dds teleop::test_process fastrtps
+  Threads::Threads)
 target_compile_definitions(security_bench PRIVATE
   TELEOP_PKI_TOOL="${PROJECT_SOURCE_DIR}/deploy/security/teleop-pki.sh")
 teleop_set_warnings(security_bench)

@@ -37,7 +37,7 @@
 #include <thread>
 #include <vector>
 
-#include "../../common/dds/src/wire.hpp"  // private: only to fill the bare sample alike
+#include "teleop/dds/wire.hpp"
 #include "bare_dds.hpp"
 #include "../dds/sample_messages.hpp"
 #include "teleop/dds/participant.hpp"

@@ -91,8 +91,8 @@
 #include <vector>
 
 #include "bare_dds.hpp"
-#include "dds_link.hpp"
-#include "drive_loop.hpp"
+#include "teleop/slave/dds_link.hpp"
+#include "teleop/master/drive_loop.hpp"
 #include "teleop/master/platform_rig.hpp"
 #include "subprocess.hpp"
 #include "teleop/can/in_process_can_bus.hpp"

@@ -2,6 +2,8 @@
 
 # Spawning and killing helper processes, shared with tests/spy.
 add_library(teleop_test_process INTERFACE)
+add_library(teleop::test_process ALIAS teleop_test_process)
+target_compile_features(teleop_test_process INTERFACE cxx_std_23)
 target_include_directories(teleop_test_process INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_executable(teleop_dds_test_publisher test_publisher.cpp)
@@ -30,6 +32,7 @@ teleop_add_gtest(dds_health_publisher_test SOURCES health_publisher_test.cpp
 teleop_add_gtest(dds_security_test ONE_CASE_AT_A_TIME SOURCES security_test.cpp LIBS teleop::dds)
 target_compile_definitions(dds_security_test PRIVATE
   TELEOP_PKI_TOOL="${PROJECT_SOURCE_DIR}/deploy/security/teleop-pki.sh")
-# Field by field, the wire -> message checks (the private conversions, without DDS).
-teleop_add_gtest(dds_wire_validation_test SOURCES wire_validation_test.cpp LIBS teleop::dds teleop::idl fastrtps fastcdr)
+# Field by field, the wire -> message checks (teleop::dds_wire's conversions, without DDS).
+teleop_add_gtest(dds_wire_validation_test SOURCES wire_validation_test.cpp
+  LIBS teleop::dds teleop::dds_wire)
 teleop_add_gtest(dds_thread_priority_test ONE_CASE_AT_A_TIME SOURCES thread_priority_test.cpp LIBS teleop::dds)

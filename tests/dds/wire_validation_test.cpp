@@ -13,7 +13,7 @@
 
 #include <gtest/gtest.h>
 
-#include "../../common/dds/src/wire.hpp"  // private: the conversions under test
+#include "teleop/dds/wire.hpp"
 #include "sample_messages.hpp"
 #include "teleop/dds/serialized.hpp"
 

@@ -15,6 +15,7 @@ function(teleop_add_fuzzer name)
   set(target fuzz_${name})
   add_executable(${target} ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE ${ARG_LIBS})
+  target_compile_features(${target} PRIVATE cxx_std_23)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   teleop_set_warnings(${target})
@@ -34,29 +35,21 @@ function(teleop_add_fuzzer name)
   set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT ${limit})
 endfunction()
 
-# The master's JSON Lines commands and the platform configuration they read, from the
-# master's own sources (the whole master library would pull in DDS and the drive loop).
-add_library(teleop_fuzz_master_commands STATIC
-  ${PROJECT_SOURCE_DIR}/master/src/json_lines.cpp
-  ${PROJECT_SOURCE_DIR}/master/src/kinematics_commands.cpp
-  ${PROJECT_SOURCE_DIR}/master/src/dynamics_command.cpp
-  ${PROJECT_SOURCE_DIR}/master/src/dynamics_model.cpp
-  ${PROJECT_SOURCE_DIR}/master/src/platform_config.cpp)
-target_include_directories(teleop_fuzz_master_commands PUBLIC
-  ${PROJECT_SOURCE_DIR}/master/src ${PROJECT_SOURCE_DIR}/master/include)
-target_link_libraries(teleop_fuzz_master_commands
-  PUBLIC teleop::core teleop::kinematics teleop::dynamics teleop::control
-         nlohmann_json::nlohmann_json)
-teleop_set_warnings(teleop_fuzz_master_commands)
-target_compile_definitions(teleop_fuzz_master_commands PUBLIC
+# The master's JSON Lines commands and the platform configuration they read (no DDS, no drive
+# loop), with the path of the configuration the commands start from.
+add_library(teleop_fuzz_master_commands INTERFACE)
+add_library(teleop::fuzz_master_commands ALIAS teleop_fuzz_master_commands)
+target_compile_features(teleop_fuzz_master_commands INTERFACE cxx_std_23)
+target_link_libraries(teleop_fuzz_master_commands INTERFACE teleop::master_commands)
+target_compile_definitions(teleop_fuzz_master_commands INTERFACE
   TELEOP_FUZZ_PLATFORM_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml")
 
-teleop_add_fuzzer(ik SOURCES ik_fuzzer.cpp LIBS teleop_fuzz_master_commands)
-teleop_add_fuzzer(fk SOURCES fk_fuzzer.cpp LIBS teleop_fuzz_master_commands)
-teleop_add_fuzzer(dynamics SOURCES dynamics_fuzzer.cpp LIBS teleop_fuzz_master_commands)
+teleop_add_fuzzer(ik SOURCES ik_fuzzer.cpp LIBS teleop::fuzz_master_commands)
+teleop_add_fuzzer(fk SOURCES fk_fuzzer.cpp LIBS teleop::fuzz_master_commands)
+teleop_add_fuzzer(dynamics SOURCES dynamics_fuzzer.cpp LIBS teleop::fuzz_master_commands)
 
 teleop_add_fuzzer(platform_config SOURCES platform_config_fuzzer.cpp
-  LIBS teleop_fuzz_master_commands)
+  LIBS teleop::fuzz_master_commands)
 teleop_add_fuzzer(slave_config SOURCES slave_config_fuzzer.cpp LIBS teleop::slave_lib teleop::core)
 teleop_add_fuzzer(vehicle_config SOURCES vehicle_config_fuzzer.cpp LIBS teleop::vehicle)
 teleop_add_fuzzer(scenario SOURCES scenario_fuzzer.cpp LIBS teleop::vehicle)
@@ -66,23 +59,23 @@ add_library(teleop_fuzz_operator_input STATIC
   ${PROJECT_SOURCE_DIR}/master/hw/src/operator_input.cpp)
 target_include_directories(teleop_fuzz_operator_input PUBLIC ${PROJECT_SOURCE_DIR}/master/hw/include)
 target_link_libraries(teleop_fuzz_operator_input PUBLIC teleop::core teleop::messages)
+add_library(teleop::fuzz_operator_input ALIAS teleop_fuzz_operator_input)
+target_compile_features(teleop_fuzz_operator_input PUBLIC cxx_std_23)
 teleop_set_warnings(teleop_fuzz_operator_input)
 
 teleop_add_fuzzer(operator_config SOURCES operator_config_fuzzer.cpp
-  LIBS teleop_fuzz_operator_input)
+  LIBS teleop::fuzz_operator_input)
 
 teleop_add_fuzzer(dds_profiles SOURCES dds_profiles_fuzzer.cpp LIBS fastrtps)
-# The wire conversions are private to common/dds (src/wire.hpp).
+# The wire conversions of the DDS adapter (teleop::dds_wire).
 teleop_add_fuzzer(dds_samples SOURCES dds_samples_fuzzer.cpp
-  LIBS teleop::dds teleop::idl teleop::core fastrtps fastcdr)
-target_include_directories(fuzz_dds_samples PRIVATE ${PROJECT_SOURCE_DIR}/common/dds/src)
+  LIBS teleop::dds teleop::dds_wire teleop::core)
 
 teleop_add_fuzzer(can_protocol SOURCES can_protocol_fuzzer.cpp LIBS teleop::can teleop::core)
-teleop_add_fuzzer(evdev_input SOURCES evdev_input_fuzzer.cpp LIBS teleop_fuzz_operator_input)
+teleop_add_fuzzer(evdev_input SOURCES evdev_input_fuzzer.cpp LIBS teleop::fuzz_operator_input)
 
 # The generated wire types are C++11 (fastddsgen). In C++20 mode clang 14 finds Fast CDR's
 # endianness comparisons ambiguous with Fast DDS's templated enum operator==, which g++
-# accepts; the generated sources are compiled as C++17 here, without the C++20 concepts
-# level that cmake/TeleopFuzz.cmake claims for std::expected.
-set_target_properties(teleop_idl PROPERTIES CXX_STANDARD 17)
+# accepts; the generated sources are C++17 (idl/CMakeLists.txt), and here without the C++20
+# concepts level that cmake/TeleopFuzz.cmake claims for std::expected.
 target_compile_options(teleop_idl PRIVATE -U__cpp_concepts)

@@ -1,6 +1,6 @@
 // The DDS receive path of every topic (common/dds): serialized CDR as another vendor's writer
 // may send it -> the generated wire type -> the domain message with its range checks
-// (src/wire.hpp), and the recorder's DescribeSerialized. Byte 0 picks the topic (TopicId,
+// (teleop/dds/wire.hpp), and the recorder's DescribeSerialized. Byte 0 picks the topic (TopicId,
 // mod 6); the rest is the sample: the 4-byte encapsulation header, then the CDR body.
 // Checked: DescribeSerialized accepts exactly the samples that decode; a sample judged valid
 // stays valid through a conversion back to the wire, serialization and a second reception.
@@ -16,7 +16,7 @@
 #include "teleop/core/demand.hpp"
 #include "teleop/dds/serialized.hpp"
 #include "teleop/dds/topics.hpp"
-#include "wire.hpp"
+#include "teleop/dds/wire.hpp"
 
 namespace {
 

@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "dynamics_command.hpp"
+#include "teleop/master/dynamics_command.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

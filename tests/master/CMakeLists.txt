@@ -1,5 +1,5 @@
 teleop_add_gtest(master_config_tests SOURCES platform_config_test.cpp platform_hardware_test.cpp
-  LIBS teleop::master_lib teleop::test_thesis_platform)
+  LIBS teleop::master_controller teleop::test_thesis_platform)
 target_compile_definitions(master_config_tests PRIVATE
   TELEOP_DEFAULT_PLATFORM_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml"
   TELEOP_DEFAULT_HARDWARE_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/hardware.yaml")
@@ -11,22 +11,21 @@ target_compile_definitions(master_cli_tests PRIVATE
 add_dependencies(master_cli_tests teleop-master)
 
 teleop_add_gtest(dynamics_cli_tests SOURCES dynamics_cli_test.cpp
-  LIBS teleop::master_lib nlohmann_json::nlohmann_json)
-target_include_directories(dynamics_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/master/src)
+  LIBS teleop::master_commands nlohmann_json::nlohmann_json)
 target_compile_definitions(dynamics_cli_tests PRIVATE
   TELEOP_TEST_PLATFORM_YAML="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml"
   TELEOP_MASTER_BINARY="$<TARGET_FILE:teleop-master>")
 add_dependencies(dynamics_cli_tests teleop-master)
 
 teleop_add_gtest(master_platform_tests SOURCES platform_acceptance_test.cpp
-  LIBS teleop::master_lib teleop::test_scratch_dir)
+  LIBS teleop::master_controller teleop::test_scratch_dir)
 target_compile_definitions(master_platform_tests PRIVATE
   TELEOP_DEFAULT_PLATFORM_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml")
 
 teleop_add_gtest(master_controller_tests
   SOURCES platform_controller_test.cpp platform_controller_kinematics_test.cpp
           platform_safety_test.cpp
-  LIBS teleop::master_lib teleop::test_allocation_counter)
+  LIBS teleop::master_controller teleop::test_allocation_counter)
 target_compile_definitions(master_controller_tests PRIVATE
   TELEOP_DEFAULT_PLATFORM_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml"
   TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -41,16 +40,13 @@ target_compile_definitions(master_operator_input_tests PRIVATE
 # DDS on the loopback profile, one domain per case: 176-182, 211-213, 226, 40-42, 62 and 75.
 teleop_add_gtest(master_drive_tests SOURCES drive_test.cpp drive_platform_word_test.cpp
   LIBS teleop::master_lib teleop::dds teleop_test_process nlohmann_json::nlohmann_json)
-target_include_directories(master_drive_tests PRIVATE ${PROJECT_SOURCE_DIR}/master/src)
 target_compile_definitions(master_drive_tests PRIVATE
   TELEOP_DEFAULT_PLATFORM_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml"
   TELEOP_MASTER_BINARY="$<TARGET_FILE:teleop-master>")
 add_dependencies(master_drive_tests teleop-master teleop_dds_test_publisher)
 teleop_add_gtest(master_drive_loop_tests
   SOURCES drive_loop_test.cpp drive_record_test.cpp drive_end_test.cpp drive_supervisor_test.cpp
-  LIBS teleop::master_lib teleop::cueing teleop::test_allocation_counter
-       nlohmann_json::nlohmann_json)
-target_include_directories(master_drive_loop_tests PRIVATE ${PROJECT_SOURCE_DIR}/master/src)
+  LIBS teleop::master_lib teleop::test_allocation_counter nlohmann_json::nlohmann_json)
 target_compile_definitions(master_drive_loop_tests PRIVATE
   TELEOP_DEFAULT_PLATFORM_CONFIG="${PROJECT_SOURCE_DIR}/deploy/config/platform.yaml")
 
@@ -66,7 +62,6 @@ teleop_add_gtest(master_canopen_drives_tests
 teleop_add_gtest(master_estop_tests
   SOURCES operator_stop_test.cpp vehicle_watch_test.cpp control_channel_test.cpp
   LIBS teleop::master_lib)
-target_include_directories(master_estop_tests PRIVATE ${PROJECT_SOURCE_DIR}/master/src)
 
 # teleop-estop as a process: its buttons (a FIFO for the evdev node) and its word on the
 # topic. DDS on the loopback profile, domain 183.

@@ -12,7 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "control_channel.hpp"
+#include "teleop/master/control_channel.hpp"
 
 namespace teleop::master {
 namespace {

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "drive_supervisor.hpp"
+#include "teleop/master/drive_supervisor.hpp"
 
 namespace teleop::master {
 namespace {

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"
-#include "drive_loop.hpp"
+#include "teleop/master/drive_loop.hpp"
 #include "teleop/master/hw/simulated_platform.hpp"
 #include "teleop/master/platform_config.hpp"
 #include "teleop/master/platform_setup.hpp"

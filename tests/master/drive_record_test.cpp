@@ -20,7 +20,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "drive_record.hpp"
+#include "teleop/master/drive_record.hpp"
 #include "teleop/master/platform_config.hpp"
 
 namespace teleop::master {

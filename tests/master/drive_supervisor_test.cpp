@@ -3,7 +3,7 @@
 // operator, decides the end, asks to park and ends the drive as the rules say, and the exit
 // status follows (DriveEndDue's rules themselves: drive_end_test.cpp).
 
-#include "drive_supervisor.hpp"
+#include "teleop/master/drive_supervisor.hpp"
 
 #include <algorithm>
 #include <cstdint>

@@ -24,7 +24,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "drive_command.hpp"
+#include "teleop/master/drive_command.hpp"
 #include "drive_process_support.hpp"
 #include "fake_input_device.hpp"
 #include "sample_messages.hpp"

@@ -20,8 +20,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "analyze_command.hpp"
-#include "dynamics_command.hpp"
+#include "teleop/master/analyze_command.hpp"
+#include "teleop/master/dynamics_command.hpp"
 #include "teleop/dynamics/inverse_dynamics.hpp"
 #include "teleop/kinematics/inverse_kinematics.hpp"
 #include "teleop/master/dynamics_model.hpp"

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "operator_stop.hpp"
+#include "teleop/master/operator_stop.hpp"
 
 namespace teleop::master {
 namespace {

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "vehicle_watch.hpp"
+#include "teleop/master/vehicle_watch.hpp"
 
 namespace teleop::master {
 namespace {

@@ -3,13 +3,13 @@ teleop_add_gtest(spy_test ONE_CASE_AT_A_TIME SOURCES spy_test.cpp
   LIBS teleop::dds teleop_test_process nlohmann_json::nlohmann_json)
 add_dependencies(spy_test teleop-spy teleop_dds_test_publisher)
 
-teleop_add_gtest(spy_stream_stats_test SOURCES stream_stats_test.cpp LIBS teleop_spy_lib)
+teleop_add_gtest(spy_stream_stats_test SOURCES stream_stats_test.cpp LIBS teleop::spy_lib)
 
 teleop_add_gtest(spy_record_replay_test ONE_CASE_AT_A_TIME SOURCES record_replay_test.cpp
   LIBS teleop::mcap teleop_test_process teleop::test_scratch_dir)
 add_dependencies(spy_record_replay_test teleop-spy teleop_dds_test_publisher)
 teleop_add_gtest(spy_recording_test SOURCES recording_test.cpp
-  LIBS teleop_spy_lib teleop::mcap teleop::idl teleop::test_scratch_dir)
+  LIBS teleop::spy_lib teleop::mcap teleop::idl teleop::test_scratch_dir)
 
 add_test(NAME spy.replay_drives_master
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/replay_drives_master_test.sh" "${PROJECT_BINARY_DIR}"

@@ -10,7 +10,7 @@
 #include <string>
 #include <system_error>
 
-#include "recorder.hpp"
+#include "teleop/spy/recorder.hpp"
 #include "scratch_dir.hpp"
 #include "teleop/idl/idl_text.hpp"
 #include "teleop/mcap/reader.hpp"

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "stream_stats.hpp"
+#include "teleop/spy/stream_stats.hpp"
 
 namespace teleop::spy {
 namespace {

@@ -14,7 +14,7 @@
 #include "participant_impl.hpp"
 #include "register_types.hpp"
 #include "teleop/core/spsc_queue.hpp"
-#include "wire.hpp"
+#include "teleop/dds/wire.hpp"
 
 namespace teleop::dds {
 

@@ -19,7 +19,7 @@
 #include "participant_impl.hpp"
 #include "register_types.hpp"
 #include "teleop/dds/clock.hpp"
-#include "wire.hpp"
+#include "teleop/dds/wire.hpp"
 
 namespace teleop::dds {
 

@@ -1,4 +1,4 @@
-#include "foxglove_protocol.hpp"
+#include "teleop/view/foxglove_protocol.hpp"
 
 #include <limits>
 

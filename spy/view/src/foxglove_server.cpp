@@ -1,4 +1,4 @@
-#include "foxglove_server.hpp"
+#include "teleop/view/foxglove_server.hpp"
 
 #include <algorithm>
 #include <atomic>

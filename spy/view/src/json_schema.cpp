@@ -1,4 +1,4 @@
-#include "json_schema.hpp"
+#include "teleop/view/json_schema.hpp"
 
 namespace teleop::view {
 

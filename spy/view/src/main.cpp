@@ -18,12 +18,12 @@
 #include <type_traits>
 #include <vector>
 
-#include "discovery.hpp"
-#include "foxglove_server.hpp"
-#include "json_schema.hpp"
-#include "message_json.hpp"
-#include "platform_scene.hpp"
-#include "stream_stats.hpp"
+#include "teleop/spy/discovery.hpp"
+#include "teleop/view/foxglove_server.hpp"
+#include "teleop/view/json_schema.hpp"
+#include "teleop/spy/message_json.hpp"
+#include "teleop/view/platform_scene.hpp"
+#include "teleop/spy/stream_stats.hpp"
 #include "teleop/dds/cli_options.hpp"
 #include "teleop/core/default_paths.hpp"
 #include "teleop/dds/participant.hpp"

@@ -1,4 +1,4 @@
-#include "platform_scene.hpp"
+#include "teleop/view/platform_scene.hpp"
 
 #include <algorithm>
 #include <cmath>

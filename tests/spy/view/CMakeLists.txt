@@ -1,9 +1,9 @@
 # teleop-view: the protocol units alone (GoogleTest), then the server against real publishers
 # with Node tests on @foxglove/ws-protocol and headless Chromium (view_test.sh).
 teleop_add_gtest(view_protocol_test SOURCES foxglove_protocol_test.cpp json_schema_test.cpp
-  LIBS teleop_view_lib)
+  LIBS teleop::view_lib)
 teleop_add_gtest(view_platform_scene_test SOURCES platform_scene_test.cpp
-  LIBS teleop_view_scene_lib)
+  LIBS teleop::view_scene_lib)
 
 add_test(NAME view.protocol
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh protocol ${PROJECT_SOURCE_DIR}

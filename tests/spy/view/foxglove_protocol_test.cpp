@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "foxglove_protocol.hpp"
+#include "teleop/view/foxglove_protocol.hpp"
 
 namespace teleop::view {
 namespace {

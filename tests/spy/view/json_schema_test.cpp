@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "json_schema.hpp"
+#include "teleop/view/json_schema.hpp"
 
 namespace teleop::view {
 namespace {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "platform_scene.hpp"
+#include "teleop/view/platform_scene.hpp"
 
 namespace teleop::view {
 namespace {

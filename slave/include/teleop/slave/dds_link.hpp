@@ -14,7 +14,7 @@
 #include <string>
 #include <thread>
 
-#include "run_summary.hpp"
+#include "teleop/slave/run_summary.hpp"
 #include "teleop/core/latest_value.hpp"
 #include "teleop/core/spsc_queue.hpp"
 #include "teleop/core/wakeup.hpp"

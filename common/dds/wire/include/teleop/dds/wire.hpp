@@ -1,6 +1,9 @@
 #pragma once
-// Private: per message, its wire type, the conversions both ways and the range checks.
-// Conversions are the only place that knows both representations.
+// Per message, its wire type, the conversions both ways and the range checks.
+// Conversions are the only place that knows both representations. The DDS adapter's own
+// header (target teleop::dds_wire): unlike teleop/dds's other headers it includes the generated
+// wire types and Fast DDS, so only the adapter and the tests and benchmarks of the conversions
+// include it.
 
 #include <fastcdr/exceptions/Exception.h>
 #include <fastrtps/rtps/common/SerializedPayload.h>

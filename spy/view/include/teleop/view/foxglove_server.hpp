@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "foxglove_protocol.hpp"
+#include "teleop/view/foxglove_protocol.hpp"
 
 namespace teleop::view {
 

@@ -23,8 +23,8 @@
 #include <ostream>
 #include <string>
 
-#include "drive_command.hpp"
-#include "drive_loop.hpp"
+#include "teleop/master/drive_command.hpp"
+#include "teleop/master/drive_loop.hpp"
 #include "teleop/core/output_file.hpp"
 #include "teleop/master/platform_config.hpp"
 #include "teleop/messages/driver_controls.hpp"

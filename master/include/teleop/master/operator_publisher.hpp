@@ -17,9 +17,9 @@
 #include <optional>
 #include <string>
 
-#include "control_channel.hpp"
-#include "estop_publisher.hpp"
-#include "operator_stop.hpp"
+#include "teleop/master/control_channel.hpp"
+#include "teleop/master/estop_publisher.hpp"
+#include "teleop/master/operator_stop.hpp"
 #include "teleop/core/latest_value.hpp"
 #include "teleop/core/periodic_loop.hpp"
 #include "teleop/dds/participant.hpp"

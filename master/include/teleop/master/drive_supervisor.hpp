@@ -11,9 +11,9 @@
 #include <cstdint>
 #include <optional>
 
-#include "drive_command.hpp"
+#include "teleop/master/drive_command.hpp"
 #include "teleop/master/platform_controller.hpp"
-#include "vehicle_watch.hpp"
+#include "teleop/master/vehicle_watch.hpp"
 
 namespace teleop::master {
 

@@ -19,7 +19,7 @@
 #include <limits>
 #include <vector>
 
-#include "drive_command.hpp"
+#include "teleop/master/drive_command.hpp"
 #include "teleop/core/latest_value.hpp"
 #include "teleop/cueing/washout.hpp"
 #include "teleop/master/hw/leg_drives.hpp"

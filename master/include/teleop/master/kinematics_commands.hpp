@@ -3,7 +3,7 @@
 
 #include <iosfwd>
 
-#include "json_lines.hpp"
+#include "teleop/master/json_lines.hpp"
 #include "teleop/master/platform_config.hpp"
 
 namespace teleop::master {

@@ -55,7 +55,7 @@
 #include "teleop/master/platform_config.hpp"
 #include "teleop/master/platform_controller.hpp"
 #include "teleop/master/platform_hardware.hpp"
-#include "vehicle_watch.hpp"
+#include "teleop/master/vehicle_watch.hpp"
 
 namespace teleop::master {
 

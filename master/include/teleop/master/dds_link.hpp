@@ -13,9 +13,9 @@
 #include <optional>
 #include <vector>
 
-#include "drive_command.hpp"
-#include "drive_loop.hpp"
-#include "operator_publisher.hpp"
+#include "teleop/master/drive_command.hpp"
+#include "teleop/master/drive_loop.hpp"
+#include "teleop/master/operator_publisher.hpp"
 #include "teleop/core/latest_value.hpp"
 #include "teleop/core/periodic_loop.hpp"
 #include "teleop/dds/health_publisher.hpp"
@@ -24,7 +24,7 @@
 #include "teleop/dds/writer.hpp"
 #include "teleop/messages/platform_state.hpp"
 #include "teleop/messages/vehicle_state.hpp"
-#include "vehicle_watch.hpp"
+#include "teleop/master/vehicle_watch.hpp"
 
 namespace teleop::master {
 
