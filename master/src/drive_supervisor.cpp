@@ -2,29 +2,29 @@
 
 namespace teleop::master {
 
-std::optional<DriveEndReason> DriveEndDue(const DriveOptions& options,
-                                          const DriveTick& tick) noexcept {
-  const bool time_up = options.duration_s > 0.0 && tick.elapsed_s >= options.duration_s;
-  if (!tick.driving) {
-    if (tick.stop_requested) return DriveEndReason::kSignal;
+std::optional<DriveEndReason> DriveEndDue(const DriveOptions& options, bool engaged,
+                                          const SupervisorInput& input) noexcept {
+  const bool time_up = options.duration_s > 0.0 && input.elapsed_s >= options.duration_s;
+  const bool fault_ends_it = options.engage_at_start && input.faults != kFaultNone;
+  if (!engaged) {
+    if (input.stop_requested) return DriveEndReason::kSignal;
     if (time_up) return DriveEndReason::kDuration;
-    if ((tick.ends_on_fault && tick.faults != kFaultNone) ||
-        tick.pending_word_s > kDriveSettleTimeout_s) {
+    if (fault_ends_it || input.pending_word_s > kDriveSettleTimeout_s) {
       return DriveEndReason::kHomingFailed;
     }
     return std::nullopt;
   }
-  if (tick.ends_on_fault && tick.faults != kFaultNone) return DriveEndReason::kFault;
+  if (fault_ends_it) return DriveEndReason::kFault;
   // Before any vehicle state the platform waits engaged at home: a slave may start later.
   // A lost vehicle's cue washes out first (the fade takes 2 s by default), so that the
   // platform is at home when parking begins.
-  const bool washed_out = tick.cue_engagement <= 1e-9;
-  if (tick.vehicle_samples > 0 && tick.vehicle_stale_s > options.park_after_vehicle_loss_s &&
+  const bool washed_out = input.cue_engagement <= 1e-9;
+  if (input.vehicle_samples > 0 && input.vehicle_stale_s > options.park_after_vehicle_loss_s &&
       (washed_out ||
-       tick.vehicle_stale_s > options.park_after_vehicle_loss_s + kDriveSettleTimeout_s)) {
+       input.vehicle_stale_s > options.park_after_vehicle_loss_s + kDriveSettleTimeout_s)) {
     return DriveEndReason::kVehicleLost;
   }
-  if (tick.stop_requested) return DriveEndReason::kSignal;
+  if (input.stop_requested) return DriveEndReason::kSignal;
   if (time_up) return DriveEndReason::kDuration;
   return std::nullopt;
 }
@@ -46,15 +46,7 @@ SupervisorActions DriveSupervisor::Tick(const SupervisorInput& input) noexcept {
       engaged_ = true;
       actions.start_operator = true;  // the operator drives once the platform follows
     }
-    actions.end = DriveEndDue(options_, {.driving = engaged_,
-                                         .elapsed_s = input.elapsed_s,
-                                         .stop_requested = input.stop_requested,
-                                         .faults = input.faults,
-                                         .vehicle_samples = input.vehicle_samples,
-                                         .vehicle_stale_s = input.vehicle_stale_s,
-                                         .cue_engagement = input.cue_engagement,
-                                         .pending_word_s = input.pending_word_s,
-                                         .ends_on_fault = options_.engage_at_start});
+    actions.end = DriveEndDue(options_, engaged_, input);
     if (actions.end) {
       end_reason_ = *actions.end;
       phase_ = Phase::kParking;

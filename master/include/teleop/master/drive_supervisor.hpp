@@ -17,47 +17,36 @@
 
 namespace teleop::master {
 
-/// What the supervisor knows at one tick, for DriveEndDue.
-struct DriveTick {
-  bool driving = false;  ///< engaged since homing (false: still homing)
-  double elapsed_s = 0.0;  ///< since the drive started (s)
-  bool stop_requested = false;  ///< SIGINT, SIGTERM or the caller
+/// One tick's input: the loop's newest snapshot (the fields the supervisor judges), the time
+/// and the requests.
+struct SupervisorInput {
+  double elapsed_s = 0.0;        ///< since the drive started (s, monotonic)
+  bool stop_requested = false;   ///< SIGINT, SIGTERM or the caller
+  std::uint64_t cycle = 0;       ///< LoopSnapshot::cycle
+  PlatformMode mode = PlatformMode::kOff;
   std::uint32_t faults = kFaultNone;  ///< latched in the controller
   std::uint64_t vehicle_samples = 0;  ///< vehicle states the loop has taken
   double vehicle_stale_s = 0.0;  ///< LoopSnapshot::vehicle_stale_s
-  double cue_engagement = 0.0;  ///< LoopSnapshot::cue_engagement (0: washed out to home)
+  double cue_engagement = 0.0;   ///< LoopSnapshot::cue_engagement (0: washed out to home)
   /// Since the operator's last word to home or engage, while it is not done yet (s);
-  /// negative when no such word waits.
+  /// negative when no such word waits (PlatformWord::PendingSeconds, after this tick's
+  /// Observe).
   double pending_word_s = -1.0;
-  /// A latched fault ends the drive (with --engage); false: it waits parked for the operator.
-  bool ends_on_fault = true;
 };
 
-/// The supervisor's rule for ending a drive, checked at every tick; nullopt: go on. The first
-/// that holds wins. Before the first engage: a stop request -> kSignal, the duration ->
-/// kDuration, a latched fault (when `ends_on_fault`) or a word to home or engage still not
-/// done after kDriveSettleTimeout_s -> kHomingFailed. Once engaged: a latched fault (when
-/// `ends_on_fault`) -> kFault; a vehicle seen once and not fresh for longer than
+/// The supervisor's rule for ending a drive, checked at every tick; nullopt: go on. `engaged`:
+/// the platform has engaged since homing (false: still homing). A latched fault ends the drive
+/// only with `options.engage_at_start` (--engage); without it the platform waits parked for the
+/// operator. The first rule that holds wins. Before the first engage: a stop request ->
+/// kSignal, the duration -> kDuration, a latched fault (with --engage) or a word to home or
+/// engage still not done after kDriveSettleTimeout_s -> kHomingFailed. Once engaged: a latched
+/// fault (with --engage) -> kFault; a vehicle seen once and not fresh for longer than
 /// `options.park_after_vehicle_loss_s`, once the washout has faded the cue out to home (or,
 /// should it not, kDriveSettleTimeout_s later) -> kVehicleLost (never before the first vehicle
 /// state: the platform waits engaged at home); a stop request -> kSignal; the duration ->
 /// kDuration.
-[[nodiscard]] std::optional<DriveEndReason> DriveEndDue(const DriveOptions& options,
-                                                        const DriveTick& tick) noexcept;
-
-/// One tick's input: the loop's newest snapshot (the fields the supervisor judges), the time
-/// and the requests.
-struct SupervisorInput {
-  double elapsed_s = 0.0;        ///< since the supervisor started (s, monotonic)
-  bool stop_requested = false;   ///< SIGINT, SIGTERM or the caller
-  std::uint64_t cycle = 0;       ///< LoopSnapshot::cycle
-  PlatformMode mode = PlatformMode::kOff;
-  std::uint32_t faults = kFaultNone;
-  std::uint64_t vehicle_samples = 0;
-  double vehicle_stale_s = 0.0;
-  double cue_engagement = 0.0;
-  double pending_word_s = -1.0;  ///< PlatformWord::PendingSeconds, after this tick's Observe
-};
+[[nodiscard]] std::optional<DriveEndReason> DriveEndDue(const DriveOptions& options, bool engaged,
+                                                        const SupervisorInput& input) noexcept;
 
 /// What the wiring does after a tick, in this order.
 struct SupervisorActions {
