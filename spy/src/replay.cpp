@@ -8,8 +8,8 @@
 #include <optional>
 #include <thread>
 
-#include "recorder.hpp"
 #include "teleop/core/setup_error.hpp"
+#include "teleop/spy/recorder.hpp"
 #include "teleop/mcap/reader.hpp"
 
 namespace teleop::spy {

@@ -4,6 +4,8 @@
 # For tests that start DDS processes (here, tests/master, tests/spy): the test programs' paths,
 # the process helper, the domain allocator and this folder's sample messages.
 add_library(teleop_test_dds_programs INTERFACE)
+add_library(teleop::test_dds_programs ALIAS teleop_test_dds_programs)
+target_compile_features(teleop_test_dds_programs INTERFACE cxx_std_23)
 target_include_directories(teleop_test_dds_programs INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(teleop_test_dds_programs INTERFACE teleop::test_subprocess
   teleop::test_dds_domain)
@@ -36,7 +38,8 @@ teleop_add_gtest(dds_security_test SOURCES security_test.cpp
   LIBS teleop::dds teleop::test_dds_domain teleop::test_subprocess teleop::test_scratch_dir)
 target_compile_definitions(dds_security_test PRIVATE
   TELEOP_PKI_TOOL="${PROJECT_SOURCE_DIR}/deploy/security/teleop-pki.sh")
-# Field by field, the wire -> message checks (the private conversions, without DDS).
-teleop_add_gtest(dds_wire_validation_test SOURCES wire_validation_test.cpp LIBS teleop::dds teleop::idl fastrtps fastcdr)
+# Field by field, the wire -> message checks (teleop::dds_wire's conversions, without DDS).
+teleop_add_gtest(dds_wire_validation_test SOURCES wire_validation_test.cpp
+  LIBS teleop::dds teleop::dds_wire)
 teleop_add_gtest(dds_thread_priority_test SOURCES thread_priority_test.cpp
   LIBS teleop::dds teleop::test_dds_domain)

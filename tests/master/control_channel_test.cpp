@@ -13,7 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "scratch_dir.hpp"
-#include "control_channel.hpp"
+#include "teleop/master/control_channel.hpp"
 #include "teleop/core/unique_fd.hpp"
 #include "teleop/core/setup_error.hpp"
 

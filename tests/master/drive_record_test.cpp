@@ -20,7 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scratch_dir.hpp"
-#include "drive_record.hpp"
+#include "teleop/master/drive_record.hpp"
 #include "teleop/core/setup_error.hpp"
 #include "teleop/master/platform_config.hpp"
 

@@ -26,7 +26,7 @@
 
 #include "dds_domain.hpp"
 #include "scratch_dir.hpp"
-#include "drive_command.hpp"
+#include "teleop/master/drive_command.hpp"
 #include "drive_process_support.hpp"
 #include "fake_input_device.hpp"
 #include "sample_messages.hpp"

@@ -21,9 +21,9 @@
 #include <nlohmann/json.hpp>
 
 #include "scratch_dir.hpp"
-#include "analyze_command.hpp"
+#include "teleop/master/analyze_command.hpp"
 #include "subprocess.hpp"
-#include "dynamics_command.hpp"
+#include "teleop/master/dynamics_command.hpp"
 #include "teleop/core/setup_error.hpp"
 #include "teleop/dynamics/inverse_dynamics.hpp"
 #include "teleop/kinematics/inverse_kinematics.hpp"

@@ -10,7 +10,7 @@
 #include <string>
 #include <system_error>
 
-#include "recorder.hpp"
+#include "teleop/spy/recorder.hpp"
 #include "scratch_dir.hpp"
 #include "teleop/core/output_file.hpp"
 #include "teleop/core/setup_error.hpp"
