@@ -6,6 +6,6 @@ add_library(teleop_control
 add_library(teleop::control ALIAS teleop_control)
 target_include_directories(teleop_control PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-# Eigen is PUBLIC: motion_limiter.hpp takes and returns Eigen vectors.
-target_link_libraries(teleop_control PUBLIC Eigen3::Eigen PRIVATE teleop::core)
+# Eigen and kinematics are PUBLIC: motion_limiter.hpp takes and returns kinematics::PoseVector.
+target_link_libraries(teleop_control PUBLIC Eigen3::Eigen teleop::kinematics PRIVATE teleop::core)
 teleop_set_warnings(teleop_control)

@@ -37,10 +37,10 @@ MotionLimiterConfig ThesisEnvelope(double period_s = 0.001) {
 // Checks one output against the limits, from the output poses alone.
 class EnvelopeChecker {
  public:
-  explicit EnvelopeChecker(const MotionLimiterConfig& config, const PoseVector& start)
+  explicit EnvelopeChecker(const MotionLimiterConfig& config, const kinematics::PoseVector& start)
       : config_(config), previous_pose_(start) {}
 
-  void Check(const PoseVector& pose, int cycle) {
+  void Check(const kinematics::PoseVector& pose, int cycle) {
     const double period = config_.period_s;
     for (Eigen::Index i = 0; i < 6; ++i) {
       const AxisLimits& limits = config_.axes[static_cast<std::size_t>(i)];
@@ -59,8 +59,8 @@ class EnvelopeChecker {
 
  private:
   MotionLimiterConfig config_;
-  PoseVector previous_pose_;
-  PoseVector previous_velocity_ = PoseVector::Zero();
+  kinematics::PoseVector previous_pose_;
+  kinematics::PoseVector previous_velocity_ = kinematics::PoseVector::Zero();
 };
 
 TEST(MotionLimiter, ThesisEnvelopeIsValid) {
@@ -105,11 +105,11 @@ TEST(MotionLimiter, SlowReachableRequestIsFollowedExactly) {
   // Within every limit: 60 mm and 10 deg amplitudes at 0.3 Hz (at most 0.11 m/s, 0.21 m/s^2,
   // 19 deg/s and 36 deg/s^2), each starting at rest.
   const double w = 2.0 * std::numbers::pi * 0.3;
-  PoseVector amplitude;
+  kinematics::PoseVector amplitude;
   amplitude << 0.06, -0.06, 0.06, 10.0 * kDeg, -10.0 * kDeg, 10.0 * kDeg;
   for (int k = 1; k <= 10000; ++k) {
     const double t = k * config.period_s;
-    const PoseVector request = config.home + amplitude * (1.0 - std::cos(w * t)) / 2.0;
+    const kinematics::PoseVector request = config.home + amplitude * (1.0 - std::cos(w * t)) / 2.0;
     const MotionLimiterStatus status = LimitMotion(config, state, request);
     ASSERT_TRUE(status.on_request) << "cycle " << k;
     ASSERT_FALSE(status.request_clamped);
@@ -120,7 +120,7 @@ TEST(MotionLimiter, SlowReachableRequestIsFollowedExactly) {
 TEST(MotionLimiter, StepArrivesWithTrapezoidalProfileAndNoOvershoot) {
   const MotionLimiterConfig config = ThesisEnvelope();
   MotionLimiterState state = MotionLimiterStartAt(config, config.home);
-  PoseVector request = config.home;
+  kinematics::PoseVector request = config.home;
   request[0] += 0.1;
   const double a = config.axes[0].acceleration;
   const double v_max = config.axes[0].velocity;
@@ -155,7 +155,7 @@ TEST(MotionLimiter, RequestBeyondTheLimitStopsOnTheLimitWithoutRunningPast) {
   for (Eigen::Index axis = 0; axis < 6; ++axis) {
     MotionLimiterState state = MotionLimiterStartAt(config, config.home);
     const double limit = config.home[axis] + config.axes[static_cast<std::size_t>(axis)].displacement;
-    PoseVector request = config.home;
+    kinematics::PoseVector request = config.home;
     request[axis] += 10.0;  // far outside
     EnvelopeChecker checker(config, state.pose);
     bool clamped = false;
@@ -182,7 +182,7 @@ TEST(MotionLimiter, SineBeyondTheEnvelopeBrakesAheadOfEachLimit) {
   double highest = config.home[2];
   double lowest = config.home[2];
   for (int k = 1; k <= 10000; ++k) {
-    PoseVector request = config.home;
+    kinematics::PoseVector request = config.home;
     request[2] += 0.4 * std::sin(2.0 * std::numbers::pi * 0.25 * k * config.period_s);
     (void)LimitMotion(config, state, request);
     checker.Check(state.pose, k);
@@ -205,9 +205,9 @@ TEST(MotionLimiter, RandomRequestsNeverLeaveTheEnvelope) {
   for (int run = 0; run < 20; ++run) {
     MotionLimiterState state = MotionLimiterStartAt(config, config.home);
     EnvelopeChecker checker(config, state.pose);
-    PoseVector step_target = config.home;
-    PoseVector amplitude;
-    PoseVector frequency_hz;
+    kinematics::PoseVector step_target = config.home;
+    kinematics::PoseVector amplitude;
+    kinematics::PoseVector frequency_hz;
     for (Eigen::Index i = 0; i < 6; ++i) {
       const double reach = config.axes[static_cast<std::size_t>(i)].displacement;
       amplitude[i] = 2.0 * reach * unit(rng);  // up to twice the envelope
@@ -217,7 +217,7 @@ TEST(MotionLimiter, RandomRequestsNeverLeaveTheEnvelope) {
     for (int k = 1; k <= 5000; ++k) {
       if (k % 500 == 0) kind = kind_of(rng);
       const double t = k * config.period_s;
-      PoseVector request = config.home;
+      kinematics::PoseVector request = config.home;
       for (Eigen::Index i = 0; i < 6; ++i) {
         const double reach = config.axes[static_cast<std::size_t>(i)].displacement;
         switch (kind) {
@@ -253,11 +253,11 @@ TEST(MotionLimiter, RandomRequestsNeverLeaveTheEnvelope) {
 TEST(MotionLimiter, NonFiniteRequestBrakesToAStopAndHolds) {
   const MotionLimiterConfig config = ThesisEnvelope();
   MotionLimiterState state = MotionLimiterStartAt(config, config.home);
-  PoseVector request = config.home;
+  kinematics::PoseVector request = config.home;
   request[1] = 0.1;
   for (int k = 0; k < 150; ++k) (void)LimitMotion(config, state, request);
   ASSERT_GT(state.velocity[1], 0.2);  // moving fast
-  PoseVector bad = request;
+  kinematics::PoseVector bad = request;
   bad[4] = kNaN;
   double previous_y = state.pose[1];
   double previous_speed = state.velocity[1];
@@ -275,7 +275,7 @@ TEST(MotionLimiter, NonFiniteRequestBrakesToAStopAndHolds) {
     previous_speed = speed;
   }
   EXPECT_EQ(state.velocity[1], 0.0);
-  const PoseVector held = state.pose;
+  const kinematics::PoseVector held = state.pose;
   (void)LimitMotion(config, state, bad);
   EXPECT_EQ(state.pose, held);
   // A finite request afterwards is followed again.
@@ -285,13 +285,13 @@ TEST(MotionLimiter, NonFiniteRequestBrakesToAStopAndHolds) {
 
 TEST(MotionLimiter, StartClampsIntoTheEnvelopeAndReplacesNonFinite) {
   const MotionLimiterConfig config = ThesisEnvelope();
-  PoseVector pose = config.home;
+  kinematics::PoseVector pose = config.home;
   pose[0] = 1.0;
   pose[3] = kNaN;
   const MotionLimiterState state = MotionLimiterStartAt(config, pose);
   EXPECT_EQ(state.pose[0], config.home[0] + config.axes[0].displacement);
   EXPECT_EQ(state.pose[3], config.home[3]);
-  EXPECT_EQ(state.velocity, PoseVector::Zero());
+  EXPECT_EQ(state.velocity, kinematics::PoseVector::Zero());
 }
 
 TEST(MotionLimiter, WorksAtOtherPeriods) {
@@ -302,7 +302,7 @@ TEST(MotionLimiter, WorksAtOtherPeriods) {
     EnvelopeChecker checker(config, state.pose);
     std::mt19937_64 rng(11);
     std::uniform_real_distribution<double> unit(-1.5, 1.5);
-    PoseVector target = config.home;
+    kinematics::PoseVector target = config.home;
     for (int k = 1; k <= 3000; ++k) {
       if (k % 97 == 0) {
         for (Eigen::Index i = 0; i < 6; ++i) {

@@ -51,9 +51,9 @@ TEST(NoAllocation, LimitMotionDoesNotAllocate) {
   for (AxisLimits& axis : config.axes) axis = {0.1, 0.3, 3.0};
   config.period_s = 0.001;
   ASSERT_EQ(MotionLimiterConfigError(config), "");
-  PoseVector request = PoseVector::Constant(0.05);
+  kinematics::PoseVector request = kinematics::PoseVector::Constant(0.05);
   const long before = teleop::testing::AllocationCount();
-  MotionLimiterState state = MotionLimiterStartAt(config, PoseVector::Zero());
+  MotionLimiterState state = MotionLimiterStartAt(config, kinematics::PoseVector::Zero());
   for (int k = 0; k < 1000; ++k) {
     request[k % 6] = -request[k % 6];
     (void)LimitMotion(config, state, request);

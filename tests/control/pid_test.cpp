@@ -33,14 +33,14 @@ struct FirstOrderPlant {
 struct SecondOrderPlant {
   double mass_kg = 1.0;
   double damping_Nspm = 0.5;
-  double load_N = -3.0;
+  double load_n = -3.0;
   double x = 0.0;
   double v = 0.0;
   void Step(double u, double dt_s) {
     constexpr int kSubsteps = 10;
     const double h = dt_s / kSubsteps;
     for (int i = 0; i < kSubsteps; ++i) {
-      v += h * (u - damping_Nspm * v + load_N) / mass_kg;
+      v += h * (u - damping_Nspm * v + load_n) / mass_kg;
       x += h * v;
     }
   }

@@ -43,11 +43,11 @@ TEST(Bump, CueThroughTheWashoutHeavesAndPitchesWithinTable2) {
   VehicleCue level;
   level.specific_force_V_mps2.z() = kG;
   for (int k = 0; k < 3000; ++k) (void)WashoutStep(washout, ws, level, true);
-  const PoseVector home = washout.config.limits.home;
+  const kinematics::PoseVector home = washout.config.limits.home;
   const BumpProfile bump;
   RideState state;
   double first_heave_sign = 0.0, first_pitch_sign = 0.0, peak_heave = 0.0, peak_pitch = 0.0;
-  PoseVector previous = home;
+  kinematics::PoseVector previous = home;
   for (int k = 0; k < 5000; ++k) {
     const CornerVector start =
         vehicle::CornerRoadHeights(config, bump, BumpSide::kBoth, kSpeed * kPeriod * k);
@@ -56,7 +56,7 @@ TEST(Bump, CueThroughTheWashoutHeavesAndPitchesWithinTable2) {
     RideStep(config, state, start, end, kPeriod);
     const WashoutOutput out =
         WashoutStep(washout, ws, CueFromRide(RideMotionAt(config, state, end)), true);
-    const PoseVector offset = out.pose_AB - home;
+    const kinematics::PoseVector offset = out.pose_AB - home;
     if (first_heave_sign == 0.0 && std::abs(offset[2]) > 1e-6) first_heave_sign = offset[2];
     if (first_pitch_sign == 0.0 && std::abs(offset[4]) > 1e-6) first_pitch_sign = offset[4];
     peak_heave = std::max(peak_heave, std::abs(offset[2]));

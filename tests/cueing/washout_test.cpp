@@ -42,7 +42,7 @@ class Recorder {
     return out;
   }
 
-  const std::vector<PoseVector>& poses() const { return poses_; }
+  const std::vector<kinematics::PoseVector>& poses() const { return poses_; }
   double max_excess() const { return max_excess_; }
 
   // Largest |finite-difference rate| of `axis` over poses [from, end).
@@ -57,7 +57,7 @@ class Recorder {
  private:
   double period() const { return washout_.config.period_s; }
 
-  void Check(const PoseVector& pose) {
+  void Check(const kinematics::PoseVector& pose) {
     const control::MotionLimiterConfig& limits = washout_.config.limits;
     ASSERT_TRUE(pose.allFinite());
     for (Eigen::Index i = 0; i < 6; ++i) {
@@ -80,7 +80,7 @@ class Recorder {
   }
 
   const Washout& washout_;
-  std::vector<PoseVector> poses_;
+  std::vector<kinematics::PoseVector> poses_;
   double max_excess_ = -1.0;
 };
 
@@ -156,7 +156,7 @@ TEST(Washout, SustainedForwardAccelerationEndsAsNoseUpTiltAndNoTranslation) {
       last_tilt = out.tilt_rad;
       peak_x = std::max(peak_x, out.pose_AB[0]);
     }
-    const PoseVector offset = recorder.poses().back() - washout.config.limits.home;
+    const kinematics::PoseVector offset = recorder.poses().back() - washout.config.limits.home;
     EXPECT_NEAR(offset[4], -std::asin(2.0 / kG), 1e-9) << "T = " << period;  // nose up
     EXPECT_NEAR(offset[3], 0.0, 1e-12);
     EXPECT_NEAR(offset[0], 0.0, 1e-6) << "T = " << period;
@@ -200,7 +200,7 @@ TEST(Washout, SustainedLeftTurnEndsAsLeftSideUpRoll) {
   Engage(recorder, state, 3.0, washout.config.period_s);
   const std::size_t onset = recorder.poses().size();
   for (int k = 0; k < 60000; ++k) recorder.Step(state, Force(0.0, 1.5), true);
-  const PoseVector offset = recorder.poses().back() - washout.config.limits.home;
+  const kinematics::PoseVector offset = recorder.poses().back() - washout.config.limits.home;
   EXPECT_NEAR(offset[3], std::asin(1.5 / kG), 1e-9);
   EXPECT_NEAR(offset[4], 0.0, 1e-12);
   EXPECT_NEAR(offset[1], 0.0, 1e-6);
@@ -220,7 +220,7 @@ TEST(Washout, RampOfAccelerationEndsAsTheExactCombinedTilt) {
     const double r = std::min(1.0, period * k / 4.0);
     recorder.Step(state, Force(2.0 * r, 1.5 * r), true);
   }
-  const PoseVector offset = recorder.poses().back() - washout.config.limits.home;
+  const kinematics::PoseVector offset = recorder.poses().back() - washout.config.limits.home;
   const double pitch = -std::asin(2.0 / kG);
   const double roll = std::asin(1.5 / (kG * std::cos(pitch)));
   EXPECT_NEAR(offset[4], pitch, 1e-9);
@@ -320,7 +320,7 @@ TEST(Washout, StaleCueReturnsSmoothlyToNeutralAndStaysThere) {
     VehicleCue manoeuvre = Force(2.0, -1.5, 0.5);
     manoeuvre.angular_rate_V_radps = Eigen::Vector3d(0.05, -0.05, 0.3);
     for (int k = 0; k < 1500; ++k) recorder.Step(state, manoeuvre, true);
-    const PoseVector home = washout.config.limits.home;
+    const kinematics::PoseVector home = washout.config.limits.home;
     ASSERT_GT((recorder.poses().back() - home).norm(), 0.03);
 
     VehicleCue lost = manoeuvre;
@@ -329,7 +329,7 @@ TEST(Washout, StaleCueReturnsSmoothlyToNeutralAndStaysThere) {
     double max_tilt_rate = 0.0;
     double max_acceleration_fraction = 0.0;  // of Table 2, worst axis
     Eigen::Vector2d last_tilt = state.tilt_rad;
-    PoseVector last_velocity = state.limiter.velocity;
+    kinematics::PoseVector last_velocity = state.limiter.velocity;
     for (int k = 0; k < 15000; ++k) {
       const WashoutOutput out = recorder.Step(state, lost, nan_instead_of_stale);
       EXPECT_FALSE(out.cue_used);

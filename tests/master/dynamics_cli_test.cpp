@@ -275,7 +275,7 @@ TEST_F(AnalyzeCommandTest, EnvelopeReachesTheTable2SpeedOnEachAxis) {
     const auto rows = ReadCsv(dir_ / (name + ".csv"), header);
     ASSERT_GT(rows.size(), 100u) << name;
     // The pose column of the axis sweeps +-D about home at up to the Table 2 speed.
-    const AxisLimits& limits = Config().envelope.axes[axis];
+    const control::AxisLimits& limits = Config().envelope.axes[axis];
     const double home = Config().home[static_cast<int>(axis)];
     double lowest = home;
     double highest = home;

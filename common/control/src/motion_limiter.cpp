@@ -55,7 +55,7 @@ double BrakingSpeed(double distance, double acceleration, double period_s) noexc
 }
 
 MotionLimiterState MotionLimiterStartAt(const MotionLimiterConfig& config,
-                                        const PoseVector& pose) noexcept {
+                                        const kinematics::PoseVector& pose) noexcept {
   MotionLimiterState state;
   for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(kPoseAxisCount); ++i) {
     const double home = config.home[i];
@@ -69,7 +69,7 @@ MotionLimiterState MotionLimiterStartAt(const MotionLimiterConfig& config,
 }
 
 MotionLimiterStatus LimitMotion(const MotionLimiterConfig& config, MotionLimiterState& state,
-                                const PoseVector& request) noexcept {
+                                const kinematics::PoseVector& request) noexcept {
   MotionLimiterStatus status;
   status.request_rejected = !request.allFinite();
   status.on_request = !status.request_rejected;

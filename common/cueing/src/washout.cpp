@@ -36,7 +36,8 @@ void TrackTilt(double target, double rate, double acceleration, double period, d
 
 }  // namespace
 
-control::MotionLimiterConfig Table2MotionLimits(double period_s, const PoseVector& home) noexcept {
+control::MotionLimiterConfig Table2MotionLimits(double period_s,
+                                                const kinematics::PoseVector& home) noexcept {
   control::MotionLimiterConfig limits;
   const double g = kStandardGravity_mps2;
   limits.axes[0] = {0.125, 0.300, 0.3 * g};
@@ -50,8 +51,8 @@ control::MotionLimiterConfig Table2MotionLimits(double period_s, const PoseVecto
   return limits;
 }
 
-PoseVector ReferenceHomePose() noexcept {
-  PoseVector home = PoseVector::Zero();
+kinematics::PoseVector ReferenceHomePose() noexcept {
+  kinematics::PoseVector home = kinematics::PoseVector::Zero();
   home[2] = 0.811586;
   return home;
 }

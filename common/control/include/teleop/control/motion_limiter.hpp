@@ -36,12 +36,11 @@
 
 #include <Eigen/Core>
 
+#include "teleop/kinematics/hexapod.hpp"
+
 namespace teleop::control {
 
-/// Pose order everywhere: [x, y, z, roll, pitch, yaw] (m, m, m, rad, rad, rad). The same type
-/// as kinematics::PoseVector, so a pose passes between the two without conversion.
-using PoseVector = Eigen::Matrix<double, 6, 1>;
-
+/// Poses are kinematics::PoseVector: [x, y, z, roll, pitch, yaw] (m, m, m, rad, rad, rad).
 inline constexpr std::size_t kPoseAxisCount = 6;
 
 /// Limits of one pose axis, symmetric about home. Field names match the master's
@@ -55,7 +54,7 @@ struct AxisLimits {
 struct MotionLimiterConfig {
   std::array<AxisLimits, kPoseAxisCount> axes{};
   /// The centre of the displacement limits (m, rad), e.g. the platform's home pose.
-  PoseVector home = PoseVector::Zero();
+  kinematics::PoseVector home = kinematics::PoseVector::Zero();
   /// The fixed cycle period T (s); the limiter must be stepped exactly once per period.
   double period_s = 0.0;
 };
@@ -67,9 +66,10 @@ struct MotionLimiterConfig {
 /// The limiter's state: the last output pose and its velocity, and the last accepted request
 /// (clamped into the envelope), whose difference gives the request's velocity.
 struct MotionLimiterState {
-  PoseVector pose = PoseVector::Zero();      ///< m, rad
-  PoseVector velocity = PoseVector::Zero();  ///< m/s, rad/s (Euler-angle rates)
-  PoseVector last_request = PoseVector::Zero();
+  kinematics::PoseVector pose = kinematics::PoseVector::Zero();  ///< m, rad
+  /// m/s, rad/s (Euler-angle rates).
+  kinematics::PoseVector velocity = kinematics::PoseVector::Zero();
+  kinematics::PoseVector last_request = kinematics::PoseVector::Zero();
 };
 
 /// A state at rest at `pose`, each axis clamped into the displacement limits (a measured pose
@@ -77,7 +77,7 @@ struct MotionLimiterState {
 /// the limiter's output is always inside). Non-finite components start at home. Real-time
 /// safe.
 [[nodiscard]] MotionLimiterState MotionLimiterStartAt(const MotionLimiterConfig& config,
-                                                      const PoseVector& pose) noexcept;
+                                                      const kinematics::PoseVector& pose) noexcept;
 
 /// What one cycle did.
 struct MotionLimiterStatus {
@@ -95,7 +95,7 @@ struct MotionLimiterStatus {
 /// MotionLimiterConfigError() and `state` came from MotionLimiterStartAt() with the same
 /// config (later cycles keep it inside the limits). Real-time safe.
 MotionLimiterStatus LimitMotion(const MotionLimiterConfig& config, MotionLimiterState& state,
-                                const PoseVector& request) noexcept;
+                                const kinematics::PoseVector& request) noexcept;
 
 /// The braking curve: the largest speed v (>= 0) such that moving at v for one period and then
 /// braking by `acceleration * period_s` every period covers at most `distance` (>= 0). About

@@ -60,8 +60,6 @@
 
 namespace teleop::cueing {
 
-using PoseVector = control::PoseVector;
-
 /// One translational axis (x, y or z of B).
 ///
 /// Default choices: gain 0.5 (half the vehicle's acceleration, a common classical-washout
@@ -112,11 +110,11 @@ struct RotationAxisConfig {
 /// Thesis Table 2 as a control::MotionLimiterConfig about `home` (m, rad): ±125 mm,
 /// 300 mm/s in x, y, z; 0.3 g in x, y and 0.5 g in z; ±25 deg, 20 deg/s, 60 deg/s^2 in roll,
 /// pitch, yaw. Real-time safe (but meant for configuration time).
-[[nodiscard]] control::MotionLimiterConfig Table2MotionLimits(double period_s,
-                                                              const PoseVector& home) noexcept;
+[[nodiscard]] control::MotionLimiterConfig Table2MotionLimits(
+    double period_s, const kinematics::PoseVector& home) noexcept;
 
 /// The reference home pose [0, 0, 0.811586, 0, 0, 0] (m, rad): every leg at mid-stroke.
-[[nodiscard]] PoseVector ReferenceHomePose() noexcept;
+[[nodiscard]] kinematics::PoseVector ReferenceHomePose() noexcept;
 
 struct WashoutConfig {
   double period_s = 0.001;  ///< the fixed cycle period T (s); equal to limits.period_s
@@ -179,8 +177,10 @@ struct WashoutState {
 [[nodiscard]] WashoutState WashoutStart(const Washout& washout) noexcept;
 
 struct WashoutOutput {
-  PoseVector pose_AB = PoseVector::Zero();   ///< the limited setpoint (m, rad), absolute
-  PoseVector request_offset = PoseVector::Zero();  ///< before the limiter, about home
+  /// The limited setpoint (m, rad), absolute.
+  kinematics::PoseVector pose_AB = kinematics::PoseVector::Zero();
+  /// Before the limiter, about home.
+  kinematics::PoseVector request_offset = kinematics::PoseVector::Zero();
   Eigen::Vector2d tilt_rad = Eigen::Vector2d::Zero();  ///< roll, pitch of the tilt alone
   double engagement = 0.0;   ///< 1 engaged, 0 faded out (raised cosine of the fade phase)
   bool cue_used = false;     ///< the cue was fresh and finite this cycle
