@@ -31,7 +31,7 @@ trap 'rm -rf "$work"' EXIT
 col() {
   head -n 1 "$csv" | tr ',' '\n' | grep -nx "$1" | cut -d: -f1
 }
-t=$(col t_s) v=$(col speed_mps) thr=$(col throttle_applied) brk=$(col brake_fraction)
+t=$(col t_s) v=$(col speed_mps) thr=$(col applied_throttle_fraction) brk=$(col brake_fraction)
 steer=$(col SteeringFeedback.road_wheel_angle_rad) wz=$(col ImuAngularRate.w_z_radps)
 fz=$(col ImuSpecificForce.f_z_mps2) cause=$(col stop_cause) ebrake=$(col BrakeCommand.emergency_brake)
 for c in t v thr brk steer wz fz cause ebrake; do

@@ -11,7 +11,8 @@ add_library(teleop_can
 add_library(teleop::can ALIAS teleop_can)
 target_include_directories(teleop_can PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(teleop_can PRIVATE teleop::core Threads::Threads)
+# teleop::core PUBLIC: the typed messages carry its RangeReading.
+target_link_libraries(teleop_can PUBLIC teleop::core PRIVATE Threads::Threads)
 teleop_set_warnings(teleop_can)
 
 # Prints the DBC of the vehicle bus; deploy/can/vehicle.dbc is its output.

@@ -23,7 +23,6 @@
 namespace teleop::master {
 namespace {
 
-using kinematics::kLegCount;
 using kinematics::PoseVector;
 using kinematics::Vector6d;
 
@@ -154,7 +153,7 @@ struct TrapezoidMove {
 // Table 2 on one axis: home -> +D -> -D -> home, each move at the axis' top speed and
 // acceleration, so that the motion reaches all three limits of the table.
 Motion EnvelopeMotion(const PlatformConfig& config, int axis) {
-  const AxisLimits& limits = config.envelope.axes[static_cast<std::size_t>(axis)];
+  const control::AxisLimits& limits = config.envelope.axes[static_cast<std::size_t>(axis)];
   const double home = config.home[axis];
   const double D = limits.displacement;
   const std::array<TrapezoidMove, 3> moves{
@@ -237,7 +236,7 @@ std::vector<Motion> SelectMotions(const PlatformConfig& config, const AnalyzeOpt
 }
 
 struct LegStats {
-  double peak_force_N = 0.0;  // largest |tau|
+  double peak_force_n = 0.0;  // largest |tau|
   double sum_squared_force = 0.0;
   double peak_speed_mps = 0.0;
   double peak_power_W = 0.0;  // largest |tau d_dot|
@@ -257,7 +256,7 @@ struct MotionStats {
   }
   [[nodiscard]] double PeakForce() const {
     double peak = 0.0;
-    for (const LegStats& leg : legs) peak = std::max(peak, leg.peak_force_N);
+    for (const LegStats& leg : legs) peak = std::max(peak, leg.peak_force_n);
     return peak;
   }
   [[nodiscard]] double PeakRms() const {
@@ -308,13 +307,13 @@ MotionStats Analyze(const dynamics::PlatformModel& model, const Motion& motion,
     }
     ++stats.samples;
     stats.within_stroke = stats.within_stroke && workspace.legs.reachable;
-    const Vector6d power = result.actuator_forces_N.cwiseProduct(result.leg_rates_mps);
+    const Vector6d power = result.actuator_force_n.cwiseProduct(result.leg_rates_mps);
     stats.peak_total_power_W = std::max(stats.peak_total_power_W, power.sum());
     stats.min_total_power_W = std::min(stats.min_total_power_W, power.sum());
     for (int i = 0; i < kLegCount; ++i) {
       LegStats& leg = stats.legs[static_cast<std::size_t>(i)];
-      const double force = result.actuator_forces_N[i];
-      leg.peak_force_N = std::max(leg.peak_force_N, std::abs(force));
+      const double force = result.actuator_force_n[i];
+      leg.peak_force_n = std::max(leg.peak_force_n, std::abs(force));
       leg.sum_squared_force += force * force;
       leg.peak_speed_mps = std::max(leg.peak_speed_mps, std::abs(result.leg_rates_mps[i]));
       leg.peak_power_W = std::max(leg.peak_power_W, std::abs(power[i]));
@@ -324,7 +323,7 @@ MotionStats Analyze(const dynamics::PlatformModel& model, const Motion& motion,
     csv << Format("%.6f", t);
     for (int j = 0; j < 6; ++j) csv << Format(",%.12g", state.pose[j]);
     const std::array<const Vector6d*, 4> columns{&result.leg_lengths_m, &result.leg_rates_mps,
-                                                 &result.actuator_forces_N, &power};
+                                                 &result.actuator_force_n, &power};
     for (const Vector6d* column : columns) {
       for (int i = 0; i < kLegCount; ++i) csv << Format(",%.12g", (*column)[i]);
     }
@@ -350,8 +349,8 @@ std::filesystem::path WritePlotScript(const Motion& motion, const std::filesyste
        << "set datafile separator ','\n"
        // Double quotes: gnuplot expands the \n in them to a line break.
        << "set title \"" << motion.description << "\\n" << load
-       << Format("; drives: rated thrust %.0f N, peak %.0f N", drive.RatedThrust_N(),
-                 drive.PeakThrust_N())
+       << Format("; drives: rated thrust %.0f N, peak %.0f N", drive.RatedThrust_n(),
+                 drive.PeakThrust_n())
        << "\"\n"
        << "set xlabel 'time (s)'\nset ylabel 'actuator force (N), + pushes the legs apart'\n"
        << "set grid\nset key outside right\n"
@@ -398,13 +397,13 @@ int RunAnalyzeCommand(const PlatformConfig& config, const AnalyzeOptions& option
   }
   OutputFile summary_file(options.output_dir / "summary.csv", "--out");
   std::ostream& summary = summary_file.stream();
-  summary << "motion,duration_s,samples,singular_samples,peak_force_N,peak_rms_force_N,"
+  summary << "motion,duration_s,samples,singular_samples,peak_force_n,peak_rms_force_n,"
              "peak_leg_speed_mps,peak_leg_power_W,peak_total_power_W,within_stroke,"
-             "peak_thrust_N,rated_thrust_N,top_leg_speed_mps,peak_ok,rms_ok,speed_ok,can_follow\n";
+             "peak_thrust_n,rated_thrust_n,top_leg_speed_mps,peak_ok,rms_ok,speed_ok,can_follow\n";
 
   const Drive& drive = config.drive;
-  const double peak_thrust = drive.PeakThrust_N();
-  const double rated_thrust = drive.RatedThrust_N();
+  const double peak_thrust = drive.PeakThrust_n();
+  const double rated_thrust = drive.RatedThrust_n();
   const double top_speed = drive.top_leg_speed_mps;
   std::string load = Format("platform %g kg", config.platform.mass_kg);
   if (options.payload_kg > 0.0) {
@@ -433,7 +432,7 @@ int RunAnalyzeCommand(const PlatformConfig& config, const AnalyzeOptions& option
     out << "leg   peak |F| N   RMS F N   peak |v| m/s   peak |P| W   length min..max m\n";
     for (int i = 0; i < kLegCount; ++i) {
       const LegStats& leg = stats.legs[static_cast<std::size_t>(i)];
-      out << Format("%-3d  %10.2f  %9.2f  %13.4f  %11.2f   %.4f..%.4f\n", i + 1, leg.peak_force_N,
+      out << Format("%-3d  %10.2f  %9.2f  %13.4f  %11.2f   %.4f..%.4f\n", i + 1, leg.peak_force_n,
                     stats.RmsForce(i), leg.peak_speed_mps, leg.peak_power_W, leg.min_length_m,
                     leg.max_length_m);
     }

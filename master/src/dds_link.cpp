@@ -45,18 +45,18 @@ messages::PlatformState ToPlatformState(const LoopSnapshot& snapshot, std::uint3
   messages::PlatformState state;
   state.header.key = platform_id;
   state.mode = ToMessageMode(snapshot.mode, snapshot.faults);
-  state.X_AB_commanded = ToPoseMessage(snapshot.commanded_pose);
-  state.X_AB_encoder = ToPoseMessage(snapshot.encoder_pose);
-  state.X_AB_potentiometer = ToPoseMessage(snapshot.potentiometer_pose);
+  state.X_AB_commanded = ToPoseMessage(snapshot.X_AB_commanded);
+  state.X_AB_encoder = ToPoseMessage(snapshot.X_AB_encoder);
+  state.X_AB_potentiometer = ToPoseMessage(snapshot.X_AB_potentiometer);
   state.fk_iterations = static_cast<std::uint32_t>(std::max(snapshot.fk_iterations, 0));
   state.fk_residual_m = std::sqrt(std::max(snapshot.fk_residual_m2, 0.0));
-  state.leg_length_commanded_m = snapshot.commanded_legs_m;
-  state.leg_length_encoder_m = snapshot.encoder_legs_m;
+  state.leg_length_commanded_m = snapshot.leg_length_commanded_m;
+  state.leg_length_encoder_m = snapshot.leg_length_encoder_m;
   // The actuator leg lengths the potentiometer pose implies (IK of it): comparable with the
   // other two leg-length arrays, unlike the raw lengths of the measurement hexapod.
-  state.potentiometer_length_m = snapshot.potentiometer_legs_m;
+  state.potentiometer_length_m = snapshot.potentiometer_length_m;
   // The force feed-forward the controller commands (inverse dynamics of the setpoint).
-  state.actuator_force_n = snapshot.feedforward_forces_N;
+  state.actuator_force_n = snapshot.actuator_force_n;
   state.latched_faults = snapshot.faults;
   state.loop_period_s = period_s;
   state.loop_cycle_time_max_s = statistics.cycle_max_s;

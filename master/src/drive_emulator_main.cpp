@@ -47,7 +47,6 @@
 namespace {
 
 using namespace teleop;
-using master::hw::kLegCount;
 
 enum class FaultKind : std::uint8_t { kDriveFault, kFollowingError, kHeartbeat, kSdoAbort, kLimit };
 
@@ -229,7 +228,7 @@ int Run(const Options& options) {
     drive_ports[leg] = node_ports.back().get();
   }
   emulator_config.encoder_resolution_m = config.encoder.LegResolution_m(config.drive);
-  emulator_config.rated_thrust_N = config.drive.RatedThrust_N();
+  emulator_config.rated_thrust_n = config.drive.RatedThrust_n();
   master::hw::CanopenPlatformEmulator emulator(platform, emulator_config, drive_ports);
 
   master::hw::CanAdcConfig adc = hardware.adc;

@@ -151,13 +151,13 @@ void DriveLoop::Cycle(double now_s) noexcept {
   snapshot_.faults = status.faults;
   snapshot_.cycle = status.cycle;
   snapshot_.now_s = now_s;
-  snapshot_.commanded_pose = ToArray(status.commanded_pose);
-  snapshot_.encoder_pose = ToArray(status.encoder_pose);
-  snapshot_.potentiometer_pose = ToArray(status.potentiometer_pose);
-  snapshot_.commanded_legs_m = ToArray(status.commanded_legs_m);
-  snapshot_.encoder_legs_m = ToArray(status.encoder_legs_m);
-  snapshot_.potentiometer_legs_m = ToArray(status.potentiometer_legs_m);
-  snapshot_.feedforward_forces_N = ToArray(status.feedforward_forces_N);
+  snapshot_.X_AB_commanded = ToArray(status.X_AB_commanded);
+  snapshot_.X_AB_encoder = ToArray(status.X_AB_encoder);
+  snapshot_.X_AB_potentiometer = ToArray(status.X_AB_potentiometer);
+  snapshot_.leg_length_commanded_m = ToArray(status.leg_length_commanded_m);
+  snapshot_.leg_length_encoder_m = ToArray(status.leg_length_encoder_m);
+  snapshot_.potentiometer_length_m = ToArray(status.potentiometer_length_m);
+  snapshot_.actuator_force_n = ToArray(status.actuator_force_n);
   snapshot_.fk_iterations = status.potentiometer_fk_iterations;
   snapshot_.fk_residual_m2 = status.potentiometer_fk_residual_m2;
   snapshot_.cue_fresh = cue_out.cue_used;
@@ -175,11 +175,11 @@ void DriveLoop::Cycle(double now_s) noexcept {
 void DriveLoop::Accumulate(const PlatformStatus& status, bool cue_used, double age_s) noexcept {
   if (status.mode == PlatformMode::kEngaged) {
     const double translation_m =
-        (status.commanded_pose.head<3>() - status.encoder_pose.head<3>()).norm();
+        (status.X_AB_commanded.head<3>() - status.X_AB_encoder.head<3>()).norm();
     // The angle of the rotation from the commanded to the measured orientation (through a
     // quaternion: accurate for the small angles this is about, unlike acos of the trace).
-    const Eigen::Matrix3d R_AC = kinematics::RotationAB(status.commanded_pose);
-    const Eigen::Matrix3d R_AE = kinematics::RotationAB(status.encoder_pose);
+    const Eigen::Matrix3d R_AC = kinematics::RotationAB(status.X_AB_commanded);
+    const Eigen::Matrix3d R_AE = kinematics::RotationAB(status.X_AB_encoder);
     const double rotation_rad = Eigen::AngleAxisd(R_AC.transpose() * R_AE).angle();
     ++totals_.engaged_cycles;
     totals_.translation_error_sq_sum_m2 += translation_m * translation_m;

@@ -49,13 +49,13 @@ struct LoopSnapshot {
   std::uint32_t faults = kFaultNone;
   std::uint64_t cycle = 0;
   double now_s = 0.0;
-  Array6 commanded_pose{};
-  Array6 encoder_pose{};
-  Array6 potentiometer_pose{};
-  Array6 commanded_legs_m{};
-  Array6 encoder_legs_m{};
-  Array6 potentiometer_legs_m{};
-  Array6 feedforward_forces_N{};
+  Array6 X_AB_commanded{};
+  Array6 X_AB_encoder{};
+  Array6 X_AB_potentiometer{};
+  Array6 leg_length_commanded_m{};
+  Array6 leg_length_encoder_m{};
+  Array6 potentiometer_length_m{};
+  Array6 actuator_force_n{};
   int fk_iterations = 0;
   double fk_residual_m2 = 0.0;
   bool cue_fresh = false;       ///< the washout used a cue this cycle

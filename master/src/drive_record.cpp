@@ -155,11 +155,11 @@ void DriveRecord::Append(const LoopSnapshot& snapshot,
   } else {
     csv << ",,,,,,";  // no vehicle state yet: no cue input, rather than a made-up zero
   }
-  WriteArray(csv, snapshot.commanded_pose);
-  WriteArray(csv, snapshot.encoder_pose);
-  WriteArray(csv, snapshot.potentiometer_pose);
-  WriteArray(csv, snapshot.commanded_legs_m);
-  WriteArray(csv, snapshot.encoder_legs_m);
+  WriteArray(csv, snapshot.X_AB_commanded);
+  WriteArray(csv, snapshot.X_AB_encoder);
+  WriteArray(csv, snapshot.X_AB_potentiometer);
+  WriteArray(csv, snapshot.leg_length_commanded_m);
+  WriteArray(csv, snapshot.leg_length_encoder_m);
   if (requested) {
     csv << ',' << requested->throttle_fraction << ',' << requested->brake_fraction << ','
          << requested->steering_angle_rad << ',' << static_cast<int>(requested->gear) << ','

@@ -24,7 +24,7 @@ LinesTally RunDynamicsCommand(const PlatformConfig& config, std::istream& in, st
         dynamics::DynamicsStatus::kOk) {
       throw LineError("singular pose: the legs cannot hold the platform there");
     }
-    return nlohmann::json{{"forces", ToJsonArray(result.actuator_forces_N)}};
+    return nlohmann::json{{"forces", ToJsonArray(result.actuator_force_n)}};
   });
 }
 

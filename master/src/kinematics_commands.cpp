@@ -93,7 +93,7 @@ LinesTally RunInverseKinematicsCommand(const PlatformConfig& config, std::istrea
                               {"reachable", legs.reachable}};
         if (!legs.reachable) {
           nlohmann::json limits = nlohmann::json::array();
-          for (int i = 0; i < kinematics::kLegCount; ++i) {
+          for (int i = 0; i < kLegCount; ++i) {
             if (legs.within_limits[static_cast<std::size_t>(i)]) continue;
             const bool too_short = legs.lengths_m[i] < hexapod.min_length_m;
             limits.push_back({{"leg", i + 1},

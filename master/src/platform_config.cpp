@@ -15,7 +15,6 @@
 namespace teleop::master {
 namespace {
 
-using kinematics::kLegCount;
 
 std::array<double, kLegCount> JointAnglesRad(ConfigMap& map, std::string_view key) {
   const std::vector<double> degrees = map.Numbers(key, kLegCount, NumberRange::Closed(-360, 360));
@@ -76,9 +75,9 @@ void CheckHomeWithinRange(ConfigMap& map, const kinematics::Hexapod& hexapod,
   }
 }
 
-AxisLimits ReadTranslationAxis(ConfigMap& envelope, std::string_view key) {
+control::AxisLimits ReadTranslationAxis(ConfigMap& envelope, std::string_view key) {
   ConfigMap axis = envelope.Map(key);
-  AxisLimits limits;
+  control::AxisLimits limits;
   limits.displacement = axis.Number("displacement_m", NumberRange::Positive());
   limits.velocity = axis.Number("velocity_mps", NumberRange::Positive());
   limits.acceleration =
@@ -88,9 +87,9 @@ AxisLimits ReadTranslationAxis(ConfigMap& envelope, std::string_view key) {
   return limits;
 }
 
-AxisLimits ReadRotationAxis(ConfigMap& envelope, std::string_view key) {
+control::AxisLimits ReadRotationAxis(ConfigMap& envelope, std::string_view key) {
   ConfigMap axis = envelope.Map(key);
-  AxisLimits limits;
+  control::AxisLimits limits;
   limits.displacement =
       DegToRad(axis.Number("displacement_deg", {0.0, 90.0, true, true}));
   limits.velocity = DegToRad(axis.Number("velocity_dps", NumberRange::Positive()));
@@ -225,11 +224,11 @@ PlatformConfig ReadPlatformConfig(ConfigMap& root) {
 
 }  // namespace
 
-double Drive::RatedThrust_N() const noexcept {
+double Drive::RatedThrust_n() const noexcept {
   return 2.0 * std::numbers::pi * rated_torque_Nm * screw_efficiency / screw_lead_m;
 }
 
-double Drive::PeakThrust_N() const noexcept { return RatedThrust_N() * peak_torque_factor; }
+double Drive::PeakThrust_n() const noexcept { return RatedThrust_n() * peak_torque_factor; }
 
 double Encoder::LegResolution_m(const Drive& drive) const noexcept {
   return drive.screw_lead_m / (static_cast<double>(pulses_per_rev) * counts_per_pulse);

@@ -8,7 +8,6 @@
 namespace teleop::master {
 namespace {
 
-using kinematics::kLegCount;
 using kinematics::PoseVector;
 
 PlatformSafetyConfig MakeSafetyConfig(const PlatformControllerConfig& config) noexcept {
@@ -52,9 +51,9 @@ PlatformController::PlatformController(const PlatformControllerConfig& config,
       pot_tracker_(config.home),
       safety_(MakeSafetyConfig(config)) {
   status_.feedback = config_.feedback;
-  status_.encoder_pose = config_.home;
-  status_.potentiometer_pose = config_.home;
-  status_.commanded_pose = config_.home;
+  status_.X_AB_encoder = config_.home;
+  status_.X_AB_potentiometer = config_.home;
+  status_.X_AB_commanded = config_.home;
   limiter_ = control::MotionLimiterStartAt(config_.limits, config_.home);
 }
 
@@ -77,14 +76,14 @@ void PlatformController::ReportOverrunStreak(int consecutive_overruns, int limit
 
 void PlatformController::MeasureEncoders() noexcept {
   for (int i = 0; i < kLegCount; ++i) {
-    status_.encoder_legs_m[i] =
+    status_.leg_length_encoder_m[i] =
         feedback_[static_cast<std::size_t>(i)].encoder_travel_m + encoder_offset_m_[i];
   }
   const kinematics::FkResult encoder_fk =
-      SolveTracked(encoder_tracker_, config_.actuators, status_.encoder_legs_m, config_.home);
+      SolveTracked(encoder_tracker_, config_.actuators, status_.leg_length_encoder_m, config_.home);
   encoder_fk_ok_ = encoder_fk.converged();
   if (encoder_fk_ok_) {
-    status_.encoder_pose = encoder_fk.pose;
+    status_.X_AB_encoder = encoder_fk.pose;
   }
 }
 
@@ -99,16 +98,16 @@ void PlatformController::MeasurePotentiometers() noexcept {
     status_.potentiometer_fk_residual_m2 = pot_fk.residual_m2;
     pot_fk_ok_ = pot_fk.converged();
     if (pot_fk_ok_) {
-      status_.potentiometer_pose = pot_fk.pose;
+      status_.X_AB_potentiometer = pot_fk.pose;
       kinematics::SolveInverseKinematics(config_.actuators, pot_fk.pose, pot_legs_);
-      status_.potentiometer_legs_m = pot_legs_.lengths_m;
+      status_.potentiometer_length_m = pot_legs_.lengths_m;
     }
   }
 }
 
 void PlatformController::RestartTrackers() noexcept {
-  encoder_tracker_.Restart(status_.encoder_pose);
-  pot_tracker_.Restart(status_.potentiometer_pose);
+  encoder_tracker_.Restart(status_.X_AB_encoder);
+  pot_tracker_.Restart(status_.X_AB_potentiometer);
 }
 
 void PlatformController::HoldDrives() noexcept {
@@ -120,7 +119,7 @@ void PlatformController::HoldDrives() noexcept {
     control::PidDisable(pid);
   }
   status_.velocity_commands_mps.setZero();
-  status_.feedforward_forces_N.setZero();
+  status_.actuator_force_n.setZero();
 }
 
 void PlatformController::EnableDrives() noexcept {
@@ -140,8 +139,8 @@ void PlatformController::StartLimiterAt(const PoseVector& pose) noexcept {
 
 void PlatformController::EnableLegPids() noexcept {
   const kinematics::LegLengths& measured = status_.feedback == FeedbackSource::kEncoder
-                                               ? status_.encoder_legs_m
-                                               : status_.potentiometer_legs_m;
+                                               ? status_.leg_length_encoder_m
+                                               : status_.potentiometer_length_m;
   for (int i = 0; i < kLegCount; ++i) {
     // Bumpless: the drives start from rest, so the first command is the feed-forward alone.
     control::PidEnable(config_.leg_pid, pids_[static_cast<std::size_t>(i)],
@@ -150,7 +149,7 @@ void PlatformController::EnableLegPids() noexcept {
 }
 
 bool PlatformController::AtHome() const noexcept {
-  return PosesAgree(status_.encoder_pose, config_.home, config_.home_tolerance_m,
+  return PosesAgree(status_.X_AB_encoder, config_.home, config_.home_tolerance_m,
                     config_.home_tolerance_rad);
 }
 
@@ -181,7 +180,7 @@ void PlatformController::RunHoming() noexcept {
     return;
   }
   for (int i = 0; i < kLegCount; ++i) {
-    homing_sum_m_[i] += status_.potentiometer_legs_m[i];
+    homing_sum_m_[i] += status_.potentiometer_length_m[i];
     homing_travel_sum_m_[i] += feedback_[static_cast<std::size_t>(i)].encoder_travel_m;
   }
   if (++homing_count_ < config_.homing_cycles) {
@@ -190,7 +189,7 @@ void PlatformController::RunHoming() noexcept {
   encoder_offset_m_ = (homing_sum_m_ - homing_travel_sum_m_) / homing_count_;
   // The encoder pose with the offsets just found, solved from the potentiometer pose: the
   // encoder lengths have just jumped from bare travel to leg lengths.
-  encoder_tracker_.Restart(status_.potentiometer_pose);
+  encoder_tracker_.Restart(status_.X_AB_potentiometer);
   MeasureEncoders();
   if (!encoder_fk_ok_) {
     Latch(kFaultHoming | kFaultEncoderKinematics, true);
@@ -198,7 +197,7 @@ void PlatformController::RunHoming() noexcept {
   }
   EnableDrives();
   homed_ = true;
-  StartLimiterAt(status_.encoder_pose);
+  StartLimiterAt(status_.X_AB_encoder);
   EnableLegPids();
   status_.mode = PlatformMode::kParking;
 }
@@ -207,11 +206,11 @@ void PlatformController::Track(const PoseVector& request,
                                const control::MotionLimiterConfig& limits) noexcept {
   (void)control::LimitMotion(limits, limiter_, request);
   const double dt_s = config_.period_s;
-  status_.commanded_pose = limiter_.pose;
+  status_.X_AB_commanded = limiter_.pose;
   kinematics::SolveInverseKinematics(config_.actuators, limiter_.pose, setpoint_legs_);
-  status_.commanded_legs_m = setpoint_legs_.lengths_m;
+  status_.leg_length_commanded_m = setpoint_legs_.lengths_m;
 
-  status_.feedforward_forces_N.setZero();
+  status_.actuator_force_n.setZero();
   if (config_.dynamics_feedforward) {
     const kinematics::Vector6d pose_acceleration = (limiter_.velocity - previous_velocity_) / dt_s;
     kinematics::Vector6d V_AB_A;
@@ -221,14 +220,14 @@ void PlatformController::Track(const PoseVector& request,
     if (dynamics::SolveInverseDynamics(config_.dynamics_model, limiter_.pose, V_AB_A, A_AB_A,
                                        dynamics_workspace_, dynamics_result_) ==
         dynamics::DynamicsStatus::kOk) {
-      status_.feedforward_forces_N = dynamics_result_.actuator_forces_N;
+      status_.actuator_force_n = dynamics_result_.actuator_force_n;
     }
   }
   previous_velocity_ = limiter_.velocity;
 
   const kinematics::LegLengths& measured = status_.feedback == FeedbackSource::kEncoder
-                                               ? status_.encoder_legs_m
-                                               : status_.potentiometer_legs_m;
+                                               ? status_.leg_length_encoder_m
+                                               : status_.potentiometer_length_m;
   for (int i = 0; i < kLegCount; ++i) {
     const auto leg = static_cast<std::size_t>(i);
     const double rate_feedforward_mps =
@@ -237,7 +236,7 @@ void PlatformController::Track(const PoseVector& request,
         config_.leg_pid, pids_[leg], setpoint_legs_.lengths_m[i], measured[i], dt_s,
         rate_feedforward_mps);
     commands_[leg].velocity_mps = pid.output;
-    commands_[leg].force_feedforward_N = status_.feedforward_forces_N[i];
+    commands_[leg].force_feedforward_n = status_.actuator_force_n[i];
     status_.velocity_commands_mps[i] = pid.output;
   }
   previous_leg_setpoints_m_ = setpoint_legs_.lengths_m;
@@ -247,13 +246,13 @@ void PlatformController::CheckSafety(double now_s) noexcept {
   PlatformSafetyTick tick;
   tick.drives = feedback_;
   tick.cycles_since_enable = cycles_since_enable_;
-  tick.encoder_legs_m = status_.encoder_legs_m;
+  tick.leg_length_encoder_m = status_.leg_length_encoder_m;
   tick.feedback_legs_m = status_.feedback == FeedbackSource::kEncoder
-                             ? status_.encoder_legs_m
-                             : status_.potentiometer_legs_m;
+                             ? status_.leg_length_encoder_m
+                             : status_.potentiometer_length_m;
   tick.setpoint_legs_m = setpoint_legs_.lengths_m;
-  tick.encoder_pose = status_.encoder_pose;
-  tick.potentiometer_pose = status_.potentiometer_pose;
+  tick.X_AB_encoder = status_.X_AB_encoder;
+  tick.X_AB_potentiometer = status_.X_AB_potentiometer;
   tick.encoder_fk_ok = encoder_fk_ok_;
   tick.potentiometers_ok = pots_valid_ && pot_fk_ok_;
   tick.engaged = status_.mode == PlatformMode::kEngaged;
@@ -337,11 +336,11 @@ void PlatformController::Step(double now_s) noexcept {
   if (engage_requested_.exchange(false) && status_.mode == PlatformMode::kParked &&
       status_.faults == kFaultNone && homed_ && AtHome()) {
     EnableDrives();
-    StartLimiterAt(status_.encoder_pose);
+    StartLimiterAt(status_.X_AB_encoder);
     EnableLegPids();
     status_.mode = PlatformMode::kEngaged;
     // A source that has not spoken yet gets one timeout from now before it counts as stale.
-    request_ = status_.encoder_pose;
+    request_ = status_.X_AB_encoder;
     request_time_s_ = now_s;
     have_request_ = true;
   }
@@ -352,7 +351,7 @@ void PlatformController::Step(double now_s) noexcept {
   if (status_.mode == PlatformMode::kParked && status_.faults == kFaultNone && !AtHome() &&
       homed_) {
     EnableDrives();
-    StartLimiterAt(status_.encoder_pose);
+    StartLimiterAt(status_.X_AB_encoder);
     EnableLegPids();
     status_.mode = PlatformMode::kParking;
   }

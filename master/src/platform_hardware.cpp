@@ -11,7 +11,6 @@
 namespace teleop::master {
 namespace {
 
-using kinematics::kLegCount;
 
 // The bitrates of CiA 301's bit timing table that CAN controllers of this class offer.
 constexpr std::array<long long, 6> kBitrates_bps = {125'000, 250'000, 500'000,

@@ -67,7 +67,7 @@ PlatformRig::PlatformRig(const PlatformConfig& config, const PlatformHardwareCon
     }
     hw::CanopenLegDrivesConfig drives_config = hardware.canopen;
     drives_config.encoder_resolution_m = config.encoder.LegResolution_m(config.drive);
-    drives_config.rated_thrust_N = config.drive.RatedThrust_N();
+    drives_config.rated_thrust_n = config.drive.RatedThrust_n();
     canopen_ = std::make_unique<hw::CanopenLegDrives>(drives_config, buses,
                                                       [] { return MonotonicNow(); });
     drives_ = canopen_.get();
@@ -172,14 +172,14 @@ int PlatformRig::enable_grace_cycles() const noexcept {
 std::vector<std::string> PlatformRig::Faults() const {
   std::vector<std::string> faults;
   if (canopen_) {
-    for (std::size_t leg = 0; leg < kinematics::kLegCount; ++leg) {
+    for (std::size_t leg = 0; leg < kLegCount; ++leg) {
       if (std::string text = canopen_->DescribeFault(leg); !text.empty()) {
         faults.push_back(std::move(text));
       }
     }
   }
   if (iio_ != nullptr) {
-    for (int leg = 0; leg < static_cast<int>(kinematics::kLegCount); ++leg) {
+    for (int leg = 0; leg < static_cast<int>(kLegCount); ++leg) {
       if (iio_->status(leg) != hw::IioChannelStatus::kOk) {
         faults.push_back(iio_->DescribeChannel(leg));
       }

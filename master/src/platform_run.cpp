@@ -126,7 +126,7 @@ void WriteCsvHeader(std::ostream& csv) {
     csv << ",vel_cmd" << i << "_mps";
   }
   for (int i = 1; i <= 6; ++i) {
-    csv << ",force_ff" << i << "_N";
+    csv << ",force_ff" << i << "_n";
   }
   csv << '\n';
 }
@@ -361,7 +361,7 @@ RunSummary RunExperiment(const PlatformConfig& config, const RunOptions& options
     controller.Step(t_s);
     const PlatformStatus& status = controller.status();
     if (!rig.has_truth()) {
-      truth = status.encoder_pose;
+      truth = status.X_AB_encoder;
     }
     if (status.faults != kFaultNone && summary.first_fault_s < 0.0) {
       summary.first_fault_s = t_s;
@@ -369,7 +369,7 @@ RunSummary RunExperiment(const PlatformConfig& config, const RunOptions& options
     t_s = rig.EndCycle(t_s);
     controller.ReportOverrunStreak(rig.overrun_streak(), config.controller.overrun_streak_limit);
     const kinematics::LegLengths legs =
-        rig.has_truth() ? rig.TrueLegLengths() : status.encoder_legs_m;
+        rig.has_truth() ? rig.TrueLegLengths() : status.leg_length_encoder_m;
     // Without a simulation the legs are known once homing has related the encoders to them.
     if (rig.has_truth() || status.mode != PlatformMode::kOff) {
       if (!legs_seen && (rig.has_truth() || status.mode != PlatformMode::kHoming)) {
@@ -384,15 +384,15 @@ RunSummary RunExperiment(const PlatformConfig& config, const RunOptions& options
     if (record && csv_file) {
       std::ostream& csv = csv_file->stream();
       csv << t_s << ',' << static_cast<int>(status.mode) << ',' << status.faults;
-      WriteVector(csv, status.commanded_pose);
-      WriteVector(csv, status.encoder_pose);
-      WriteVector(csv, status.potentiometer_pose);
+      WriteVector(csv, status.X_AB_commanded);
+      WriteVector(csv, status.X_AB_encoder);
+      WriteVector(csv, status.X_AB_potentiometer);
       WriteVector(csv, truth);
-      WriteVector(csv, status.commanded_legs_m);
-      WriteVector(csv, status.encoder_legs_m);
-      WriteVector(csv, status.potentiometer_legs_m);
+      WriteVector(csv, status.leg_length_commanded_m);
+      WriteVector(csv, status.leg_length_encoder_m);
+      WriteVector(csv, status.potentiometer_length_m);
       WriteVector(csv, status.velocity_commands_mps);
-      WriteVector(csv, status.feedforward_forces_N);
+      WriteVector(csv, status.actuator_force_n);
       csv << '\n';
       if (csv_file->failed() && !csv_failure_reported) {
         warnings << "teleop-master run: warning: " << csv_file->error()
@@ -451,13 +451,13 @@ RunSummary RunExperiment(const PlatformConfig& config, const RunOptions& options
     const PlatformStatus& status = controller.status();
     if (status.mode == PlatformMode::kEngaged) {
       summary.engaged = true;
-      const double position_error_m = (truth.head<3>() - status.commanded_pose.head<3>()).norm();
+      const double position_error_m = (truth.head<3>() - status.X_AB_commanded.head<3>()).norm();
       const double rotation_error_rad =
-          (truth.tail<3>() - status.commanded_pose.tail<3>()).cwiseAbs().maxCoeff();
-      const double pot_error_m = (status.potentiometer_pose.head<3>() - truth.head<3>()).norm();
+          (truth.tail<3>() - status.X_AB_commanded.tail<3>()).cwiseAbs().maxCoeff();
+      const double pot_error_m = (status.X_AB_potentiometer.head<3>() - truth.head<3>()).norm();
       position_error_sum += position_error_m * position_error_m;
       rotation_error_sum += rotation_error_rad * rotation_error_rad;
-      encoder_error_sum += (status.encoder_pose.head<3>() - truth.head<3>()).squaredNorm();
+      encoder_error_sum += (status.X_AB_encoder.head<3>() - truth.head<3>()).squaredNorm();
       pot_error_sum += pot_error_m * pot_error_m;
       summary.max_position_error_m = std::max(summary.max_position_error_m, position_error_m);
       summary.max_rotation_error_rad = std::max(summary.max_rotation_error_rad, rotation_error_rad);

@@ -4,7 +4,6 @@
 
 namespace teleop::master {
 
-using kinematics::kLegCount;
 using kinematics::PoseVector;
 
 const char* FaultName(std::uint32_t fault_bit) noexcept {
@@ -51,7 +50,7 @@ PlatformSafetyVerdict PlatformSafety::Check(const PlatformSafetyTick& tick) noex
                   (tick.cycles_since_enable > config_.enable_grace_cycles && !drive.enabled);
     limit_switch = limit_switch || drive.at_min_switch || drive.at_max_switch;
     // Written so that a NaN length fails the check too.
-    const double length_m = tick.encoder_legs_m[i];
+    const double length_m = tick.leg_length_encoder_m[i];
     soft_limit = soft_limit || !(length_m >= shortest_m && length_m <= longest_m);
     not_following = not_following || !(std::abs(tick.setpoint_legs_m[i] - tick.feedback_legs_m[i]) <=
                                        config_.max_following_error_m);
@@ -64,7 +63,7 @@ PlatformSafetyVerdict PlatformSafety::Check(const PlatformSafetyTick& tick) noex
   verdict.hold |=
       Debounced(encoder_fk_count_, !tick.encoder_fk_ok) ? kFaultEncoderKinematics : kFaultNone;
   const bool disagree =
-      tick.potentiometers_ok && !PosesAgree(tick.encoder_pose, tick.potentiometer_pose,
+      tick.potentiometers_ok && !PosesAgree(tick.X_AB_encoder, tick.X_AB_potentiometer,
                                             config_.max_disagreement_m,
                                             config_.max_disagreement_rad);
   verdict.hold |= Debounced(disagree_count_, disagree) ? kFaultMeasurementDisagree : kFaultNone;

@@ -10,7 +10,7 @@ namespace {
 control::MotionLimiterConfig LimiterConfig(const PlatformConfig& config, double fraction) {
   control::MotionLimiterConfig limiter;
   for (std::size_t axis = 0; axis < limiter.axes.size(); ++axis) {
-    const AxisLimits& table2 = config.envelope.axes[axis];
+    const control::AxisLimits& table2 = config.envelope.axes[axis];
     limiter.axes[axis] = {table2.displacement, fraction * table2.velocity,
                           fraction * table2.acceleration};
   }
@@ -83,7 +83,7 @@ hw::SimulatedPlatformConfig MakeSimulatedPlatformConfig(const PlatformConfig& co
   sim.potentiometers.hysteresis_enabled = sensing.hysteresis_enabled && !ideal_sensors;
   sim.potentiometers.dead_band_enabled = sensing.dead_band_enabled && !ideal_sensors;
   sim.potentiometers.quantisation_enabled = !ideal_sensors;
-  sim.peak_thrust_N = config.drive.PeakThrust_N();
+  sim.peak_thrust_n = config.drive.PeakThrust_n();
   sim.top_leg_speed_mps = config.drive.top_leg_speed_mps;
   sim.velocity_loop_time_constant_s = config.simulation.velocity_loop_time_constant_s;
   sim.encoder_resolution_m = config.encoder.LegResolution_m(config.drive);

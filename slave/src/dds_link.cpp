@@ -154,7 +154,7 @@ void SlavePublisher::Run() {
   SlaveOutputs outputs;
   bool have_outputs = false;
   messages::VehicleState state;
-  SupervisorMode reported_mode = SupervisorMode::kStandby;
+  messages::SupervisorMode reported_mode = messages::SupervisorMode::kStandby;
   std::uint32_t reported_faults = 0;
   bool reported = false;
   // Until the first IMU frame is decoded the state's motion fields hold no measurement (zero

@@ -77,7 +77,7 @@ class DdsDriverControlsSource final : public DriverControlsSource {
 struct SlaveOutputs {
   messages::VehicleState vehicle_state;
   messages::Ranges ranges;
-  SupervisorMode mode = SupervisorMode::kStandby;
+  messages::SupervisorMode mode = messages::SupervisorMode::kStandby;
   std::uint32_t latched_faults = 0;
   std::uint64_t rejected_commands = 0;  ///< by the supervisor
   std::uint32_t foreign_writers = 0;

@@ -10,6 +10,8 @@
 namespace teleop::slave {
 namespace {
 
+using messages::SupervisorMode;
+
 bool IsStop(SupervisorMode mode) noexcept {
   return mode == SupervisorMode::kStopping || mode == SupervisorMode::kObstacleStop ||
          mode == SupervisorMode::kEmergencyStop || mode == SupervisorMode::kFaultStop;

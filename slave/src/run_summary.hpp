@@ -102,8 +102,8 @@ class RunSummary {
   std::uint64_t cycles_ = 0;
   double distance_m_ = 0.0;
   double top_speed_mps_ = 0.0;
-  SupervisorMode previous_mode_ = SupervisorMode::kStandby;
-  StopCause previous_cause_ = StopCause::kNone;
+  messages::SupervisorMode previous_mode_ = messages::SupervisorMode::kStandby;
+  messages::StopCause previous_cause_ = messages::StopCause::kNone;
   std::uint32_t previous_faults_ = 0;
   std::uint32_t ever_latched_ = 0;
   std::vector<StopEvent> stops_;

@@ -8,6 +8,10 @@
 namespace teleop::slave {
 namespace {
 
+using messages::Gear;
+using messages::StopCause;
+using messages::SupervisorMode;
+
 bool IsFraction(double value) noexcept { return value >= 0.0 && value <= 1.0; }
 
 constexpr BrakeDemand FractionBrake(double fraction) noexcept {
@@ -119,9 +123,8 @@ bool SafetySupervisor::ObstacleInPath(const SupervisorInput& input, Gear gear,
 
 std::uint32_t SafetySupervisor::ActiveFaults(const SupervisorInput& input) const noexcept {
   std::uint32_t faults = 0;
-  for (std::size_t i = 0; i < kEcuCount; ++i) {
-    const EcuHealth& ecu = input.can.ecus[i];
-    const Ecu id = static_cast<Ecu>(i);
+  for (const can::Ecu id : kSupervisedEcus) {
+    const EcuHealth& ecu = input.can.of(id);
     if (ecu.feedback_timeout) faults |= fault::FeedbackTimeout(id);
     if (ecu.consecutive_e2e_errors >= config_.max_consecutive_e2e_errors) {
       faults |= fault::E2eErrors(id);

@@ -9,6 +9,9 @@
 namespace teleop::slave {
 namespace {
 
+using messages::Gear;
+using messages::SupervisorMode;
+
 DriverCommand ToCommand(const ReceivedDriverControls& sample) noexcept {
   DriverCommand command;
   command.writer = sample.writer;
@@ -42,10 +45,6 @@ can::EcuState HeartbeatState(SupervisorMode mode) noexcept {
   return can::EcuState::kFault;
 }
 
-RangeReading ToSupervisor(const can::RangeReading& reading) noexcept {
-  return RangeReading{reading.range_m, reading.valid};
-}
-
 constexpr double kMaxStepPeriods = 4.0;
 
 }  // namespace
@@ -68,7 +67,7 @@ SlaveController::SlaveController(const SlaveConfig& config, can::CanPort& port,
 double SlaveController::SpeedEstimate() const noexcept {
   const MeasuredVehicle& m = io_.measured();
   if (!m.has_wheel_speeds) return 0.0;
-  const can::WheelSpeeds& w = m.wheel_speeds;
+  const WheelSpeeds& w = m.wheel_speeds;
   return 0.25 * (w.front_left_mps + w.front_right_mps + w.rear_left_mps + w.rear_right_mps);
 }
 
@@ -83,11 +82,11 @@ void SlaveController::UpdateThrottle(const SupervisorOutput& out, double dt_s) n
   }
   can::DriveCommand& drive = result_.commands.drive;
   const Gear gear = out.demand.gear;
-  drive.direction = gear == Gear::kDrive     ? can::DriveDirection::kForward
-                    : gear == Gear::kReverse ? can::DriveDirection::kReverse
-                                             : can::DriveDirection::kNeutral;
+  drive.direction = gear == Gear::kDrive     ? DriveDirection::kForward
+                    : gear == Gear::kReverse ? DriveDirection::kReverse
+                                             : DriveDirection::kNeutral;
   drive.enable =
-      out.mode == SupervisorMode::kDriving && drive.direction != can::DriveDirection::kNeutral;
+      out.mode == SupervisorMode::kDriving && drive.direction != DriveDirection::kNeutral;
   drive.accelerator = drive.enable ? throttle_fraction_ : 0.0;
   drive.speed_limit_mps = config_.throttle.speed_limit_mps;
 }
@@ -133,7 +132,7 @@ void SlaveController::UpdateBrake(const SupervisorOutput& out, double dt_s) noex
         control::PidUpdate(brake.cable_pid, cable_pid_, setpoint_m, measured_m, dt_s, setpoint_m)
             .output;
     // A stale measurement says nothing about tracking: the timeout reports that case.
-    if (!io_.health().ecus[static_cast<std::size_t>(Ecu::kBrake)].feedback_timeout) {
+    if (!io_.health().of(can::Ecu::kBrake).feedback_timeout) {
       brake_tracking_.Update(std::abs(setpoint_m - measured_m) > brake.tracking_error_m, dt_s,
                              brake.tracking_time_s);
     }
@@ -176,7 +175,7 @@ void SlaveController::UpdateSteering(const SupervisorOutput& out, double dt_s) n
                                                 steering_setpoint_rad_, measured_rad, dt_s,
                                                 steering_setpoint_rad_)
                                  .output;
-  if (!io_.health().ecus[static_cast<std::size_t>(Ecu::kSteering)].feedback_timeout) {
+  if (!io_.health().of(can::Ecu::kSteering).feedback_timeout) {
     steering_tracking_.Update(
         std::abs(steering_setpoint_rad_ - measured_rad) > steering.tracking_error_rad, dt_s,
         steering.tracking_time_s);
@@ -247,16 +246,14 @@ void SlaveController::Decide(double now_s, double dt_s) noexcept {
   input.arming_inhibited = inputs_.arming_inhibited;
   input.speed_mps = SpeedEstimate();
   const MeasuredVehicle& m = io_.measured();
-  input.ranges.laser = ToSupervisor(m.laser.forward);
-  input.ranges.ultrasonic = {ToSupervisor(m.ultrasonic.front_left),
-                             ToSupervisor(m.ultrasonic.front_right),
-                             ToSupervisor(m.ultrasonic.rear_left),
-                             ToSupervisor(m.ultrasonic.rear_right)};
+  input.ranges.laser = m.laser.forward;
+  input.ranges.ultrasonic = {m.ultrasonic.front_left, m.ultrasonic.front_right,
+                             m.ultrasonic.rear_left, m.ultrasonic.rear_right};
   input.can = io_.health();
   // The actuator loops' verdicts of the previous step (this step's come after the demand).
-  input.can.ecus[static_cast<std::size_t>(Ecu::kSteering)].tracking_error =
+  input.can.of(can::Ecu::kSteering).tracking_error =
       steering_tracking_.error;
-  input.can.ecus[static_cast<std::size_t>(Ecu::kBrake)].tracking_error = brake_tracking_.error;
+  input.can.of(can::Ecu::kBrake).tracking_error = brake_tracking_.error;
 
   result_.now_s = now_s;
   result_.supervisor = supervisor_.Step(input);
@@ -271,7 +268,7 @@ void SlaveController::Decide(double now_s, double dt_s) noexcept {
   UpdateBrake(out, dt_s);
   UpdateSteering(out, dt_s);
   result_.commands.slave_state = HeartbeatState(out.mode);
-  result_.throttle_applied_fraction = result_.commands.drive.accelerator;
+  result_.applied_throttle_fraction = result_.commands.drive.accelerator;
   if (out.accepted_command) {
     last_command_sequence_ = out.accepted_command->sequence_number;
     last_command_source_time_s_ = out.accepted_command->source_time_s;
@@ -293,7 +290,7 @@ void SlaveController::FillOutputs(double now_s, double dt_s) noexcept {
   state.steering_angle_rad = m.steering.road_wheel_angle_rad;
   state.brake_position_fraction =
       std::clamp(m.brake.cable_position_m / config_.brake.full_stroke_m, 0.0, 1.0);
-  state.applied_throttle_fraction = result_.throttle_applied_fraction;
+  state.applied_throttle_fraction = result_.applied_throttle_fraction;
   state.motor_speed_radps = m.drive.motor_speed_radps;
   state.motor_current_a = m.drive.motor_current_a;
   state.battery_voltage_v = m.battery.voltage_v;
@@ -309,10 +306,10 @@ void SlaveController::FillOutputs(double now_s, double dt_s) noexcept {
   ranges.header.sequence_number = steps_ + 1;
   ranges.laser_valid = m.laser.forward.valid;
   ranges.laser_range_m = m.laser.forward.range_m;
-  const std::array<const can::RangeReading*, messages::kUltrasonicCount> us{
+  const std::array<const RangeReading*, kUltrasonicCount> us{
       &m.ultrasonic.front_left, &m.ultrasonic.front_right, &m.ultrasonic.rear_left,
       &m.ultrasonic.rear_right};
-  for (std::size_t i = 0; i < messages::kUltrasonicCount; ++i) {
+  for (std::size_t i = 0; i < kUltrasonicCount; ++i) {
     ranges.ultrasonic_valid[i] = us[i]->valid;
     ranges.ultrasonic_range_m[i] = us[i]->range_m;
   }

@@ -51,7 +51,8 @@ StepLog::StepLog(OutputFile* csv, std::ostream& events, std::ostream& warnings,
     // candump's log decoded by independent tools), prefixed by their message.
     // unix_time_s (the wall clock, s since the epoch, to the microsecond) lines this log up
     // with the master's platform.csv in PlotJuggler.
-    WriteCsv("t_s,unix_time_s,mode,stop_cause,latched_faults,throttle_applied,steering_setpoint_rad,"
+    WriteCsv("t_s,unix_time_s,mode,stop_cause,latched_faults,applied_throttle_fraction,"
+             "steering_setpoint_rad,"
              "SteeringCommand.road_wheel_angle_rad,brake_fraction,brake_cable_setpoint_m,"
              "BrakeCommand.cable_position_m,BrakeCommand.emergency_brake,DriveCommand.accelerator,"
              "speed_mps,deceleration_mps2,"
@@ -160,7 +161,7 @@ void StepLog::Write(const StepRecord& record) {
   ReportCommandPath(s, t_s);
   if (csv_ == nullptr) return;
   const MeasuredVehicle& m = r.measured;
-  const auto range = [](const can::RangeReading& reading) { return reading.valid ? reading.range_m : -1.0; };
+  const auto range = [](const RangeReading& reading) { return reading.valid ? reading.range_m : -1.0; };
   char unix_time[32];
   FormatUnixTime(record.unix_time, unix_time);
   char row[1400];
@@ -170,7 +171,7 @@ void StepLog::Write(const StepRecord& record) {
       "%.5f,%.3f,%.6f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,"
       "%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%d,%.4f,%.4f,%.4f,%.4f,%.4f\n",
       t_s, unix_time, ToString(s.mode), ToString(s.stop_cause), s.latched_faults,
-      r.throttle_applied_fraction, r.steering_setpoint_rad,
+      r.applied_throttle_fraction, r.steering_setpoint_rad,
       r.commands.steering.road_wheel_angle_rad, r.brake_fraction, r.brake_cable_setpoint_m,
       r.commands.brake.cable_position_m, r.commands.brake.emergency_brake ? 1 : 0,
       r.commands.drive.accelerator, r.speed_mps, r.deceleration_mps2,

@@ -67,8 +67,8 @@ class StepLog {
   std::atomic<std::uint64_t> dropped_{0};
   bool has_previous_ = false;
   double origin_s_ = 0.0;
-  SupervisorMode previous_mode_ = SupervisorMode::kStandby;
-  StopCause previous_cause_ = StopCause::kNone;
+  messages::SupervisorMode previous_mode_ = messages::SupervisorMode::kStandby;
+  messages::StopCause previous_cause_ = messages::StopCause::kNone;
   std::uint32_t previous_faults_ = 0;
   std::optional<WriterId> reported_commander_;
   std::size_t reported_foreign_ = 0;

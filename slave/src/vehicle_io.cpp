@@ -26,18 +26,6 @@ double Seconds(std::chrono::milliseconds value) noexcept {
   return std::chrono::duration<double>(value).count();
 }
 
-Ecu ToSupervisorEcu(can::Ecu ecu) noexcept {
-  switch (ecu) {
-    case can::Ecu::kSteering: return Ecu::kSteering;
-    case can::Ecu::kBrake: return Ecu::kBrake;
-    case can::Ecu::kDrive: return Ecu::kDrive;
-    case can::Ecu::kSensor: return Ecu::kSensor;
-    case can::Ecu::kImu: return Ecu::kImu;
-    case can::Ecu::kSlave: break;
-  }
-  return Ecu::kSteering;  // unreachable for the slave's receive table
-}
-
 }  // namespace
 
 VehicleIo::VehicleIo(can::CanPort& port, const VehicleIoConfig& config)
@@ -61,7 +49,9 @@ VehicleIo::VehicleIo(can::CanPort& port, const VehicleIoConfig& config)
     const can::MessageSpec* spec = can::FindMessage(ids[i]);
     TELEOP_DEMAND(spec != nullptr, "VehicleIo: a received id is not in the protocol table");
     received_[i].id = ids[i];
-    received_[i].ecu = ToSupervisorEcu(spec->sender);
+    TELEOP_DEMAND(spec->sender != can::Ecu::kSlave,
+                  "VehicleIo: the slave receives none of its own frames");
+    received_[i].ecu = spec->sender;
     received_[i].timeout_s = Seconds(spec->timeout) * config.timeout_scale;
     received_[i].e2e = can::MakeE2eReceiver(ids[i]);
   }
@@ -220,7 +210,7 @@ void VehicleIo::Handle(const can::CanFrame& frame, double now_s) noexcept {
 void VehicleIo::UpdateHealth(double now_s) noexcept {
   CanHealth health;
   for (Received& entry : received_) {
-    EcuHealth& ecu = health.ecus[static_cast<std::size_t>(entry.ecu)];
+    EcuHealth& ecu = health.of(entry.ecu);
     if (entry.timeout_s > 0.0) {
       const double reference_s =
           entry.ever_usable ? entry.last_usable_s : start_s_ + config_.startup_grace_s;

@@ -82,7 +82,7 @@ void RunInverseDynamics(benchmark::State& state, const Vector6d& wrench) {
     const Sample& sample = samples[k];
     const DynamicsStatus status =
         SolveInverseDynamics(model, sample.pose, sample.V, sample.A, wrench, workspace, result);
-    benchmark::DoNotOptimize(result.actuator_forces_N);
+    benchmark::DoNotOptimize(result.actuator_force_n);
     failures += status == DynamicsStatus::kOk ? 0 : 1;
     k = k + 1 < samples.size() ? k + 1 : 0;
   }
@@ -119,7 +119,7 @@ void BM_FeedForwardFromPoseRates(benchmark::State& state) {
     PoseRatesToMotion(sample.pose, sample.rate, sample.accel, V, A);
     const DynamicsStatus status = SolveInverseDynamics(model, sample.pose, V, A, workspace, result);
     benchmark::DoNotOptimize(status);
-    benchmark::DoNotOptimize(result.actuator_forces_N);
+    benchmark::DoNotOptimize(result.actuator_force_n);
     k = k + 1 < samples.size() ? k + 1 : 0;
   }
   state.counters["allocations"] =

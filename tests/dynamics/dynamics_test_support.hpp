@@ -19,7 +19,6 @@
 
 namespace teleop::dynamics::testing {
 
-using kinematics::kLegCount;
 using kinematics::PoseVector;
 using kinematics::Vector6d;
 

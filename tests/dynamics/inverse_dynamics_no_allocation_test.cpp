@@ -32,7 +32,7 @@ TEST(InverseDynamicsNoAllocation, ALoopOfEvaluationsAllocatesNothing) {
     PoseRatesToMotion(trajectory.Pose(t), trajectory.Rate(t), trajectory.Acceleration(t), V, A);
     if (SolveInverseDynamics(model, trajectory.Pose(t), V, A, workspace, result) ==
         DynamicsStatus::kOk) {
-      sum += result.actuator_forces_N.sum();
+      sum += result.actuator_force_n.sum();
     }
   }
   EXPECT_EQ(teleop::testing::AllocationCount() - before, 0);

@@ -41,7 +41,7 @@ Sample Evaluate(const PlatformModel& model, const SmoothTrajectory& trajectory, 
                                  sample.result),
             DynamicsStatus::kOk);
   const Vector6d leg_power =
-      sample.result.actuator_forces_N.cwiseProduct(sample.result.leg_rates_mps);
+      sample.result.actuator_force_n.cwiseProduct(sample.result.leg_rates_mps);
   sample.actuator_power_W = leg_power.sum();
   sample.external_power_W = F_Bo_A.dot(V);
   sample.gross_power_W = leg_power.cwiseAbs().sum() + std::abs(sample.external_power_W);
@@ -176,7 +176,7 @@ TEST(InverseDynamicsPower, JointReactionsObeyNewtonAndEuler) {
       leg.cylinder_transverse_inertia_kgm2 + leg.piston_transverse_inertia_kgm2;
   auto positions = [&](double time) { return testing::Positions(model, trajectory.Pose(time)); };
   auto rate = [](const auto& f, double time) { return testing::CentralDifference(f, time, 1e-3); };
-  double worst_N = 0.0;
+  double worst_n = 0.0;
   double worst_Nm = 0.0;
   for (int k = 0; k < 10; ++k) {
     const double t = 0.13 * k;
@@ -217,7 +217,7 @@ TEST(InverseDynamicsPower, JointReactionsObeyNewtonAndEuler) {
       const Eigen::Vector3d leg_force = sample.result.f_AiLeg_A[i] + f_Bi +
                                         (leg.cylinder_mass_kg + leg.piston_mass_kg) * model.g_A -
                                         leg.cylinder_mass_kg * a_cyl - leg.piston_mass_kg * a_pis;
-      worst_N = std::max(worst_N, leg_force.norm());
+      worst_n = std::max(worst_n, leg_force.norm());
       EXPECT_LT(leg_force.norm(), 1e-6) << "leg " << i + 1 << " t " << t;
       // Leg, Euler about A_i.
       auto H_Ai = [&](double time) {
@@ -241,19 +241,19 @@ TEST(InverseDynamicsPower, JointReactionsObeyNewtonAndEuler) {
       EXPECT_LT(leg_moment.norm(), 1e-6) << "leg " << i + 1 << " t " << t;
       // Piston, along the leg.
       const Eigen::Vector3d& s = now.s_A[i];
-      const double piston_axial = sample.result.actuator_forces_N[static_cast<int>(i)] +
+      const double piston_axial = sample.result.actuator_force_n[static_cast<int>(i)] +
                                   s.dot(f_Bi) + leg.piston_mass_kg * s.dot(model.g_A) -
                                   leg.piston_mass_kg * s.dot(a_pis);
-      worst_N = std::max(worst_N, std::abs(piston_axial));
+      worst_n = std::max(worst_n, std::abs(piston_axial));
       EXPECT_LT(std::abs(piston_axial), 1e-6) << "leg " << i + 1 << " t " << t;
     }
-    worst_N = std::max(worst_N, (platform_force - model.platform_mass_kg * a_cm).norm());
+    worst_n = std::max(worst_n, (platform_force - model.platform_mass_kg * a_cm).norm());
     worst_Nm = std::max(worst_Nm, (platform_moment - H_cm_dot).norm());
     EXPECT_LT((platform_force - model.platform_mass_kg * a_cm).norm(), 1e-6) << "t " << t;
     EXPECT_LT((platform_moment - H_cm_dot).norm(), 1e-6) << "t " << t;
   }
   std::printf("momentum balances: worst force residual %.3e N, moment residual %.3e N m\n",
-              worst_N, worst_Nm);
+              worst_n, worst_Nm);
 }
 
 }  // namespace

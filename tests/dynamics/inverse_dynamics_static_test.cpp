@@ -20,7 +20,7 @@ using testing::RandomPose;
 using testing::ThesisModel;
 
 struct Residual {
-  double force_N = 0.0;
+  double force_n = 0.0;
   double moment_Nm = 0.0;
 };
 
@@ -50,7 +50,7 @@ Vector6d StaticForces(const PlatformModel& model, const PoseVector& X_AB,
   EXPECT_EQ(SolveInverseDynamics(model, X_AB, Vector6d::Zero(), Vector6d::Zero(), F_Bo_A,
                                  workspace, result),
             DynamicsStatus::kOk);
-  return result.actuator_forces_N;
+  return result.actuator_force_n;
 }
 
 TEST(InverseDynamicsStatic, MasslessLegsAtHomeCarryOneSixthOfTheWeightEach) {
@@ -64,7 +64,7 @@ TEST(InverseDynamicsStatic, MasslessLegsAtHomeCarryOneSixthOfTheWeightEach) {
     EXPECT_NEAR(tau[i], 5.0 * 9.80665 / (6.0 * s_z), 1e-12) << "leg " << i + 1;
   }
   const Residual residual = PlatformBalance(model, Home(), tau, Vector6d::Zero());
-  EXPECT_LT(residual.force_N, 1e-12);
+  EXPECT_LT(residual.force_n, 1e-12);
   EXPECT_LT(residual.moment_Nm, 1e-12);
 }
 
@@ -86,10 +86,10 @@ TEST(InverseDynamicsStatic, MasslessLegsBalanceWeightAndWrenchAtRandomPoses) {
     }
     const Vector6d tau = StaticForces(model, pose, wrench);
     const Residual residual = PlatformBalance(model, pose, tau, wrench);
-    worst_force = std::max(worst_force, residual.force_N);
+    worst_force = std::max(worst_force, residual.force_n);
     worst_moment = std::max(worst_moment, residual.moment_Nm);
   }
-  RecordProperty("worst_force_residual_N", std::to_string(worst_force));
+  RecordProperty("worst_force_residual_n", std::to_string(worst_force));
   RecordProperty("worst_moment_residual_Nm", std::to_string(worst_moment));
   std::printf("static balance, massless legs: worst |sum F| = %.3e N, |sum M| = %.3e N m\n",
               worst_force, worst_moment);

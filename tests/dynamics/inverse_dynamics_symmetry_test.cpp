@@ -19,7 +19,7 @@ Vector6d Forces(const PlatformModel& model, const Vector6d& V, const Vector6d& A
   InverseDynamicsWorkspace workspace;
   InverseDynamicsResult result;
   EXPECT_EQ(SolveInverseDynamics(model, Home(), V, A, workspace, result), DynamicsStatus::kOk);
-  return result.actuator_forces_N;
+  return result.actuator_force_n;
 }
 
 Vector6d Axis(int axis, double value) {
@@ -124,7 +124,7 @@ TEST(InverseDynamicsSymmetry, TurningTheWholeMotionBy120DegreesPermutesTheLegs) 
     ASSERT_EQ(SolveInverseDynamics(model, turned_pose, V_turned, A_turned, workspace, turned),
               DynamicsStatus::kOk);
     for (int i = 0; i < kLegCount; ++i) {
-      EXPECT_NEAR(turned.actuator_forces_N[(i + 2) % kLegCount], original.actuator_forces_N[i],
+      EXPECT_NEAR(turned.actuator_force_n[(i + 2) % kLegCount], original.actuator_force_n[i],
                   1e-10)
           << "trial " << trial << " leg " << i + 1;
     }

@@ -149,7 +149,7 @@ TEST_F(CanopenLegDrivesTest, EnableRunsThePowerStateMachineAndTheLegsMove) {
   LegDriveCommands commands{};
   for (LegDriveCommand& command : commands) {
     command.velocity_mps = 0.01;
-    command.force_feedforward_N = 90.0;
+    command.force_feedforward_n = 90.0;
   }
   const double start_m = feedback_[0].encoder_travel_m;
   for (int i = 0; i < 100; ++i) {

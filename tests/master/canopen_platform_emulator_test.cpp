@@ -54,7 +54,7 @@ SimulatedPlatformConfig ThesisPlatform() {
   config.potentiometers.hysteresis_enabled = false;
   config.potentiometers.dead_band_enabled = false;
   config.potentiometers.quantisation_enabled = false;
-  config.peak_thrust_N = 540.0;
+  config.peak_thrust_n = 540.0;
   config.top_leg_speed_mps = 0.5;
   config.encoder_resolution_m = 1e-6;
   config.initial_pose = Home();
@@ -85,7 +85,7 @@ class CanopenPlatformEmulatorTest : public ::testing::Test {
                                              kinematics::Vector6d::Zero(), workspace, result),
               dynamics::DynamicsStatus::kOk);
     for (std::size_t leg = 0; leg < kLegCount; ++leg) {
-      static_load_N_[leg] = result.actuator_forces_N[static_cast<int>(leg)];
+      static_load_n_[leg] = result.actuator_force_n[static_cast<int>(leg)];
     }
   }
 
@@ -110,7 +110,7 @@ class CanopenPlatformEmulatorTest : public ::testing::Test {
     drives_->Read(feedback_);
     LegDriveCommands commands{};
     for (std::size_t leg = 0; leg < kLegCount; ++leg) {
-      commands[leg] = {velocity_mps, static_load_N_[leg]};
+      commands[leg] = {velocity_mps, static_load_n_[leg]};
     }
     drives_->Write(commands);
     emulator_->Receive(now_);
@@ -128,7 +128,7 @@ class CanopenPlatformEmulatorTest : public ::testing::Test {
   SimulatedPlatform platform_{ThesisPlatform()};
   std::unique_ptr<CanopenPlatformEmulator> emulator_;
   std::unique_ptr<CanopenLegDrives> drives_;
-  std::array<double, kLegCount> static_load_N_{};
+  std::array<double, kLegCount> static_load_n_{};
   LegDriveFeedbacks feedback_{};
 };
 

@@ -69,7 +69,7 @@ class DriveLoopTest : public ::testing::Test {
   double DistanceFromHome() const {
     double distance = 0.0;
     for (int i = 0; i < 6; ++i) {
-      distance = std::max(distance, std::abs(snapshot_.commanded_pose[static_cast<std::size_t>(i)] -
+      distance = std::max(distance, std::abs(snapshot_.X_AB_commanded[static_cast<std::size_t>(i)] -
                                              config_.home[i]));
     }
     return distance;
@@ -149,8 +149,8 @@ TEST_F(DriveLoopTest, FreshStatesTiltThePlatformThenItWashesOutToHomeWithoutAllo
     Step();
     ASSERT_TRUE(snapshot_.cue_fresh) << i;
   }
-  EXPECT_LT(snapshot_.commanded_pose[4], -0.05);
-  EXPECT_GT(snapshot_.commanded_pose[3], 0.02);
+  EXPECT_LT(snapshot_.X_AB_commanded[4], -0.05);
+  EXPECT_GT(snapshot_.X_AB_commanded[3], 0.02);
   // Every state was used for the 10 cycles until the next: ages 2, 3, ... 11 ms, each a tenth
   // of the cycles; the last state's cycles wait for a newer one (none yet).
   {
@@ -165,7 +165,7 @@ TEST_F(DriveLoopTest, FreshStatesTiltThePlatformThenItWashesOutToHomeWithoutAllo
   EXPECT_GT(snapshot_.vehicle_age_s, 0.1);
   EXPECT_LT(snapshot_.vehicle_age_s, 0.115);
   ASSERT_TRUE(StepUntil([&] { return DistanceFromHome() < 1e-6; }, 20000))
-      << "pitch " << snapshot_.commanded_pose[4];
+      << "pitch " << snapshot_.X_AB_commanded[4];
   EXPECT_EQ(snapshot_.mode, PlatformMode::kEngaged);
   EXPECT_EQ(snapshot_.faults, kFaultNone);
   EXPECT_EQ(teleop::testing::AllocationCount(), allocations_before);

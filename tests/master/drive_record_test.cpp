@@ -103,10 +103,10 @@ LoopSnapshot SnapshotAt(const PlatformConfig& config, double now_s, PlatformMode
   snapshot.now_s = now_s;
   snapshot.mode = mode;
   for (std::size_t i = 0; i < 6; ++i) {
-    snapshot.commanded_pose[i] = config.home[static_cast<Eigen::Index>(i)];
-    snapshot.encoder_pose[i] = config.home[static_cast<Eigen::Index>(i)];
-    snapshot.commanded_legs_m[i] = leg_m;
-    snapshot.encoder_legs_m[i] = leg_m;
+    snapshot.X_AB_commanded[i] = config.home[static_cast<Eigen::Index>(i)];
+    snapshot.X_AB_encoder[i] = config.home[static_cast<Eigen::Index>(i)];
+    snapshot.leg_length_commanded_m[i] = leg_m;
+    snapshot.leg_length_encoder_m[i] = leg_m;
   }
   return snapshot;
 }
@@ -156,8 +156,8 @@ TEST_F(DriveRecordTest, ARunThatNeverEngagedStillGetsItsPlots) {
     snapshot.now_s = 10.0;
     for (int row = 0; row < 20; ++row) {
       snapshot.mode = row < 10 ? PlatformMode::kOff : last;
-      snapshot.encoder_legs_m.fill(0.823);
-      snapshot.commanded_legs_m.fill(0.823);
+      snapshot.leg_length_encoder_m.fill(0.823);
+      snapshot.leg_length_commanded_m.fill(0.823);
       record.Append(snapshot, std::nullopt);
       snapshot.now_s += 0.02;
     }
@@ -177,10 +177,10 @@ TEST_F(DriveRecordTest, WritesOneCsvRowPerSnapshotTheSummaryAndThePlots) {
   LoopSnapshot snapshot;
   snapshot.now_s = 500.0;
   for (std::size_t i = 0; i < 6; ++i) {
-    snapshot.commanded_pose[i] = config_.home[static_cast<Eigen::Index>(i)];
-    snapshot.encoder_pose[i] = config_.home[static_cast<Eigen::Index>(i)];
-    snapshot.commanded_legs_m[i] = 0.823;
-    snapshot.encoder_legs_m[i] = 0.823;
+    snapshot.X_AB_commanded[i] = config_.home[static_cast<Eigen::Index>(i)];
+    snapshot.X_AB_encoder[i] = config_.home[static_cast<Eigen::Index>(i)];
+    snapshot.leg_length_commanded_m[i] = 0.823;
+    snapshot.leg_length_encoder_m[i] = 0.823;
   }
   for (int row = 0; row < 50; ++row) {
     snapshot.mode = row < 10 ? PlatformMode::kHoming : PlatformMode::kEngaged;
@@ -188,7 +188,7 @@ TEST_F(DriveRecordTest, WritesOneCsvRowPerSnapshotTheSummaryAndThePlots) {
     snapshot.vehicle_age_s = row < 20 ? std::numeric_limits<double>::infinity() : 0.004;
     snapshot.vehicle_samples = row < 20 ? 0 : static_cast<std::uint64_t>(row - 19);
     snapshot.cue_specific_force_V_mps2 = {0.01 * row, 0.0, 9.80665};
-    snapshot.commanded_pose[1] = config_.home[1] + 1e-4 * row;
+    snapshot.X_AB_commanded[1] = config_.home[1] + 1e-4 * row;
     // The operator publishes from row 5 on: the throttle rising, the dead-man held.
     std::optional<messages::DriverControls> requested;
     if (row >= 5) {

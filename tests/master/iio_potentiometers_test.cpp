@@ -22,7 +22,6 @@ namespace teleop::master::hw {
 namespace {
 
 namespace fs = std::filesystem;
-using kinematics::kLegCount;
 using test_support::FakeIio;
 using test_support::WriteFile;
 

@@ -87,8 +87,8 @@ TEST(PlatformConfig, DefaultHoldsTheThesisValues) {
   EXPECT_EQ(config.leg.piston_transverse_inertia_kgm2, 0.01);
 
   // 2 pi * 0.318 N m * 0.9 / 0.010 m = 179.825 N rated, three times that at peak.
-  EXPECT_NEAR(config.drive.RatedThrust_N(), 179.825, 0.001);
-  EXPECT_NEAR(config.drive.PeakThrust_N(), 539.474, 0.001);
+  EXPECT_NEAR(config.drive.RatedThrust_n(), 179.825, 0.001);
+  EXPECT_NEAR(config.drive.PeakThrust_n(), 539.474, 0.001);
   EXPECT_EQ(config.drive.top_leg_speed_mps, 0.5);
   EXPECT_EQ(config.drive.rated_speed_rpm, 3000.0);
   EXPECT_NEAR(config.encoder.LegResolution_m(config.drive), 1e-6, 1e-18);
@@ -293,7 +293,7 @@ TEST(PlatformConfig, TheDefaultFileIsTheThesisPlatformOfTheKinematicsTests) {
   const kinematics::testing::ThesisPlatform& thesis = kinematics::testing::Thesis();
   const auto expect_same = [](const kinematics::Hexapod& file, const kinematics::Hexapod& typed,
                               const char* name) {
-    for (std::size_t i = 0; i < kinematics::kLegCount; ++i) {
+    for (std::size_t i = 0; i < kLegCount; ++i) {
       EXPECT_LT((file.p_AoAi_A[i] - typed.p_AoAi_A[i]).norm(), 1e-12) << name << " leg " << i;
       EXPECT_LT((file.p_BoBi_B[i] - typed.p_BoBi_B[i]).norm(), 1e-12) << name << " leg " << i;
     }

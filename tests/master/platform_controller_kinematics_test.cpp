@@ -66,10 +66,10 @@ struct Rig {
     const PlatformStatus& status = controller.status();
     if (status.mode != PlatformMode::kOff && status.mode != PlatformMode::kHoming) {
       const kinematics::FkResult cold = kinematics::SolveForwardKinematics(
-          config.actuators, status.encoder_legs_m, config.home);
+          config.actuators, status.leg_length_encoder_m, config.home);
       ASSERT_TRUE(cold.converged());
       largest_difference =
-          std::max(largest_difference, (cold.pose - status.encoder_pose).cwiseAbs().maxCoeff());
+          std::max(largest_difference, (cold.pose - status.X_AB_encoder).cwiseAbs().maxCoeff());
       ++compared_encoder;
     }
     bool all_valid = true;
@@ -79,7 +79,7 @@ struct Rig {
           config.potentiometers, pots.reading.lengths_m, config.home);
       if (cold.converged()) {
         largest_difference = std::max(
-            largest_difference, (cold.pose - status.potentiometer_pose).cwiseAbs().maxCoeff());
+            largest_difference, (cold.pose - status.X_AB_potentiometer).cwiseAbs().maxCoeff());
         ++compared_potentiometer;
       }
     }
@@ -124,7 +124,7 @@ TEST(PlatformControllerKinematics, TrackedPosesEqualColdSolvesAlongTheCircle) {
   rig.FollowCircle(rig.t_s, 3000);  // 0.3 of a turn, at up to 63 mm/s
   EXPECT_EQ(rig.controller.status().mode, PlatformMode::kEngaged);
   EXPECT_EQ(rig.controller.status().faults, kFaultNone);
-  EXPECT_GT((rig.controller.status().encoder_pose - rig.config.home).head<3>().norm(), 0.05);
+  EXPECT_GT((rig.controller.status().X_AB_encoder - rig.config.home).head<3>().norm(), 0.05);
   EXPECT_GT(rig.compared_encoder, 3000);
   EXPECT_GT(rig.compared_potentiometer, 3000);
   EXPECT_LT(rig.largest_difference, 1e-9);

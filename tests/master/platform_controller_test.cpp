@@ -122,7 +122,7 @@ TEST(PlatformController, NonFiniteSetpointDoesNotMoveThePlatform) {
     rig.Step();
   }
   EXPECT_EQ(rig.controller.status().mode, PlatformMode::kEngaged);
-  EXPECT_TRUE(rig.controller.status().commanded_pose.allFinite());
+  EXPECT_TRUE(rig.controller.status().X_AB_commanded.allFinite());
   EXPECT_NEAR((rig.plant.true_pose() - rig.config.home).head<3>().norm(), 0.0, 0.5e-3);
 }
 
@@ -164,7 +164,7 @@ TEST(PlatformController, GivesThePotentiometersTheLengthsOfThePoseLastCommanded)
   // (nothing is commanded to move); while the limiter drives, those of its pose.
   const auto step = [&] {
     const PlatformMode mode_before = controller.status().mode;
-    const kinematics::PoseVector commanded_before = controller.status().commanded_pose;
+    const kinematics::PoseVector commanded_before = controller.status().X_AB_commanded;
     const int calls_before = pots.calls;
     controller.Step(t_s);
     plant.Advance(config.controller.period_s);
@@ -223,7 +223,7 @@ TEST(PlatformController, AFrozenIioPotentiometerWhileTrackingIsNamedAndParks) {
   double t_s = 0.0;
   const auto step = [&] {
     const kinematics::LegLengths lengths_m = plant.TruePotentiometerLengths();
-    for (int i = 0; i < kinematics::kLegCount; ++i) {
+    for (int i = 0; i < kLegCount; ++i) {
       if (frozen && i == kFrozenLeg) continue;
       iio.SetRaw(i, std::lround(pots->RawOfLength(i, lengths_m[i])));
     }
@@ -295,16 +295,16 @@ TEST(PlatformController, ADriveFaultOnCanopenQuickStopsTheOtherDrives) {
   nanoseconds now{milliseconds{1000}};
   auto bus = can::InProcessCanBus::Create({.clock = [&now] { return now; }});
   can::InProcessCanPort master_port = bus->Attach("master", 1024);
-  std::array<std::unique_ptr<can::InProcessCanPort>, kinematics::kLegCount> drive_ports;
-  std::array<can::CanPort*, kinematics::kLegCount> ports{};
-  for (std::size_t leg = 0; leg < kinematics::kLegCount; ++leg) {
+  std::array<std::unique_ptr<can::InProcessCanPort>, kLegCount> drive_ports;
+  std::array<can::CanPort*, kLegCount> ports{};
+  for (std::size_t leg = 0; leg < kLegCount; ++leg) {
     drive_ports[leg] = std::make_unique<can::InProcessCanPort>(
         bus->Attach("drive" + std::to_string(leg + 1), 1024));
     ports[leg] = drive_ports[leg].get();
   }
   hw::CanopenPlatformEmulatorConfig emulator_config;
   emulator_config.encoder_resolution_m = drives_config.encoder_resolution_m;
-  emulator_config.rated_thrust_N = drives_config.rated_thrust_N;
+  emulator_config.rated_thrust_n = drives_config.rated_thrust_n;
   hw::CanopenPlatformEmulator emulator{plant, emulator_config, ports};
   emulator.PowerOn(now);
   can::CanPort* master = &master_port;
@@ -345,7 +345,7 @@ TEST(PlatformController, ADriveFaultOnCanopenQuickStopsTheOtherDrives) {
   ASSERT_TRUE(run_until(PlatformMode::kEngaged));
   for (int i = 0; i < 50; ++i) cycle();
   ASSERT_EQ(controller.status().mode, PlatformMode::kEngaged) << controller.status().faults;
-  for (std::size_t leg = 0; leg < kinematics::kLegCount; ++leg) {
+  for (std::size_t leg = 0; leg < kLegCount; ++leg) {
     ASSERT_EQ(emulator.drive(leg).power_state(), canopen::PowerState::kOperationEnabled) << leg;
   }
 
@@ -356,7 +356,7 @@ TEST(PlatformController, ADriveFaultOnCanopenQuickStopsTheOtherDrives) {
   for (int i = 0; i < 100; ++i) cycle();
   EXPECT_EQ(controller.status().mode, PlatformMode::kParked);
   EXPECT_EQ(emulator.drive(2).power_state(), canopen::PowerState::kFault);
-  for (std::size_t leg = 0; leg < kinematics::kLegCount; ++leg) {
+  for (std::size_t leg = 0; leg < kLegCount; ++leg) {
     if (leg == 2) continue;
     EXPECT_EQ(emulator.drive(leg).power_state(), canopen::PowerState::kQuickStopActive) << leg;
     EXPECT_EQ(drives.status(leg).power_state, canopen::PowerState::kQuickStopActive) << leg;

@@ -35,11 +35,11 @@ PlatformSafetyTick GoodTick() {
     drive.enabled = true;
   }
   tick.cycles_since_enable = 100;
-  tick.encoder_legs_m.setConstant(kMid_m);
+  tick.leg_length_encoder_m.setConstant(kMid_m);
   tick.feedback_legs_m.setConstant(kMid_m);
   tick.setpoint_legs_m.setConstant(kMid_m);
-  tick.encoder_pose << 0.0, 0.0, 0.81, 0.0, 0.0, 0.0;
-  tick.potentiometer_pose = tick.encoder_pose;
+  tick.X_AB_encoder << 0.0, 0.0, 0.81, 0.0, 0.0, 0.0;
+  tick.X_AB_potentiometer = tick.X_AB_encoder;
   tick.engaged = true;
   tick.have_setpoint = true;
   tick.setpoint_age_s = 0.001;
@@ -64,7 +64,7 @@ TEST(PlatformSafety, ALegInsideTheSoftLimitMarginHolds) {
   // Given a leg 1 mm inside the 2 mm margin at either end, when checked, then it holds.
   for (const double length_m : {kMin_m + 0.001, kMax_m - 0.001}) {
     PlatformSafetyTick tick = GoodTick();
-    tick.encoder_legs_m[3] = length_m;
+    tick.leg_length_encoder_m[3] = length_m;
     tick.feedback_legs_m[3] = length_m;
     tick.setpoint_legs_m[3] = length_m;
     const PlatformSafetyVerdict verdict = CheckRepeatedly(tick, 1);
@@ -78,7 +78,7 @@ TEST(PlatformSafety, ALegJustOutsideTheMarginPasses) {
   // [min, max] would pass the legs above too, and this one either way.
   for (const double length_m : {kMin_m + 0.003, kMax_m - 0.003}) {
     PlatformSafetyTick tick = GoodTick();
-    tick.encoder_legs_m[0] = length_m;
+    tick.leg_length_encoder_m[0] = length_m;
     tick.feedback_legs_m[0] = length_m;
     tick.setpoint_legs_m[0] = length_m;
     EXPECT_TRUE(CheckRepeatedly(tick, 1).ok()) << length_m;
@@ -87,7 +87,7 @@ TEST(PlatformSafety, ALegJustOutsideTheMarginPasses) {
 
 TEST(PlatformSafety, ANonFiniteLegLengthHolds) {
   PlatformSafetyTick tick = GoodTick();
-  tick.encoder_legs_m[2] = std::numeric_limits<double>::quiet_NaN();
+  tick.leg_length_encoder_m[2] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_NE(CheckRepeatedly(tick, 1).hold & kFaultSoftLimit, 0u);
 }
 
@@ -156,21 +156,21 @@ TEST(PlatformSafety, EncoderForwardKinematicsFailingHoldsAfterTheDebounce) {
 
 TEST(PlatformSafety, DisagreeingMeasurementsHoldInPositionOrRotation) {
   PlatformSafetyTick moved = GoodTick();
-  moved.potentiometer_pose[1] += 0.004;
+  moved.X_AB_potentiometer[1] += 0.004;
   EXPECT_EQ(CheckRepeatedly(moved, 5).hold, kFaultMeasurementDisagree);
   PlatformSafetyTick turned = GoodTick();
-  turned.potentiometer_pose[5] -= 0.02;
+  turned.X_AB_potentiometer[5] -= 0.02;
   EXPECT_EQ(CheckRepeatedly(turned, 5).hold, kFaultMeasurementDisagree);
   PlatformSafetyTick close = GoodTick();
-  close.potentiometer_pose[0] += 0.002;
-  close.potentiometer_pose[3] += 0.009;
+  close.X_AB_potentiometer[0] += 0.002;
+  close.X_AB_potentiometer[3] += 0.009;
   EXPECT_TRUE(CheckRepeatedly(close, 50).ok());
 }
 
 TEST(PlatformSafety, UnusablePotentiometersParkInsteadOfDisagreeing) {
   PlatformSafetyTick tick = GoodTick();
   tick.potentiometers_ok = false;
-  tick.potentiometer_pose[1] += 0.1;  // a stale pose is not compared
+  tick.X_AB_potentiometer[1] += 0.1;  // a stale pose is not compared
   EXPECT_TRUE(CheckRepeatedly(tick, 4).ok());
   const PlatformSafetyVerdict verdict = CheckRepeatedly(tick, 5);
   EXPECT_EQ(verdict.hold, kFaultNone);

@@ -32,16 +32,16 @@ TEST(NoAllocation, StepDoesNotAllocate) {
       command.source_time_s = input.now_s;
       command.throttle_fraction = k < 2 ? 0.0 : 0.3;
       command.brake_fraction = k < 2 ? 0.5 : 0.0;
-      command.gear = Gear::kDrive;
+      command.gear = messages::Gear::kDrive;
       command.enable = true;
       command.emergency_stop = k == 1500;
       input.commands = std::span<const DriverCommand>{&command, 1};
     }
     input.speed_mps = 2.0;
-    input.ranges.laser = {k > 1000 && k < 1100 ? 1.0 : 10.0, true};
+    input.ranges.laser = {true, k > 1000 && k < 1100 ? 1.0 : 10.0};
     input.reset_request = k == 1800;
     const SupervisorOutput out = supervisor.Step(input);
-    if (out.mode == SupervisorMode::kDriving) ++driving;
+    if (out.mode == messages::SupervisorMode::kDriving) ++driving;
   }
   EXPECT_EQ(teleop::testing::AllocationCount() - before, 0);
   EXPECT_GT(driving, 100);  // it did go through the driving path

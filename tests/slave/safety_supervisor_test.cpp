@@ -15,6 +15,10 @@
 namespace teleop::slave {
 namespace {
 
+using messages::Gear;
+using messages::StopCause;
+using messages::SupervisorMode;
+
 constexpr double kStep_s = 0.005;  // the slave's 200 Hz
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -446,7 +450,7 @@ constexpr double kStoppingDistanceAt3mps_m = 2.6;
 // just above the standstill speed is moving, one just below it is held.
 TEST_F(Supervisor, GivenObstacleStop_WhenCreepingJustAboveStandstill_ThenFullBrakeUntilBelowIt) {
   GivenDriving(3.0, 0.4);
-  input_.ranges.laser = {1.0, true};
+  input_.ranges.laser = {true, 1.0};
   ASSERT_EQ(StepWith(Command(0.4, 0.0)).mode, SupervisorMode::kObstacleStop);
   input_.speed_mps = 2.0 * config_.standstill_speed_mps;
   EXPECT_TRUE(IsMaximumBrake(StepWith()));
@@ -456,9 +460,9 @@ TEST_F(Supervisor, GivenObstacleStop_WhenCreepingJustAboveStandstill_ThenFullBra
 
 TEST_F(Supervisor, GivenDrivingForward_WhenLaserRangeBelowStoppingDistance_ThenBrakesRegardlessOfThrottle) {
   GivenDriving(3.0, 0.6);
-  input_.ranges.laser = {kStoppingDistanceAt3mps_m + 0.01, true};
+  input_.ranges.laser = {true, kStoppingDistanceAt3mps_m + 0.01};
   EXPECT_EQ(Drive(Command(0.6, 0.0), 4).mode, SupervisorMode::kDriving);
-  input_.ranges.laser = {kStoppingDistanceAt3mps_m - 0.01, true};
+  input_.ranges.laser = {true, kStoppingDistanceAt3mps_m - 0.01};
   const SupervisorOutput out = StepWith(Command(0.6, 0.0, 0.05));
   EXPECT_TRUE(out.obstacle_in_path);
   EXPECT_EQ(out.mode, SupervisorMode::kObstacleStop);
@@ -470,85 +474,85 @@ TEST_F(Supervisor, GivenDrivingForward_WhenLaserRangeBelowStoppingDistance_ThenB
 
 TEST_F(Supervisor, GivenDrivingForward_WhenFrontUltrasonicShort_ThenObstacleStop) {
   GivenDriving(1.0, 0.3);
-  input_.ranges.ultrasonic[static_cast<std::size_t>(Ultrasonic::kFrontRight)] = {0.7, true};
+  input_.ranges.ultrasonic[static_cast<std::size_t>(Ultrasonic::kFrontRight)] = {true, 0.7};
   EXPECT_EQ(StepWith().mode, SupervisorMode::kObstacleStop);
 }
 
 TEST_F(Supervisor, GivenObstacleStop_WhenWayClearButThrottleHeld_ThenStaysStopped) {
   GivenDriving(3.0, 0.6);
-  input_.ranges.laser = {2.0, true};
+  input_.ranges.laser = {true, 2.0};
   StepWith(Command(0.6, 0.0));
   ASSERT_EQ(last_.mode, SupervisorMode::kObstacleStop);
   BrakeToStandstill(Command(0.6, 0.0));
   EXPECT_TRUE(IsHold(last_));
-  input_.ranges.laser = {10.0, true};
+  input_.ranges.laser = {true, 10.0};
   EXPECT_EQ(Drive(Command(0.6, 0.0), 50).mode, SupervisorMode::kObstacleStop);
   EXPECT_EQ(last_.demand.throttle_fraction, 0.0);
 }
 
 TEST_F(Supervisor, GivenObstacleStop_WhenThrottleReleasedButStillBlocked_ThenStaysStopped) {
   GivenDriving(3.0, 0.6);
-  input_.ranges.laser = {2.0, true};
+  input_.ranges.laser = {true, 2.0};
   StepWith(Command(0.6, 0.0));
   BrakeToStandstill(Command(0.6, 0.0));
-  input_.ranges.laser = {0.3, true};  // within the 0.5 m margin even at rest
+  input_.ranges.laser = {true, 0.3};  // within the 0.5 m margin even at rest
   EXPECT_EQ(Drive(Command(0.0, 0.0), 50).mode, SupervisorMode::kObstacleStop);
   // Just beyond the margin but inside the hysteresis: still blocked.
-  input_.ranges.laser = {0.55, true};
+  input_.ranges.laser = {true, 0.55};
   EXPECT_EQ(Drive(Command(0.0, 0.0), 10).mode, SupervisorMode::kObstacleStop);
 }
 
 TEST_F(Supervisor, GivenObstacleStop_WhenClearAndThrottleReleased_ThenDrivesAgain) {
   GivenDriving(3.0, 0.6);
-  input_.ranges.laser = {2.0, true};
+  input_.ranges.laser = {true, 2.0};
   StepWith(Command(0.6, 0.0));
   BrakeToStandstill(Command(0.6, 0.0));
-  input_.ranges.laser = {10.0, true};
+  input_.ranges.laser = {true, 10.0};
   EXPECT_EQ(StepWith(Command(0.0, 0.0)).mode, SupervisorMode::kDriving);
   EXPECT_EQ(StepWith(Command(0.2, 0.0)).demand.throttle_fraction, 0.2);
 }
 
 TEST_F(Supervisor, GivenReverseGear_WhenRearUltrasonicShort_ThenObstacleStop) {
   GivenDriving(-1.0, 0.3, 0.0, Gear::kReverse);
-  input_.ranges.ultrasonic[static_cast<std::size_t>(Ultrasonic::kRearLeft)] = {0.6, true};
+  input_.ranges.ultrasonic[static_cast<std::size_t>(Ultrasonic::kRearLeft)] = {true, 0.6};
   EXPECT_EQ(StepWith(Command(0.3, 0.0, 0.0, Gear::kReverse)).mode, SupervisorMode::kObstacleStop);
 }
 
 TEST_F(Supervisor, GivenReverseGear_WhenFrontRangesShort_ThenIgnored) {
   GivenDriving(-1.0, 0.3, 0.0, Gear::kReverse);
-  input_.ranges.laser = {0.2, true};
-  input_.ranges.ultrasonic[static_cast<std::size_t>(Ultrasonic::kFrontLeft)] = {0.2, true};
-  input_.ranges.ultrasonic[static_cast<std::size_t>(Ultrasonic::kFrontRight)] = {0.2, true};
+  input_.ranges.laser = {true, 0.2};
+  input_.ranges.ultrasonic[static_cast<std::size_t>(Ultrasonic::kFrontLeft)] = {true, 0.2};
+  input_.ranges.ultrasonic[static_cast<std::size_t>(Ultrasonic::kFrontRight)] = {true, 0.2};
   EXPECT_EQ(Drive(Command(0.3, 0.0, 0.0, Gear::kReverse), 10).mode, SupervisorMode::kDriving);
 }
 
 TEST_F(Supervisor, GivenForwardGear_WhenRearUltrasonicShort_ThenIgnored) {
   GivenDriving(2.0, 0.3);
-  input_.ranges.ultrasonic[static_cast<std::size_t>(Ultrasonic::kRearRight)] = {0.2, true};
+  input_.ranges.ultrasonic[static_cast<std::size_t>(Ultrasonic::kRearRight)] = {true, 0.2};
   EXPECT_EQ(Drive(Command(0.3, 0.0), 10).mode, SupervisorMode::kDriving);
 }
 
 TEST_F(Supervisor, GivenDriveGearRollingBackwards_WhenRearUltrasonicShort_ThenObstacleStop) {
   GivenDriving(-0.8, 0.0);
-  input_.ranges.ultrasonic[static_cast<std::size_t>(Ultrasonic::kRearRight)] = {0.6, true};
+  input_.ranges.ultrasonic[static_cast<std::size_t>(Ultrasonic::kRearRight)] = {true, 0.6};
   EXPECT_EQ(StepWith().mode, SupervisorMode::kObstacleStop);
 }
 
 TEST_F(Supervisor, GivenObstacleStopInFront_WhenReverseSelectedAndThrottleReleased_ThenDrivesAway) {
   GivenDriving(3.0, 0.6);
-  input_.ranges.laser = {2.0, true};
+  input_.ranges.laser = {true, 2.0};
   StepWith(Command(0.6, 0.0));
   BrakeToStandstill(Command(0.6, 0.0));
-  input_.ranges.laser = {0.3, true};
+  input_.ranges.laser = {true, 0.3};
   EXPECT_EQ(StepWith(Command(0.0, 0.0, 0.0, Gear::kReverse)).mode, SupervisorMode::kDriving);
   EXPECT_EQ(last_.demand.gear, Gear::kReverse);
 }
 
 TEST_F(Supervisor, GivenDriving_WhenRangeInvalid_ThenIgnoredButNaNValidRangeBlocks) {
   GivenDriving(3.0, 0.5);
-  input_.ranges.laser = {0.1, false};
+  input_.ranges.laser = {false, 0.1};
   EXPECT_EQ(Drive(Command(0.5, 0.0), 10).mode, SupervisorMode::kDriving);
-  input_.ranges.laser = {kNaN, true};
+  input_.ranges.laser = {true, kNaN};
   EXPECT_EQ(StepWith().mode, SupervisorMode::kObstacleStop);
 }
 
@@ -556,7 +560,7 @@ TEST_F(Supervisor, GivenLinkLossStop_WhenObstacleAppears_ThenMaximumBrake) {
   GivenDriving(3.0, 0.4);
   for (int k = 0; k < 21; ++k) StepWith();
   ASSERT_EQ(last_.demand.brake.mode, BrakeMode::kDeceleration);
-  input_.ranges.laser = {1.0, true};
+  input_.ranges.laser = {true, 1.0};
   EXPECT_TRUE(IsMaximumBrake(StepWith()));
   EXPECT_EQ(last_.mode, SupervisorMode::kStopping);
 }
@@ -565,27 +569,27 @@ TEST_F(Supervisor, GivenLinkLossStop_WhenObstacleAppears_ThenMaximumBrake) {
 
 TEST_F(Supervisor, GivenDriving_WhenFeedbackFrameTimesOut_ThenFaultStopLatched) {
   GivenDriving(3.0, 0.4, 0.1);
-  input_.can.ecus[static_cast<std::size_t>(Ecu::kSteering)].feedback_timeout = true;
+  input_.can.of(can::Ecu::kSteering).feedback_timeout = true;
   const SupervisorOutput out = StepWith(Command(0.4, 0.0, 0.1));
   EXPECT_EQ(out.mode, SupervisorMode::kFaultStop);
   EXPECT_TRUE(IsMaximumBrake(out));
   EXPECT_EQ(out.demand.throttle_fraction, 0.0);
   EXPECT_EQ(out.demand.steering_angle_rad, 0.1);
-  EXPECT_EQ(out.latched_faults, fault::FeedbackTimeout(Ecu::kSteering));
+  EXPECT_EQ(out.latched_faults, fault::FeedbackTimeout(can::Ecu::kSteering));
   // The frame comes back: the fault stays latched.
-  input_.can.ecus[static_cast<std::size_t>(Ecu::kSteering)].feedback_timeout = false;
+  input_.can.of(can::Ecu::kSteering).feedback_timeout = false;
   EXPECT_EQ(Drive(Command(0.4, 0.0, 0.1), 40).mode, SupervisorMode::kFaultStop);
-  EXPECT_EQ(last_.latched_faults, fault::FeedbackTimeout(Ecu::kSteering));
+  EXPECT_EQ(last_.latched_faults, fault::FeedbackTimeout(can::Ecu::kSteering));
 }
 
 TEST_F(Supervisor, GivenDriving_WhenE2eErrorsReachThreeInARow_ThenFaultStop) {
   GivenDriving();
-  EcuHealth& brake = input_.can.ecus[static_cast<std::size_t>(Ecu::kBrake)];
+  EcuHealth& brake = input_.can.of(can::Ecu::kBrake);
   brake.consecutive_e2e_errors = 2;
   EXPECT_EQ(StepWith().mode, SupervisorMode::kDriving);
   brake.consecutive_e2e_errors = 3;
   EXPECT_EQ(StepWith().mode, SupervisorMode::kFaultStop);
-  EXPECT_EQ(last_.latched_faults, fault::E2eErrors(Ecu::kBrake));
+  EXPECT_EQ(last_.latched_faults, fault::E2eErrors(can::Ecu::kBrake));
 }
 
 TEST_F(Supervisor, GivenDriving_WhenBusOff_ThenFaultStop) {
@@ -597,23 +601,44 @@ TEST_F(Supervisor, GivenDriving_WhenBusOff_ThenFaultStop) {
 
 TEST_F(Supervisor, GivenDriving_WhenActuatorDoesNotFollow_ThenFaultStop) {
   GivenDriving();
-  input_.can.ecus[static_cast<std::size_t>(Ecu::kDrive)].tracking_error = true;
+  input_.can.of(can::Ecu::kDrive).tracking_error = true;
   EXPECT_EQ(StepWith().mode, SupervisorMode::kFaultStop);
-  EXPECT_EQ(last_.latched_faults, fault::TrackingError(Ecu::kDrive));
+  EXPECT_EQ(last_.latched_faults, fault::TrackingError(can::Ecu::kDrive));
 }
 
 TEST_F(Supervisor, GivenDriving_WhenEcuReportsFatalFault_ThenFaultStop) {
   GivenDriving();
-  input_.can.ecus[static_cast<std::size_t>(Ecu::kBrake)].reports_fault = true;
+  input_.can.of(can::Ecu::kBrake).reports_fault = true;
   EXPECT_EQ(StepWith().mode, SupervisorMode::kFaultStop);
-  EXPECT_EQ(last_.latched_faults, fault::EcuReported(Ecu::kBrake));
+  EXPECT_EQ(last_.latched_faults, fault::EcuReported(can::Ecu::kBrake));
+}
+
+TEST(SupervisedEcus, AreEveryNodeOfTheBusButTheSlaveInNodeIdOrder) {
+  std::vector<can::Ecu> others;
+  for (const can::Ecu ecu : can::kAllEcus) {
+    if (ecu != can::Ecu::kSlave) others.push_back(ecu);
+  }
+  EXPECT_EQ(std::vector<can::Ecu>(kSupervisedEcus.begin(), kSupervisedEcus.end()), others);
+  for (std::size_t i = 0; i < kSupervisedEcus.size(); ++i) {
+    EXPECT_EQ(SupervisedIndex(kSupervisedEcus[i]), i);
+  }
+}
+
+TEST(SupervisorFaultBits, PerEcuBitsKeepTheirDocumentedPlaces) {
+  // Bits 8..12, 13..17, 18..22 and 23..27, steering first and the IMU last: the layout that
+  // the Health message's readers decode.
+  EXPECT_EQ(fault::FeedbackTimeout(can::Ecu::kSteering), 1U << 8);
+  EXPECT_EQ(fault::FeedbackTimeout(can::Ecu::kImu), 1U << 12);
+  EXPECT_EQ(fault::E2eErrors(can::Ecu::kBrake), 1U << 14);
+  EXPECT_EQ(fault::TrackingError(can::Ecu::kDrive), 1U << 20);
+  EXPECT_EQ(fault::EcuReported(can::Ecu::kSensor), 1U << 26);
+  EXPECT_EQ(fault::EcuReported(can::Ecu::kImu), 1U << 27);
 }
 
 TEST(SupervisorFaultBits, AreDistinctAndFitInThirtyTwoBits) {
   std::uint32_t seen = fault::kAnyEmergencyStop | fault::kBusOff | fault::kSpeedInvalid |
                        fault::kClockInvalid;
-  for (std::size_t i = 0; i < kEcuCount; ++i) {
-    const Ecu ecu = static_cast<Ecu>(i);
+  for (const can::Ecu ecu : kSupervisedEcus) {
     for (std::uint32_t bit : {fault::FeedbackTimeout(ecu), fault::E2eErrors(ecu),
                               fault::TrackingError(ecu), fault::EcuReported(ecu)}) {
       EXPECT_NE(bit, 0U);
@@ -637,7 +662,7 @@ TEST_F(Supervisor, GivenDriving_WhenSpeedIsNaN_ThenFaultStop) {
 // everything until a real speed says the vehicle stands.
 TEST_F(Supervisor, GivenDriving_WhenSpeedIsNaN_ThenARangeAheadIsInThePathAndTheBrakeStaysFull) {
   GivenDriving();
-  input_.ranges.laser = {3.0, true};
+  input_.ranges.laser = {true, 3.0};
   input_.speed_mps = kNaN;
   for (int i = 0; i < 5; ++i) {
     const SupervisorOutput out = StepWith();
@@ -974,7 +999,7 @@ TEST_F(Supervisor, GivenDriving_WhenAStepComesLaterThanTheLinkLossTime_ThenStops
 
 TEST_F(Supervisor, EveryStopModeSaysItsCause) {
   GivenDriving(3.0);
-  input_.ranges.laser = {1.0, true};
+  input_.ranges.laser = {true, 1.0};
   EXPECT_EQ(StepWith(Command(0.4, 0.0)).stop_cause, StopCause::kObstacle);
   input_.ranges.laser = {};
   input_.can.bus_off = true;
@@ -1037,7 +1062,8 @@ TEST(SupervisorProperty, StopsNeverResumeByThemselves) {
       speed_mps = std::clamp(speed_mps + 0.1 * (unit(rng) - 0.5), -2.0, 5.0);
       if (unit(rng) < 0.02) speed_mps = 0.0;
       input.speed_mps = speed_mps;
-      input.ranges.laser = {20.0 * unit(rng), unit(rng) < 0.5};
+      const double laser_range_m = 20.0 * unit(rng);
+      input.ranges.laser = {unit(rng) < 0.5, laser_range_m};
       const SupervisorOutput out = supervisor.Step(input);
       if (out.accepted_command.has_value()) last_accepted = sent;
       if (out.demand.throttle_fraction > 0.0) {

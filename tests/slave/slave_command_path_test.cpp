@@ -26,6 +26,10 @@
 namespace teleop::slave {
 namespace {
 
+using messages::Gear;
+using messages::StopCause;
+using messages::SupervisorMode;
+
 namespace id = can::message_id;
 constexpr double kPeriod_s = 0.005;
 
@@ -75,7 +79,7 @@ class Rig {
     ReceivedDriverControls sample;
     sample.controls.header.sequence_number = ++sequence_;
     sample.controls.enable = enable;
-    sample.controls.gear = messages::Gear::kDrive;
+    sample.controls.gear = Gear::kDrive;
     sample.controls.brake_fraction = brake_fraction;
     sample.writer[0] = 7;
     sample.source_time_s = t_s - 0.0002;

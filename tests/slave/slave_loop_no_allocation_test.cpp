@@ -70,8 +70,8 @@ TEST(SlaveLoopNoAllocation, SlaveAndEmulatorStepsDoNotAllocate) {
     now_s = 0.005 * k;
     emulator.Step(now_s);
     const SlaveStepResult& result = controller.Step(now_s);
-    drove = drove || result.supervisor.mode == SupervisorMode::kDriving;
-    obstacle_stop = obstacle_stop || result.supervisor.mode == SupervisorMode::kObstacleStop;
+    drove = drove || result.supervisor.mode == messages::SupervisorMode::kDriving;
+    obstacle_stop = obstacle_stop || result.supervisor.mode == messages::SupervisorMode::kObstacleStop;
   }
   const long allocations = teleop::testing::AllocationCount() - before;
   EXPECT_EQ(allocations, 0);

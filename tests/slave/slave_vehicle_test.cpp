@@ -31,6 +31,9 @@
 namespace teleop::slave {
 namespace {
 
+using messages::StopCause;
+using messages::SupervisorMode;
+
 constexpr double kPeriod_s = 0.005;
 
 // Armed at 0 s (foot on the brake), drive off at 0.5 s.
@@ -131,13 +134,13 @@ TEST(SlaveVehicle, AcceleratesWithARateLimitedThrottle) {
   double max_rise = 0.0;
   // When it runs for 6 s.
   rig.RunUntil(6.0, [&](const SlaveStepResult& r) {
-    max_rise = std::max(max_rise, r.throttle_applied_fraction - previous);
-    previous = r.throttle_applied_fraction;
+    max_rise = std::max(max_rise, r.applied_throttle_fraction - previous);
+    previous = r.applied_throttle_fraction;
   });
   // Then it drives, the throttle opened no faster than its limit and the vehicle sped up.
   EXPECT_EQ(rig.last().supervisor.mode, SupervisorMode::kDriving);
   EXPECT_EQ(rig.last().supervisor.latched_faults, 0U);
-  EXPECT_NEAR(rig.last().throttle_applied_fraction, 0.5, 1e-9);
+  EXPECT_NEAR(rig.last().applied_throttle_fraction, 0.5, 1e-9);
   EXPECT_LE(max_rise, rig.controller().config().throttle.rise_rate_per_s * kPeriod_s + 1e-9);
   EXPECT_GT(rig.vehicle().speed_mps, 2.0);
   // The slave's speed (from the wheel-speed frames) agrees with the physics.
@@ -195,7 +198,7 @@ TEST(SlaveVehicle, StopsForAnObstacleTheDriverIgnores) {
   const double front_x_m = rig.vehicle().x_W_m + 1.95;  // the front bumper (laser mount)
   EXPECT_LT(front_x_m, 20.0 - 0.3);
   EXPECT_GT(front_x_m, 20.0 - 0.3 - 3.0);  // not absurdly early either
-  EXPECT_EQ(rig.last().throttle_applied_fraction, 0.0);
+  EXPECT_EQ(rig.last().applied_throttle_fraction, 0.0);
   EXPECT_TRUE(rig.last().ranges.laser_valid);
 }
 
@@ -367,7 +370,7 @@ TEST(SlaveVehicle, ACorruptedFeedbackCrcIsAFaultStopAfterThreeFrames) {
   // Then the third bad frame in a row (10 ms apart) latched a fault stop with full brake.
   ASSERT_TRUE(fault_s);
   EXPECT_NEAR(*fault_s, 3.0 + 0.02, 0.011);
-  EXPECT_NE(rig.last().supervisor.latched_faults & fault::E2eErrors(Ecu::kSteering), 0U);
+  EXPECT_NE(rig.last().supervisor.latched_faults & fault::E2eErrors(can::Ecu::kSteering), 0U);
   EXPECT_TRUE(rig.last().commands.brake.emergency_brake);
   EXPECT_LT(std::abs(rig.vehicle().speed_mps), 0.01);
 }
@@ -377,7 +380,7 @@ TEST(SlaveVehicle, AStuckCounterIsAFaultStop) {
   rig.AddFault("counter:0x185@3");
   const std::optional<double> fault_s = rig.RunUntilMode(6.0, SupervisorMode::kFaultStop);
   ASSERT_TRUE(fault_s);
-  EXPECT_NE(rig.last().supervisor.latched_faults & fault::E2eErrors(Ecu::kSensor), 0U);
+  EXPECT_NE(rig.last().supervisor.latched_faults & fault::E2eErrors(can::Ecu::kSensor), 0U);
   // A stuck counter over changing wheel speeds: a repeat when the bytes stay, a conflict when
   // they change; three of them latch the fault.
   const VehicleIoCounters& counters = rig.controller().io().counters();
@@ -400,7 +403,7 @@ TEST(SlaveVehicle, ReplayedFramesAreAFaultStop) {
   rig.StepOnce();
   // Then: three repeated counters in a row are a fault stop.
   EXPECT_EQ(rig.last().supervisor.mode, SupervisorMode::kFaultStop);
-  EXPECT_NE(rig.last().supervisor.latched_faults & fault::E2eErrors(Ecu::kSensor), 0U);
+  EXPECT_NE(rig.last().supervisor.latched_faults & fault::E2eErrors(can::Ecu::kSensor), 0U);
 }
 
 TEST(SlaveVehicle, TwoReplayedFramesAreToleratedButCounted) {
@@ -449,7 +452,7 @@ TEST(SlaveVehicle, ACaptureReplayedBesideTheSensorIsNotTakenAndIsAFaultStop) {
   EXPECT_EQ(standing_still_taken, 0);
   ASSERT_TRUE(fault_s);
   EXPECT_LT(*fault_s, 3.1);
-  EXPECT_NE(rig.last().supervisor.latched_faults & fault::E2eErrors(Ecu::kSensor), 0U);
+  EXPECT_NE(rig.last().supervisor.latched_faults & fault::E2eErrors(can::Ecu::kSensor), 0U);
   const VehicleIoCounters& counters = rig.controller().io().counters();
   EXPECT_GT(counters.e2e_conflicts + counters.e2e_wrong_sequence, 2U);
   EXPECT_TRUE(rig.last().commands.brake.emergency_brake);
@@ -501,7 +504,7 @@ TEST(SlaveVehicle, CorruptFaultFramesFromANodeAreAFaultStop) {
   for (int i = 0; i < 3; ++i) ASSERT_EQ(rig.other().Send(corrupt), can::CanStatus::kOk);
   rig.StepOnce();
   EXPECT_EQ(rig.last().supervisor.mode, SupervisorMode::kFaultStop);
-  EXPECT_NE(rig.last().supervisor.latched_faults & fault::E2eErrors(Ecu::kSteering), 0U);
+  EXPECT_NE(rig.last().supervisor.latched_faults & fault::E2eErrors(can::Ecu::kSteering), 0U);
 }
 
 TEST(SlaveVehicle, AFeedbackFrameThatStopsIsATimeoutFault) {
@@ -512,8 +515,8 @@ TEST(SlaveVehicle, AFeedbackFrameThatStopsIsATimeoutFault) {
   // Then the protocol's 50 ms timeout latched a feedback-timeout fault stop.
   ASSERT_TRUE(fault_s);
   EXPECT_NEAR(*fault_s - 3.0, 0.05, 0.011);
-  EXPECT_EQ(rig.last().supervisor.latched_faults, fault::FeedbackTimeout(Ecu::kBrake));
-  EXPECT_FALSE(rig.last().can_health.ecus[static_cast<std::size_t>(Ecu::kBrake)].tracking_error);
+  EXPECT_EQ(rig.last().supervisor.latched_faults, fault::FeedbackTimeout(can::Ecu::kBrake));
+  EXPECT_FALSE(rig.last().can_health.of(can::Ecu::kBrake).tracking_error);
   EXPECT_LT(std::abs(rig.vehicle().speed_mps), 0.01);
 }
 
@@ -524,7 +527,7 @@ TEST(SlaveVehicle, AStalledSteeringMotorIsATrackingFault) {
   const std::optional<double> fault_s = rig.RunUntilMode(8.0, SupervisorMode::kFaultStop);
   ASSERT_TRUE(fault_s);
   EXPECT_GT(*fault_s, 3.0);
-  EXPECT_NE(rig.last().supervisor.latched_faults & fault::TrackingError(Ecu::kSteering), 0U);
+  EXPECT_NE(rig.last().supervisor.latched_faults & fault::TrackingError(can::Ecu::kSteering), 0U);
   EXPECT_LT(std::abs(rig.vehicle().road_wheel_angle_rad), 0.01);
 }
 
@@ -542,7 +545,7 @@ TEST(SlaveVehicle, CorruptCommandsMakeTheEcuReportAFatalFault) {
   // Then the steering ECU latched its own fault, reported it, and the slave stopped.
   ASSERT_TRUE(fault_s);
   EXPECT_TRUE(rig.emulator().command_state(0).e2e_fault);
-  EXPECT_NE(rig.last().supervisor.latched_faults & fault::EcuReported(Ecu::kSteering), 0U);
+  EXPECT_NE(rig.last().supervisor.latched_faults & fault::EcuReported(can::Ecu::kSteering), 0U);
 }
 
 TEST(SlaveVehicle, BusOffIsAFaultStop) {
@@ -630,7 +633,7 @@ class Commander {
     brake.emergency_brake = braking;
     can::DriveCommand drive;
     drive.enable = true;
-    drive.direction = can::DriveDirection::kForward;
+    drive.direction = DriveDirection::kForward;
     drive.accelerator = braking ? 0.0 : 0.3;
     drive.speed_limit_mps = 5.5;
     Send(steering, steering_counter_);
@@ -730,7 +733,7 @@ TEST(VehicleEmulatorEcus, EachEcuGoesToItsSafeStateWithinItsTimeoutAndFollowsVal
     if (timed_out_at[2] && *timed_out_at[2] == now_s) {
       // The drive's safe state: no throttle, neutral.
       EXPECT_EQ(emulator.applied_inputs().throttle, 0.0);
-      EXPECT_EQ(emulator.applied_inputs().direction, vehicle::DriveDirection::kNeutral);
+      EXPECT_EQ(emulator.applied_inputs().direction, DriveDirection::kNeutral);
     }
     if (timed_out_at[1] && *timed_out_at[1] == now_s) {
       // The brake's: the cable pulled to its full travel.
@@ -758,7 +761,7 @@ TEST(VehicleEmulatorEcus, EachEcuGoesToItsSafeStateWithinItsTimeoutAndFollowsVal
   // Then each ECU follows them from that frame on, as a real ECU does.
   for (std::size_t i = 0; i < 3; ++i) EXPECT_FALSE(emulator.command_state(i).timed_out) << i;
   EXPECT_NEAR(emulator.applied_inputs().throttle, 0.3, 1e-9);
-  EXPECT_EQ(emulator.applied_inputs().direction, vehicle::DriveDirection::kForward);
+  EXPECT_EQ(emulator.applied_inputs().direction, DriveDirection::kForward);
   EXPECT_EQ(emulator.applied_inputs().brake_cable_setpoint_m, 0.0);
   EXPECT_NEAR(emulator.applied_inputs().road_wheel_angle_setpoint_rad, 0.1, 1e-9);
   step_to(resumed_s + 3.0, true);

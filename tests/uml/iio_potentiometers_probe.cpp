@@ -29,7 +29,7 @@
 
 namespace {
 
-using teleop::kinematics::kLegCount;
+using teleop::kLegCount;
 using teleop::kinematics::LegLengths;
 using teleop::kinematics::PoseVector;
 using teleop::master::hw::IioChannelStatus;

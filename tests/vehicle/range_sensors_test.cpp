@@ -175,7 +175,7 @@ TEST(UltrasonicTest, RangeLimitsBlindZoneAndMounts) {
   NoiseSource noise(1);
   // Rear-left sensor of a vehicle at the origin facing +x looks backwards (170 deg).
   const SensorMount& rear_left =
-      sensors.ultrasonic_mounts[static_cast<std::size_t>(UltrasonicPosition::kRearLeft)];
+      sensors.ultrasonic_mounts[static_cast<std::size_t>(Ultrasonic::kRearLeft)];
   World behind;
   behind.segments.push_back({Eigen::Vector2d{-3.35, -5.0}, Eigen::Vector2d{-3.35, 5.0}});
   RangeReading reading =
@@ -199,7 +199,7 @@ TEST(UltrasonicTest, MeasureRangesReadsEverySensorWithItsFault) {
   const RangeSensorsModel sensors;
   World world = OneCircle(4.0, 0.0, 0.5);  // ahead: laser and both front sensors
   SensorFaults faults;
-  faults.ultrasonic[static_cast<std::size_t>(UltrasonicPosition::kRearRight)] =
+  faults.ultrasonic[static_cast<std::size_t>(Ultrasonic::kRearRight)] =
       SensorFault::kGarbage;
   NoiseSource noise(2);
   const RangeReadings readings = MeasureRanges(sensors, world, At(0, 0, 0), faults, noise);

@@ -26,7 +26,7 @@ void RunFor(const VehicleModel& model, const ActuatorInputs& inputs, double dura
 }
 
 // Resistive force (rolling + drag) at a forward speed, written out from the model's numbers.
-double Resistance_N(const VehicleModel& m, double v) {
+double Resistance_n(const VehicleModel& m, double v) {
   return m.rolling_resistance_coefficient * m.mass_kg * m.gravity_mps2 +
          0.5 * m.air_density_kgpm3 * m.drag_area_m2 * v * v;
 }
@@ -73,7 +73,7 @@ TEST(VehicleModelTest, TopSpeedAtFullThrottleIsWhereDriveMeetsResistance) {
   auto net = [&](double v) {
     const double w = v * g / r;
     const double torque = w <= w_r ? 2200.0 / w : t_r * (w_0 - w) / (w_0 - w_r);
-    return torque * g * m.transmission.efficiency / r - Resistance_N(m, v);
+    return torque * g * m.transmission.efficiency / r - Resistance_n(m, v);
   };
   double lo = w_r * r / g;  // net > 0 at the rated speed
   double hi = w_0 * r / g;  // net < 0 at the no-load speed
@@ -106,7 +106,7 @@ TEST(VehicleModelTest, AccelerationFromRestUsesThePeakTorque) {
   in.direction = DriveDirection::kForward;
   StepVehicle(m, in, kDt_s, state);
   const double drive = 15.0 * 12.3 * 0.95 / 0.229;
-  const double expected = (drive - Resistance_N(m, 0.0)) / m.mass_kg;
+  const double expected = (drive - Resistance_n(m, 0.0)) / m.mass_kg;
   EXPECT_NEAR(state.longitudinal_accel_mps2, expected, 1e-9);
   EXPECT_NEAR(state.speed_mps, expected * kDt_s, 1e-12);
   EXPECT_NEAR(state.x_W_m, expected * kDt_s * kDt_s, 1e-15) << "semi-implicit: new speed";
@@ -119,7 +119,7 @@ TEST(VehicleModelTest, CoastDownFollowsRollingResistanceAndDrag) {
   state.speed_mps = v0;
   const ActuatorInputs coast;  // neutral, no throttle, brake released
   StepVehicle(m, coast, kDt_s, state);
-  EXPECT_NEAR(state.longitudinal_accel_mps2, -Resistance_N(m, v0) / m.mass_kg, 1e-9);
+  EXPECT_NEAR(state.longitudinal_accel_mps2, -Resistance_n(m, v0) / m.mass_kg, 1e-9);
 
   // dv/dt = -a - k v^2 has v(t) = sqrt(a/k) tan(atan(v0 sqrt(k/a)) - sqrt(a k) t).
   state = RestState(m, 0.0, 0.0, 0.0);
@@ -145,7 +145,7 @@ TEST(VehicleModelTest, FullBrakeDeceleratesAsConfiguredAndStopsAtZero) {
   EXPECT_EQ(state.brake_torque_Nm, 280.0);
   const double brakes_only = 280.0 / 0.229 / 350.0;
   EXPECT_NEAR(brakes_only, 3.493, 0.001);
-  EXPECT_NEAR(-state.longitudinal_accel_mps2, brakes_only + Resistance_N(m, 5.0) / m.mass_kg,
+  EXPECT_NEAR(-state.longitudinal_accel_mps2, brakes_only + Resistance_n(m, 5.0) / m.mass_kg,
               1e-9);
   RunFor(m, in, 3.0, state);
   EXPECT_EQ(state.speed_mps, 0.0) << "stopped, not reversed";
@@ -154,8 +154,8 @@ TEST(VehicleModelTest, FullBrakeDeceleratesAsConfiguredAndStopsAtZero) {
   EXPECT_EQ(state.speed_mps, 0.0);
   EXPECT_EQ(state.x_W_m, x_stop);
   // Stopping distance between the bounds of the constant decelerations at 5 m/s and at 0.
-  const double d_max = 25.0 / (2.0 * (brakes_only + Resistance_N(m, 0.0) / m.mass_kg));
-  const double d_min = 25.0 / (2.0 * (brakes_only + Resistance_N(m, 5.0) / m.mass_kg));
+  const double d_max = 25.0 / (2.0 * (brakes_only + Resistance_n(m, 0.0) / m.mass_kg));
+  const double d_min = 25.0 / (2.0 * (brakes_only + Resistance_n(m, 5.0) / m.mass_kg));
   EXPECT_LT(x_stop, d_max + 0.03);
   EXPECT_GT(x_stop, d_min - 0.03);
 }

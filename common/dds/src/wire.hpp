@@ -278,7 +278,7 @@ struct Wire<m::Ranges> {
     d.ultrasonic_valid = w.ultrasonic_valid();
     // A range flagged invalid carries no meaning and is not checked.
     if (d.laser_valid) check.Within(d.laser_range_m, 0.0, 1000.0);
-    for (std::size_t i = 0; i < m::kUltrasonicCount; ++i) {
+    for (std::size_t i = 0; i < kUltrasonicCount; ++i) {
       if (d.ultrasonic_valid[i]) check.Within(d.ultrasonic_range_m[i], 0.0, 100.0);
     }
     return check.Verdict();

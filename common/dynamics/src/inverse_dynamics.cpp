@@ -80,7 +80,7 @@ DynamicsStatus SolveInverseDynamics(const PlatformModel& model, const PoseVector
     // Kept for eq. (42) and the base reaction once phi_i is known.
     out.f_BiLeg_A[k] = f_across;
     out.f_AiLeg_A[k] = leg.cylinder_mass_kg * (a_cyl - g_A) + leg.piston_mass_kg * (a_pis - g_A);
-    out.actuator_forces_N[i] = leg.piston_mass_kg * s.dot(a_pis - g_A);
+    out.actuator_force_n[i] = leg.piston_mass_kg * s.dot(a_pis - g_A);
   }
 
   // The platform, eq. (33)-(40), with its centre of mass away from Bo in general.
@@ -117,7 +117,7 @@ DynamicsStatus SolveInverseDynamics(const PlatformModel& model, const PoseVector
     out.f_AiLeg_A[k] -= f_Bi;
     // Eq. (42): the piston along the leg, pushed by the actuator (+tau s), by the platform
     // (phi) and by gravity.
-    out.actuator_forces_N[i] -= phi[i];
+    out.actuator_force_n[i] -= phi[i];
   }
   return DynamicsStatus::kOk;
 }

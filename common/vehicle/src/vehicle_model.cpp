@@ -176,21 +176,21 @@ void StepVehicle(const VehicleModel& model, const ActuatorInputs& inputs, double
   const double radius = model.wheel_rolling_radius_m;
   const double gear = model.transmission.gear_ratio;
   state.motor_torque_Nm = MotorTorque(model, inputs, v0);
-  const double drive_N = state.motor_torque_Nm * gear * model.transmission.efficiency / radius;
-  const double resist_N = model.rolling_resistance_coefficient * model.mass_kg *
+  const double drive_n = state.motor_torque_Nm * gear * model.transmission.efficiency / radius;
+  const double resist_n = model.rolling_resistance_coefficient * model.mass_kg *
                               model.gravity_mps2 +
                           state.brake_torque_Nm / radius;
   double v1 = 0.0;
   if (v0 != 0.0) {
-    const double drag_N = 0.5 * model.air_density_kgpm3 * model.drag_area_m2 * v0 * v0;
-    v1 = v0 + (drive_N - Sign(v0) * (resist_N + drag_N)) / model.mass_kg * dt_s;
+    const double drag_n = 0.5 * model.air_density_kgpm3 * model.drag_area_m2 * v0 * v0;
+    v1 = v0 + (drive_n - Sign(v0) * (resist_n + drag_n)) / model.mass_kg * dt_s;
     // Crossing zero within a step stops at zero: the next step starts from rest, where
     // rolling resistance and brakes hold the vehicle unless the drive overcomes them.
     if (v1 * v0 < 0.0) {
       v1 = 0.0;
     }
-  } else if (std::abs(drive_N) > resist_N) {
-    v1 = (drive_N - Sign(drive_N) * resist_N) / model.mass_kg * dt_s;
+  } else if (std::abs(drive_n) > resist_n) {
+    v1 = (drive_n - Sign(drive_n) * resist_n) / model.mass_kg * dt_s;
   }
   state.longitudinal_accel_mps2 = (v1 - v0) / dt_s;
   state.speed_mps = v1;

@@ -19,9 +19,9 @@ std::uint16_t FullScale(const CanAdcConfig& config) noexcept {
 
 }  // namespace
 
-std::array<std::uint16_t, kinematics::kLegCount> ToAdcCounts(
+std::array<std::uint16_t, kLegCount> ToAdcCounts(
     const CanAdcConfig& config, const PotentiometerReading& reading) noexcept {
-  std::array<std::uint16_t, kinematics::kLegCount> counts{};
+  std::array<std::uint16_t, kLegCount> counts{};
   const double full_scale = FullScale(config);
   for (std::size_t i = 0; i < counts.size(); ++i) {
     if (!reading.valid[i]) {
@@ -37,7 +37,7 @@ std::array<std::uint16_t, kinematics::kLegCount> ToAdcCounts(
 }
 
 void SendAdcPdos(const CanAdcConfig& config,
-                 const std::array<std::uint16_t, kinematics::kLegCount>& counts,
+                 const std::array<std::uint16_t, kLegCount>& counts,
                  canopen::FrameSink& out) noexcept {
   for (int part = 0; part < 2; ++part) {
     can::CanFrame frame;

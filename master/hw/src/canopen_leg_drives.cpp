@@ -42,7 +42,7 @@ CanopenLegDrives::CanopenLegDrives(const CanopenLegDrivesConfig& config,
   if (config.sync_period.count() <= 0 || config.heartbeat_period.count() <= 0 ||
       config.heartbeat_timeout <= config.heartbeat_period || config.sdo_timeout.count() <= 0 ||
       config.boot_timeout.count() <= 0 || !(config.encoder_resolution_m > 0.0) ||
-      !(config.rated_thrust_N > 0.0) || !(config.max_bus_load > 0.0 && config.max_bus_load <= 1.0)) {
+      !(config.rated_thrust_n > 0.0) || !(config.max_bus_load > 0.0 && config.max_bus_load <= 1.0)) {
     throw CanopenSetupError(
         "CANopen leg drives: periods and timeouts must be positive, the heartbeat consumer time "
         "longer than the producer time, the encoder resolution and rated thrust positive and "
@@ -393,7 +393,7 @@ void CanopenLegDrives::Write(const LegDriveCommands& commands) noexcept {
                         status_[leg].power_state == canopen::PowerState::kOperationEnabled;
     const double velocity = moving ? commands[leg].velocity_mps / config_.encoder_resolution_m : 0.0;
     const double torque_per_mille =
-        moving ? 1000.0 * commands[leg].force_feedforward_N / config_.rated_thrust_N : 0.0;
+        moving ? 1000.0 * commands[leg].force_feedforward_n / config_.rated_thrust_n : 0.0;
     const std::array<std::uint32_t, 3> values = {
         controlword, static_cast<std::uint32_t>(ClampToInt32(velocity)),
         static_cast<std::uint32_t>(static_cast<std::int16_t>(

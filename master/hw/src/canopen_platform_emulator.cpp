@@ -66,8 +66,8 @@ void CanopenPlatformEmulator::Advance(double dt_s) {
     commands[leg].velocity_mps =
         (static_cast<double>(drive.target_velocity()) + static_cast<double>(drive.velocity_offset())) *
         config_.encoder_resolution_m;
-    commands[leg].force_feedforward_N =
-        static_cast<double>(drive.torque_offset()) / 1000.0 * config_.rated_thrust_N;
+    commands[leg].force_feedforward_n =
+        static_cast<double>(drive.torque_offset()) / 1000.0 * config_.rated_thrust_n;
   }
   platform_->Write(commands);
   platform_->Advance(dt_s);

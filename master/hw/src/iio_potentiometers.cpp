@@ -20,7 +20,6 @@ namespace teleop::master::hw {
 namespace {
 
 namespace fs = std::filesystem;
-using kinematics::kLegCount;
 
 std::string LegName(int leg) { return "leg " + std::to_string(leg + 1); }
 

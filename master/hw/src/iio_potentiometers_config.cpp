@@ -108,7 +108,7 @@ IioPotentiometersConfig ReadIioPotentiometersConfig(ConfigMap& block) {
     block.Fail(block.Has("scale_mV_per_raw") ? "scale_mV_per_raw" : "offset_raw",
                "only with scale_source: configured (sysfs gives the scale and offset)");
   }
-  for (int i = 0; i < kinematics::kLegCount; ++i) {
+  for (int i = 0; i < kLegCount; ++i) {
     config.legs[static_cast<std::size_t>(i)] =
         ReadLeg(block.Map("leg" + std::to_string(i + 1)), config);
   }

@@ -71,7 +71,7 @@ void SimulatedPlatform::Write(const LegDriveCommands& commands) noexcept {
   for (std::size_t leg = 0; leg < commands.size(); ++leg) {
     // A drive ignores a command it cannot act on rather than letting it poison the state.
     const bool finite = std::isfinite(commands[leg].velocity_mps) &&
-                        std::isfinite(commands[leg].force_feedforward_N);
+                        std::isfinite(commands[leg].force_feedforward_n);
     commands_[leg] = finite ? commands[leg] : LegDriveCommand{};
   }
 }
@@ -119,14 +119,14 @@ void SimulatedPlatform::Substep(double dt_s) noexcept {
     twist_.setZero();  // a singular pose: nothing sensible moves; hold still
     return;
   }
-  const kinematics::Vector6d bias_N = dynamics_result_.actuator_forces_N;
+  const kinematics::Vector6d bias_n = dynamics_result_.actuator_force_n;
   kinematics::Matrix6d mass;
   for (int j = 0; j < kLegCount; ++j) {
     kinematics::Vector6d unit = kinematics::Vector6d::Zero();
     unit[j] = 1.0;
     (void)dynamics::SolveInverseDynamics(model, pose_, twist_, unit, dynamics_workspace_,
                                          dynamics_result_);
-    mass.col(j) = dynamics_result_.actuator_forces_N - bias_N;
+    mass.col(j) = dynamics_result_.actuator_force_n - bias_n;
   }
 
   // The drives' velocity loops, each tuned to the load it moves: together they ask for the
@@ -140,16 +140,16 @@ void SimulatedPlatform::Substep(double dt_s) noexcept {
     velocity_error_mps[i] = held[leg] ? 0.0 : command_mps - rates_mps_[i];
   }
   const Eigen::PartialPivLU<kinematics::Matrix6d> jacobian_lu(J);
-  const kinematics::Vector6d loop_force_N =
+  const kinematics::Vector6d loop_force_n =
       mass * jacobian_lu.solve(velocity_error_mps / config_.velocity_loop_time_constant_s);
   for (int i = 0; i < kLegCount; ++i) {
     const auto leg = static_cast<std::size_t>(i);
-    forces_N_[i] = held[leg] ? bias_N[i]
-                             : std::clamp(loop_force_N[i] + commands_[leg].force_feedforward_N,
-                                          -config_.peak_thrust_N, config_.peak_thrust_N);
+    forces_n_[i] = held[leg] ? bias_n[i]
+                             : std::clamp(loop_force_n[i] + commands_[leg].force_feedforward_n,
+                                          -config_.peak_thrust_n, config_.peak_thrust_n);
   }
   const Eigen::PartialPivLU<kinematics::Matrix6d> mass_lu(mass);
-  const kinematics::Vector6d acceleration = mass_lu.solve(forces_N_ - bias_N);
+  const kinematics::Vector6d acceleration = mass_lu.solve(forces_n_ - bias_n);
   kinematics::Vector6d twist = twist_ + acceleration * dt_s;
 
   // Held legs do not change length: remove the twist's component along their rows of J.

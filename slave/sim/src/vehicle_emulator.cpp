@@ -30,9 +30,9 @@ double Fit(double value, double lo, double hi) noexcept {
   return std::clamp(value, lo, hi);
 }
 
-can::RangeReading ToCan(const vehicle::RangeReading& reading, double max_m) noexcept {
+RangeReading ToCan(const RangeReading& reading, double max_m) noexcept {
   if (!reading.valid) return {};
-  return can::RangeReading{true, Fit(reading.range_m, 0.0, max_m)};
+  return RangeReading{true, Fit(reading.range_m, 0.0, max_m)};
 }
 
 // The emulated ECU that owns each fault-report slot.
@@ -282,11 +282,11 @@ vehicle::ActuatorInputs VehicleEmulator::Inputs(const vehicle::ScriptState& scri
   const EcuCommandState& drive = commands_[kDrive];
   if (drive.ever_usable && !drive.timed_out && !drive.e2e_fault && drive_command_.enable) {
     in.throttle = drive_command_.accelerator;
-    in.direction = static_cast<vehicle::DriveDirection>(drive_command_.direction);
+    in.direction = drive_command_.direction;
     in.speed_limit_mps = drive_command_.speed_limit_mps;
   } else {
     in.throttle = 0.0;
-    in.direction = vehicle::DriveDirection::kNeutral;
+    in.direction = DriveDirection::kNeutral;
   }
   return in;
 }
@@ -354,7 +354,7 @@ void VehicleEmulator::SendDue(double now_s, const vehicle::SensorFaults& sensor_
         can::DriveFeedback m;
         m.enabled = commands_[kDrive].ever_usable && drive_command_.enable;
         m.fault = commands_[kDrive].e2e_fault || commands_[kDrive].timed_out;
-        m.direction = m.enabled ? drive_command_.direction : can::DriveDirection::kNeutral;
+        m.direction = m.enabled ? drive_command_.direction : DriveDirection::kNeutral;
         m.motor_speed_radps = Fit(state_.motor_speed_radps, -400.0, 400.0);
         m.motor_current_a = Fit(state_.motor_current_A, -300.0, 300.0);
         Send(tx, m, t_s);
@@ -369,9 +369,9 @@ void VehicleEmulator::SendDue(double now_s, const vehicle::SensorFaults& sensor_
         break;
       }
       case id::kWheelSpeeds: {
-        const vehicle::WheelSpeeds w = vehicle::MeasureWheelSpeeds(
+        const WheelSpeeds w = vehicle::MeasureWheelSpeeds(
             options_.vehicle.wheel_speeds, model, state_, sensor_faults.wheel_speeds, wheel_noise_);
-        can::WheelSpeeds m;
+        WheelSpeeds m;
         m.front_left_mps = Fit(w.front_left_mps, -8.0, 8.0);
         m.front_right_mps = Fit(w.front_right_mps, -8.0, 8.0);
         m.rear_left_mps = Fit(w.rear_left_mps, -8.0, 8.0);
@@ -401,7 +401,7 @@ void VehicleEmulator::SendDue(double now_s, const vehicle::SensorFaults& sensor_
         Send(tx, imu_rate_, t_s);
         break;
       case id::kLaserRange: {
-        const vehicle::RangeReading r =
+        const RangeReading r =
             vehicle::MeasureLaser(options_.vehicle.ranges.laser, scenario_.world, state_,
                                   sensor_faults.laser, range_noise_);
         can::LaserRange m;
@@ -411,8 +411,8 @@ void VehicleEmulator::SendDue(double now_s, const vehicle::SensorFaults& sensor_
       }
       case id::kUltrasonicRanges: {
         const vehicle::RangeSensorsModel& ranges = options_.vehicle.ranges;
-        std::array<can::RangeReading, vehicle::kUltrasonicCount> us{};
-        for (std::size_t k = 0; k < vehicle::kUltrasonicCount; ++k) {
+        std::array<RangeReading, kUltrasonicCount> us{};
+        for (std::size_t k = 0; k < kUltrasonicCount; ++k) {
           us[k] = ToCan(vehicle::MeasureUltrasonic(ranges.ultrasonic, ranges.ultrasonic_mounts[k],
                                                    scenario_.world, state_,
                                                    sensor_faults.ultrasonic[k], range_noise_),

@@ -72,7 +72,7 @@ std::string PlatformDocument(const std::filesystem::path& path,
                              const teleop::master::PlatformConfig& config) {
   nlohmann::json base = nlohmann::json::array();
   nlohmann::json top = nlohmann::json::array();
-  for (int i = 0; i < teleop::kinematics::kLegCount; ++i) {
+  for (int i = 0; i < teleop::kLegCount; ++i) {
     const auto& a = config.actuators.p_AoAi_A[static_cast<std::size_t>(i)];
     const auto& b = config.actuators.p_BoBi_B[static_cast<std::size_t>(i)];
     base.push_back({a.x(), a.y(), a.z()});

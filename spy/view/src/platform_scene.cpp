@@ -45,7 +45,7 @@ json Line(int type, json points, json colour, json colours, double thickness_m) 
 }
 
 // The joints of a plate in the order of their angle about z, so that the outline is convex.
-json Outline(std::array<Eigen::Vector3d, kinematics::kLegCount> points) {
+json Outline(std::array<Eigen::Vector3d, kLegCount> points) {
   std::sort(points.begin(), points.end(), [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return std::atan2(a.y(), a.x()) < std::atan2(b.y(), b.x());
   });
@@ -77,10 +77,10 @@ json PlatformScene(const kinematics::Hexapod& hexapod, const messages::PlatformS
   const kinematics::PoseVector X_AB = ToPose(state.X_AB_encoder);
   const Eigen::Matrix3d R_AB = kinematics::RotationAB(X_AB);
   const Eigen::Vector3d p_AoBo_A = X_AB.head<3>();
-  std::array<Eigen::Vector3d, kinematics::kLegCount> p_AoBi_A;
+  std::array<Eigen::Vector3d, kLegCount> p_AoBi_A;
   json legs = json::array();
   json colours = json::array();
-  for (std::size_t i = 0; i < kinematics::kLegCount; ++i) {
+  for (std::size_t i = 0; i < kLegCount; ++i) {
     p_AoBi_A[i] = p_AoBo_A + R_AB * hexapod.p_BoBi_B[i];
     legs.push_back(Point(hexapod.p_AoAi_A[i]));
     legs.push_back(Point(p_AoBi_A[i]));

@@ -46,8 +46,8 @@ struct Drive {
   double screw_efficiency = 0.0;
   double top_leg_speed_mps = 0.0;
   /// Thrust along the leg at rated torque: 2 pi T eta / lead (N).
-  [[nodiscard]] double RatedThrust_N() const noexcept;
-  [[nodiscard]] double PeakThrust_N() const noexcept;
+  [[nodiscard]] double RatedThrust_n() const noexcept;
+  [[nodiscard]] double PeakThrust_n() const noexcept;
 };
 
 /// The motor encoder of each leg.
@@ -69,14 +69,12 @@ struct PotentiometerSensing {
   bool dead_band_enabled = false;
 };
 
-/// Limits of one pose axis (thesis Table 2): the motion limiter's own type, so that the
-/// envelope reaches it unchanged.
-using AxisLimits = control::AxisLimits;
-
 /// The motion envelope: Table 2 per axis [x, y, z, roll, pitch, yaw], and the Table 3 minimum
 /// working space for continuous motion.
 struct MotionEnvelope {
-  std::array<AxisLimits, 6> axes{};
+  /// Limits of each pose axis (thesis Table 2), in the motion limiter's own type so that the
+  /// envelope reaches it unchanged.
+  std::array<control::AxisLimits, control::kPoseAxisCount> axes{};
   double continuous_translation_m = 0.0;
   double continuous_rotation_rad = 0.0;
 };

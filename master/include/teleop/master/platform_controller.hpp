@@ -93,17 +93,17 @@ struct PlatformStatus {
   std::uint32_t faults = kFaultNone;
   std::uint64_t cycle = 0;
   FeedbackSource feedback = FeedbackSource::kEncoder;
-  kinematics::PoseVector commanded_pose = kinematics::PoseVector::Zero();
-  kinematics::PoseVector encoder_pose = kinematics::PoseVector::Zero();
-  kinematics::PoseVector potentiometer_pose = kinematics::PoseVector::Zero();
+  kinematics::PoseVector X_AB_commanded = kinematics::PoseVector::Zero();
+  kinematics::PoseVector X_AB_encoder = kinematics::PoseVector::Zero();
+  kinematics::PoseVector X_AB_potentiometer = kinematics::PoseVector::Zero();
   int potentiometer_fk_iterations = 0;
   double potentiometer_fk_residual_m2 = 0.0;
-  kinematics::LegLengths commanded_legs_m = kinematics::LegLengths::Zero();
-  kinematics::LegLengths encoder_legs_m = kinematics::LegLengths::Zero();
+  kinematics::LegLengths leg_length_commanded_m = kinematics::LegLengths::Zero();
+  kinematics::LegLengths leg_length_encoder_m = kinematics::LegLengths::Zero();
   /// The actuator leg lengths implied by the potentiometer pose (IK of it).
-  kinematics::LegLengths potentiometer_legs_m = kinematics::LegLengths::Zero();
+  kinematics::LegLengths potentiometer_length_m = kinematics::LegLengths::Zero();
   kinematics::Vector6d velocity_commands_mps = kinematics::Vector6d::Zero();
-  kinematics::Vector6d feedforward_forces_N = kinematics::Vector6d::Zero();
+  kinematics::Vector6d actuator_force_n = kinematics::Vector6d::Zero();
 };
 
 class PlatformController {
@@ -178,7 +178,7 @@ class PlatformController {
   bool have_request_ = false;
 
   control::MotionLimiterState limiter_;
-  std::array<control::PidState, kinematics::kLegCount> pids_{};
+  std::array<control::PidState, kLegCount> pids_{};
   kinematics::LegSolution setpoint_legs_;
   kinematics::LegSolution pot_legs_;
   kinematics::LegSolution commanded_pot_legs_;

@@ -68,13 +68,13 @@ struct PlatformSafetyTick {
   hw::LegDriveFeedbacks drives{};
   /// Cycles since the drives were last switched on.
   int cycles_since_enable = 0;
-  kinematics::LegLengths encoder_legs_m = kinematics::LegLengths::Zero();
+  kinematics::LegLengths leg_length_encoder_m = kinematics::LegLengths::Zero();
   /// The leg lengths of the feedback in use (encoder or potentiometer pose through IK).
   kinematics::LegLengths feedback_legs_m = kinematics::LegLengths::Zero();
   /// The leg setpoints last sent to the drives.
   kinematics::LegLengths setpoint_legs_m = kinematics::LegLengths::Zero();
-  kinematics::PoseVector encoder_pose = kinematics::PoseVector::Zero();
-  kinematics::PoseVector potentiometer_pose = kinematics::PoseVector::Zero();
+  kinematics::PoseVector X_AB_encoder = kinematics::PoseVector::Zero();
+  kinematics::PoseVector X_AB_potentiometer = kinematics::PoseVector::Zero();
   bool encoder_fk_ok = true;
   /// Every potentiometer valid and their forward kinematics converged.
   bool potentiometers_ok = true;

@@ -57,14 +57,13 @@
 #include <span>
 #include <string>
 
+#include "teleop/can/vehicle_ecu.hpp"
+#include "teleop/core/demand.hpp"
+#include "teleop/core/vehicle_signals.hpp"
 #include "teleop/messages/driver_controls.hpp"
 #include "teleop/messages/vehicle_state.hpp"
 
 namespace teleop::slave {
-
-using Gear = messages::Gear;
-using SupervisorMode = messages::SupervisorMode;
-using StopCause = messages::StopCause;
 
 /// Who sent a command: the sending DDS writer's GUID (16 bytes), or any fixed value for a
 /// local source. Compared only for equality.
@@ -81,7 +80,7 @@ struct DriverCommand {
   double throttle_fraction = 0.0;   ///< accelerator pedal, [0, 1]
   double brake_fraction = 0.0;      ///< brake pedal, [0, 1]
   double steering_angle_rad = 0.0;  ///< road-wheel angle, positive left
-  Gear gear = Gear::kPark;
+  messages::Gear gear = messages::Gear::kPark;
   bool enable = false;          ///< dead-man switch held
   bool emergency_stop = false;  ///< the operator's emergency stop
   bool reset_request = false;   ///< the operator asks to clear a latched stop
@@ -90,25 +89,19 @@ struct DriverCommand {
   bool invalid_at_edge = false;
 };
 
-/// One range reading; `valid` false means no reading (no echo, out of the sensor's range).
-struct RangeReading {
-  double range_m = 0.0;
-  bool valid = false;
-};
+/// The ECUs on the vehicle's CAN bus whose health the supervisor watches: every node but the
+/// slave itself, in node-id order. CanHealth::ecus and the per-ECU fault bits follow it.
+inline constexpr std::array<can::Ecu, 5> kSupervisedEcus{can::Ecu::kSteering, can::Ecu::kBrake,
+                                                         can::Ecu::kDrive, can::Ecu::kSensor,
+                                                         can::Ecu::kImu};
+inline constexpr std::size_t kEcuCount = kSupervisedEcus.size();
 
-/// Index of each ultrasonic sensor, as in the Ranges message.
-enum class Ultrasonic : std::size_t { kFrontLeft, kFrontRight, kRearLeft, kRearRight };
-inline constexpr std::size_t kUltrasonicCount = 4;
-
-struct RangeInputs {
-  RangeReading laser;  ///< faces forward
-  std::array<RangeReading, kUltrasonicCount> ultrasonic{};
-};
-
-/// The ECUs on the vehicle's CAN bus whose health the supervisor watches: the nodes of
-/// can::Ecu other than the slave itself, in the same order.
-enum class Ecu : std::size_t { kSteering, kBrake, kDrive, kSensor, kImu };
-inline constexpr std::size_t kEcuCount = 5;
+/// The position of `ecu` in kSupervisedEcus. The slave watches no health of its own: asking
+/// for can::Ecu::kSlave is a bug (a violated precondition aborts).
+[[nodiscard]] constexpr std::size_t SupervisedIndex(can::Ecu ecu) noexcept {
+  TELEOP_DEMAND(ecu != can::Ecu::kSlave, "the slave is not a supervised ECU");
+  return static_cast<std::size_t>(ecu) - static_cast<std::size_t>(can::Ecu::kSteering);
+}
 
 /// One ECU's health as the slave's CAN layer sees it.
 struct EcuHealth {
@@ -122,8 +115,13 @@ struct EcuHealth {
 };
 
 struct CanHealth {
-  std::array<EcuHealth, kEcuCount> ecus{};
+  std::array<EcuHealth, kEcuCount> ecus{};  ///< indexed by SupervisedIndex()
   bool bus_off = false;
+
+  [[nodiscard]] EcuHealth& of(can::Ecu ecu) noexcept { return ecus[SupervisedIndex(ecu)]; }
+  [[nodiscard]] const EcuHealth& of(can::Ecu ecu) const noexcept {
+    return ecus[SupervisedIndex(ecu)];
+  }
 };
 
 /// Everything the supervisor sees in one step (200 Hz).
@@ -143,12 +141,12 @@ struct SupervisorInput {
   /// in its command.
   bool reset_request = false;
   double speed_mps = 0.0;  ///< longitudinal speed, positive forward
-  RangeInputs ranges;
+  RangeReadings ranges;
   CanHealth can;
 };
 
 /// Latched fault bits (SupervisorOutput::latched_faults), fitting the Health message's
-/// 32-bit `latched_faults`. Per-ECU faults are the base bit shifted by the Ecu index.
+/// 32-bit `latched_faults`. Per-ECU faults are the base bit shifted by SupervisedIndex().
 namespace fault {
 inline constexpr std::uint32_t kEmergencyStopCommand = 1U << 0;  ///< in a driver command
 inline constexpr std::uint32_t kEmergencyStopRemote = 1U << 1;   ///< the e-stop topic
@@ -162,17 +160,17 @@ inline constexpr std::uint32_t kTrackingErrorBase = 1U << 18;    ///< bits 18..2
 inline constexpr std::uint32_t kEcuReportedBase = 1U << 23;      ///< bits 23..27
 inline constexpr std::uint32_t kAnyEmergencyStop =
     kEmergencyStopCommand | kEmergencyStopRemote | kEmergencyStopLocal;
-[[nodiscard]] constexpr std::uint32_t FeedbackTimeout(Ecu ecu) noexcept {
-  return kFeedbackTimeoutBase << static_cast<std::size_t>(ecu);
+[[nodiscard]] constexpr std::uint32_t FeedbackTimeout(can::Ecu ecu) noexcept {
+  return kFeedbackTimeoutBase << SupervisedIndex(ecu);
 }
-[[nodiscard]] constexpr std::uint32_t E2eErrors(Ecu ecu) noexcept {
-  return kE2eErrorsBase << static_cast<std::size_t>(ecu);
+[[nodiscard]] constexpr std::uint32_t E2eErrors(can::Ecu ecu) noexcept {
+  return kE2eErrorsBase << SupervisedIndex(ecu);
 }
-[[nodiscard]] constexpr std::uint32_t TrackingError(Ecu ecu) noexcept {
-  return kTrackingErrorBase << static_cast<std::size_t>(ecu);
+[[nodiscard]] constexpr std::uint32_t TrackingError(can::Ecu ecu) noexcept {
+  return kTrackingErrorBase << SupervisedIndex(ecu);
 }
-[[nodiscard]] constexpr std::uint32_t EcuReported(Ecu ecu) noexcept {
-  return kEcuReportedBase << static_cast<std::size_t>(ecu);
+[[nodiscard]] constexpr std::uint32_t EcuReported(can::Ecu ecu) noexcept {
+  return kEcuReportedBase << SupervisedIndex(ecu);
 }
 }  // namespace fault
 
@@ -199,7 +197,8 @@ struct ActuatorDemand {
   double steering_angle_rad = 0.0;
   /// False until the first command is applied: the steering loop then holds where it is.
   bool steering_active = false;
-  Gear gear = Gear::kPark;  ///< the last applied command's gear; park until then
+  /// The last applied command's gear; park until then.
+  messages::Gear gear = messages::Gear::kPark;
 };
 
 /// Why commands were rejected, counted since construction.
@@ -225,8 +224,8 @@ struct ForeignWriter {
 inline constexpr std::size_t kMaxForeignWriters = 8;
 
 struct SupervisorOutput {
-  SupervisorMode mode = SupervisorMode::kStandby;
-  StopCause stop_cause = StopCause::kNone;
+  messages::SupervisorMode mode = messages::SupervisorMode::kStandby;
+  messages::StopCause stop_cause = messages::StopCause::kNone;
   std::uint32_t latched_faults = 0;
   ActuatorDemand demand;
   /// The newest command of this step that was accepted, and why the last rejected one was.
@@ -313,14 +312,14 @@ class SafetySupervisor {
   [[nodiscard]] bool CommanderLost(double now_s) const noexcept;
   void CountForeign(const WriterId& writer) noexcept;
   [[nodiscard]] bool IsSafeFirstCommand(const DriverCommand& command) const noexcept;
-  [[nodiscard]] bool ObstacleInPath(const SupervisorInput& input, Gear gear,
+  [[nodiscard]] bool ObstacleInPath(const SupervisorInput& input, messages::Gear gear,
                                     double clearance_m) const noexcept;
   [[nodiscard]] std::uint32_t ActiveFaults(const SupervisorInput& input) const noexcept;
   [[nodiscard]] ActuatorDemand Demand(double speed_mps, bool obstacle_in_path) const noexcept;
 
   SafetySupervisorConfig config_;
-  SupervisorMode mode_ = SupervisorMode::kStandby;
-  StopCause stop_cause_ = StopCause::kNone;
+  messages::SupervisorMode mode_ = messages::SupervisorMode::kStandby;
+  messages::StopCause stop_cause_ = messages::StopCause::kNone;
   std::uint32_t latched_faults_ = 0;
   std::optional<WriterId> commander_;
   std::optional<std::uint64_t> last_sequence_;  ///< the commander's

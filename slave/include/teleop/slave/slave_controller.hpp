@@ -40,7 +40,7 @@ struct SlaveStepResult {
   SupervisorOutput supervisor;
   ActuatorCommands commands;
   /// The loops' setpoints this cycle (before the position loops).
-  double throttle_applied_fraction = 0.0;
+  double applied_throttle_fraction = 0.0;
   double steering_setpoint_rad = 0.0;
   double brake_fraction = 0.0;
   double brake_cable_setpoint_m = 0.0;
@@ -93,7 +93,7 @@ class SlaveController {
   void FillOutputs(double now_s, double dt_s) noexcept;
   double StepTime(double now_s) noexcept;
   void Decide(double now_s, double dt_s) noexcept;
-  [[nodiscard]] bool Fresh(SupervisorMode mode_before) const noexcept;
+  [[nodiscard]] bool Fresh(messages::SupervisorMode mode_before) const noexcept;
 
   SlaveConfig config_;
   VehicleIo io_;

@@ -52,7 +52,7 @@ struct MeasuredVehicle {
   can::BrakeFeedback brake;
   can::DriveFeedback drive;
   can::BatteryStatus battery;
-  can::WheelSpeeds wheel_speeds;
+  WheelSpeeds wheel_speeds;
   can::ImuSpecificForce imu_specific_force;
   can::ImuAngularRate imu_angular_rate;
   can::LaserRange laser;
@@ -140,7 +140,7 @@ class VehicleIo {
  private:
   struct Received {
     std::uint32_t id = 0;
-    Ecu ecu = Ecu::kSteering;
+    can::Ecu ecu = can::Ecu::kSteering;
     double timeout_s = 0.0;  ///< 0: not monitored
     can::E2eReceiver e2e{1};
     double last_usable_s = 0.0;

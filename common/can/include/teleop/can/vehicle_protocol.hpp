@@ -31,6 +31,8 @@
 #include "teleop/can/can_frame.hpp"
 #include "teleop/can/can_port.hpp"
 #include "teleop/can/e2e.hpp"
+#include "teleop/can/vehicle_ecu.hpp"
+#include "teleop/core/vehicle_signals.hpp"
 
 namespace teleop::can {
 
@@ -40,19 +42,6 @@ inline constexpr std::uint32_t kVehicleBusBitrate_bps = 500'000;
 /// or scaling changes (old and new nodes cannot talk), the minor one when only names, value
 /// tables or attributes do.
 inline constexpr std::string_view kVehicleProtocolVersion = "1.2";
-
-/// The nodes on the vehicle bus. The value is the node id used in the heartbeat (0x700 + id)
-/// and fault (0x080 + id) frame ids.
-enum class Ecu : std::uint8_t {
-  kSlave = 1,     ///< The slave computer: the commander of the actuator ECUs.
-  kSteering = 2,  ///< Steering motor controller on the rack and pinion.
-  kBrake = 3,     ///< Brake motor controller pulling the drum-brake cable.
-  kDrive = 4,     ///< Traction motor controller (accelerator, direction, battery).
-  kSensor = 5,    ///< Range sensors (forward laser, four ultrasonic) and wheel speeds.
-  kImu = 6,       ///< Inertial measurement unit.
-};
-inline constexpr std::array<Ecu, 6> kAllEcus{Ecu::kSlave, Ecu::kSteering, Ecu::kBrake,
-                                              Ecu::kDrive, Ecu::kSensor, Ecu::kImu};
 
 /// The node's name in the DBC ("SLAVE", "STEER", ...).
 [[nodiscard]] std::string_view DbcNodeName(Ecu ecu) noexcept;
@@ -170,16 +159,9 @@ struct MessageSpec {
 [[nodiscard]] std::vector<CanFilter> ReceiveFiltersFor(Ecu ecu);
 
 // ---------------------------------------------------------------------------------------------
-// Typed messages (SI units).
-
-/// A range measurement. When `valid` is false there was no echo (nothing in range, or the
-/// sensor failed) and `range_m` is 0.
-struct RangeReading {
-  bool valid = false;
-  double range_m = 0.0;
-};
-
-enum class DriveDirection : std::uint8_t { kNeutral = 0, kForward = 1, kReverse = 2 };
+// Typed messages (SI units). The range frames carry teleop::RangeReading, the wheel-speed
+// frame is teleop::WheelSpeeds (each speed in [-8, 8] m/s) and the drive frames' direction is
+// teleop::DriveDirection: the vocabulary of teleop/core/vehicle_signals.hpp.
 
 /// SLAVE -> STEER: the road-wheel angle to hold (positive turns left).
 struct SteeringCommand {
@@ -234,14 +216,6 @@ struct BatteryStatus {
   double voltage_v = 0.0;        ///< [0, 70]
   double current_a = 0.0;        ///< [-300, 300], positive discharging
   double state_of_charge = 0.0;  ///< fraction, [0, 1]
-};
-
-/// SENSOR -> SLAVE: wheel speeds at the rolling radius, positive forward.
-struct WheelSpeeds {
-  double front_left_mps = 0.0;  ///< each [-8, 8]
-  double front_right_mps = 0.0;
-  double rear_left_mps = 0.0;
-  double rear_right_mps = 0.0;
 };
 
 /// IMU -> SLAVE: specific force of the IMU in the body frame V.

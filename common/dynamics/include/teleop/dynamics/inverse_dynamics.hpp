@@ -27,7 +27,6 @@
 
 namespace teleop::dynamics {
 
-using kinematics::kLegCount;
 using kinematics::Matrix6d;
 using kinematics::PoseVector;
 using kinematics::Vector6d;
@@ -50,7 +49,7 @@ struct InverseDynamicsWorkspace {
 struct InverseDynamicsResult {
   /// tau_i: the force each actuator exerts along its leg (N), positive pushing the legs
   /// apart (pushing the platform away from the base).
-  Vector6d actuator_forces_N = Vector6d::Zero();
+  Vector6d actuator_force_n = Vector6d::Zero();
   /// d_i, d_i_dot, d_i_ddot: leg lengths (m) and their rates (m/s, m/s^2).
   Vector6d leg_lengths_m = Vector6d::Zero();
   Vector6d leg_rates_mps = Vector6d::Zero();

@@ -10,6 +10,8 @@
 
 #include <Eigen/Core>
 
+#include "teleop/core/leg_count.hpp"
+
 namespace teleop::kinematics {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
@@ -21,8 +23,6 @@ using PoseVector = Vector6d;
 
 /// Six leg lengths (m), pin to pin, leg 1..6 at index 0..5.
 using LegLengths = Vector6d;
-
-inline constexpr int kLegCount = 6;
 
 /// The joint layout and length limits of one hexapod. Plain data; validated by the config
 /// loader, trusted here.

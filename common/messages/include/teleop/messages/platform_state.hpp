@@ -3,14 +3,12 @@
 /// Platform state (master -> all). Poses are of the platform frame B in the base frame A.
 
 #include <array>
-#include <cstddef>
 #include <cstdint>
 
+#include "teleop/core/leg_count.hpp"
 #include "teleop/messages/sample_header.hpp"
 
 namespace teleop::messages {
-
-inline constexpr std::size_t kLegCount = 6;
 
 enum class PlatformMode : std::uint8_t { kInit, kParked, kHoming, kRunning, kParking, kFault };
 

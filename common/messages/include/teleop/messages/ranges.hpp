@@ -3,17 +3,14 @@
 /// Range sensors (slave -> master): a forward laser and four ultrasonic sensors.
 
 #include <array>
-#include <cstddef>
 
+#include "teleop/core/vehicle_signals.hpp"
 #include "teleop/messages/sample_header.hpp"
 
 namespace teleop::messages {
 
-/// Index of each ultrasonic sensor in the arrays below.
-enum class Ultrasonic : std::size_t { kFrontLeft, kFrontRight, kRearLeft, kRearRight };
-inline constexpr std::size_t kUltrasonicCount = 4;
-
 /// `header.key` is the vehicle id. A range whose `_valid` flag is false carries no meaning.
+/// The ultrasonic arrays are indexed by teleop::Ultrasonic.
 struct Ranges {
   SampleHeader header;
   double laser_range_m = 0.0;

@@ -66,14 +66,6 @@ struct WheelSpeedModel {
   double full_scale_mps = 8.0;  ///< readings saturate at +-full scale
 };
 
-/// Speeds of the four wheels' contact points, positive forward, m/s.
-struct WheelSpeeds {
-  double front_left_mps = 0.0;
-  double front_right_mps = 0.0;
-  double rear_left_mps = 0.0;
-  double rear_right_mps = 0.0;
-};
-
 /// The exact wheel speeds of the kinematic bicycle: a rear wheel at lateral offset y moves at
 /// v - r y; a front wheel (steered along its own path) at sqrt((v - r y)^2 + (r L)^2), signed
 /// as v.

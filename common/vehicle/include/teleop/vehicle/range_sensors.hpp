@@ -9,11 +9,11 @@
 /// the CAN bus. The sensing functions are real-time safe (no allocation, no exceptions).
 
 #include <array>
-#include <cstddef>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "teleop/core/vehicle_signals.hpp"
 #include "teleop/vehicle/motion_sensors.hpp"
 #include "teleop/vehicle/noise_source.hpp"
 #include "teleop/vehicle/road.hpp"
@@ -67,12 +67,6 @@ struct SensorMount {
   double yaw_VS_rad = 0.0;  ///< boresight from x_V, counter-clockwise
 };
 
-/// A range reading. `valid` false: no echo, and `range_m` is 0.
-struct RangeReading {
-  bool valid = false;
-  double range_m = 0.0;
-};
-
 /// The forward laser range finder: one ray along its boresight.
 struct LaserModel {
   SensorMount mount{Eigen::Vector2d{1.95, 0.0}, 0.0};  ///< front bumper centre, forward
@@ -93,15 +87,11 @@ struct UltrasonicModel {
   double noise_sigma_m = 0.01;
 };
 
-/// Index of each ultrasonic sensor.
-enum class UltrasonicPosition : std::size_t { kFrontLeft, kFrontRight, kRearLeft, kRearRight };
-inline constexpr std::size_t kUltrasonicCount = 4;
-
 /// The vehicle's range sensors.
 struct RangeSensorsModel {
   LaserModel laser;
   UltrasonicModel ultrasonic;
-  /// Mounts in UltrasonicPosition order: the bumpers' corners, angled 10 deg outward.
+  /// Mounts in Ultrasonic order: the bumpers' corners, angled 10 deg outward.
   std::array<SensorMount, kUltrasonicCount> ultrasonic_mounts{{
       {Eigen::Vector2d{1.95, 0.45}, 0.17453292519943295},
       {Eigen::Vector2d{1.95, -0.45}, -0.17453292519943295},
@@ -110,18 +100,12 @@ struct RangeSensorsModel {
   }};
 };
 
-/// Faults injected into the sensors (indexes as UltrasonicPosition).
+/// Faults injected into the sensors (indexes as Ultrasonic).
 struct SensorFaults {
   SensorFault laser = SensorFault::kNone;
   std::array<SensorFault, kUltrasonicCount> ultrasonic{};
   SensorFault imu = SensorFault::kNone;
   SensorFault wheel_speeds = SensorFault::kNone;
-};
-
-/// All range readings of one cycle.
-struct RangeReadings {
-  RangeReading laser;
-  std::array<RangeReading, kUltrasonicCount> ultrasonic{};
 };
 
 /// The laser's reading from `state` in `world`: the ray's hit distance plus noise, clamped to

@@ -18,6 +18,8 @@
 #include <limits>
 #include <numbers>
 
+#include "teleop/core/vehicle_signals.hpp"
+
 namespace teleop::vehicle {
 
 /// rpm -> rad/s, for the defaults below (the config file says _rpm).
@@ -125,9 +127,6 @@ struct VehicleBody {
   /// Assumption: equal overhangs, (2.30 - 1.605) / 2.
   double rear_overhang_m = 0.3475;
 };
-
-/// The direction selector of the motor controller.
-enum class DriveDirection : std::uint8_t { kNeutral = 0, kForward = 1, kReverse = 2 };
 
 /// Faults injected into the actuators.
 struct ActuatorFaults {

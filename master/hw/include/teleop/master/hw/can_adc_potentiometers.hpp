@@ -32,11 +32,11 @@ struct CanAdcConfig {
 };
 
 /// The raw count of a reading as the module sends it (rails for invalid channels). Pure.
-[[nodiscard]] std::array<std::uint16_t, kinematics::kLegCount> ToAdcCounts(
+[[nodiscard]] std::array<std::uint16_t, kLegCount> ToAdcCounts(
     const CanAdcConfig& config, const PotentiometerReading& reading) noexcept;
 /// The two PDOs of a module that read `counts` (the emulator's side). Real-time safe.
 void SendAdcPdos(const CanAdcConfig& config,
-                 const std::array<std::uint16_t, kinematics::kLegCount>& counts,
+                 const std::array<std::uint16_t, kLegCount>& counts,
                  canopen::FrameSink& out) noexcept;
 
 class CanAdcPotentiometers final : public Potentiometers {
@@ -53,7 +53,7 @@ class CanAdcPotentiometers final : public Potentiometers {
  private:
   CanAdcConfig config_;
   can::CanPort* port_;
-  std::array<std::uint16_t, kinematics::kLegCount> counts_{};
+  std::array<std::uint16_t, kLegCount> counts_{};
   std::array<bool, 2> part_seen_{};
   int reads_since_update_ = 0;
   std::uint64_t readings_ = 0;

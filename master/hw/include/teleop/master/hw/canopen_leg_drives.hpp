@@ -22,7 +22,7 @@
 /// Units: the drives count encoder increments; position is increments and velocity
 /// increments per second (their default velocity unit), converted with
 /// `encoder_resolution_m`. The torque offset is in thousandths of the rated torque, which the
-/// ball screw turns into `rated_thrust_N`.
+/// ball screw turns into `rated_thrust_n`.
 
 #include <array>
 #include <chrono>
@@ -85,7 +85,7 @@ struct CanopenLegDrivesConfig {
   /// Leg travel per encoder increment (m): 10 mm lead / 10000 increments per revolution.
   double encoder_resolution_m = 1e-6;
   /// The leg force at the motor's rated torque (N): the scale of the torque offset 0x60B2.
-  double rated_thrust_N = 180.0;
+  double rated_thrust_n = 180.0;
   /// Other synchronous traffic on the buses, for the bus plan.
   std::vector<CanopenOtherTraffic> other_traffic;
 };

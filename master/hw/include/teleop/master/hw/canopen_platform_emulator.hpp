@@ -32,7 +32,7 @@ struct CanopenPlatformEmulatorConfig {
   /// Leg travel per encoder increment (m); must match the master's.
   double encoder_resolution_m = 1e-6;
   /// The leg force at the rated torque (N), the scale of the torque offset.
-  double rated_thrust_N = 180.0;
+  double rated_thrust_n = 180.0;
 };
 
 class CanopenPlatformEmulator {

@@ -73,7 +73,7 @@ struct IioChannelConfig {
 };
 
 struct IioPotentiometersConfig {
-  std::array<IioChannelConfig, kinematics::kLegCount> legs{};
+  std::array<IioChannelConfig, kLegCount> legs{};
   /// The ADC's lowest and highest code (0 and 4095 for a 12-bit unipolar ADC).
   long adc_min_raw = 0;
   long adc_max_raw = 4095;
@@ -178,7 +178,7 @@ class IioPotentiometers final : public Potentiometers {
   void SetStatus(Channel& channel, const IioChannelFault& fault) noexcept;
 
   IioPotentiometersConfig config_;
-  std::array<Channel, kinematics::kLegCount> channels_;
+  std::array<Channel, kLegCount> channels_;
   kinematics::LegLengths commanded_m_ = kinematics::LegLengths::Zero();
   bool have_commanded_ = false;
 };

@@ -12,8 +12,6 @@
 
 namespace teleop::master::hw {
 
-using kinematics::kLegCount;
-
 /// What one drive reports each cycle. Plain values: no simulation type leaks through.
 struct LegDriveFeedback {
   /// Leg travel counted by the motor encoder since the drive powered up (m), in whole
@@ -37,7 +35,7 @@ struct LegDriveCommand {
   double velocity_mps = 0.0;
   /// Force feed-forward along the leg (N, positive pushing the leg longer), added by the
   /// drive as torque feed-forward; 0 when unused.
-  double force_feedforward_N = 0.0;
+  double force_feedforward_n = 0.0;
 };
 
 using LegDriveFeedbacks = std::array<LegDriveFeedback, kLegCount>;

@@ -14,7 +14,7 @@ struct PotentiometerReading {
   /// Pin-to-pin lengths of the potentiometer hexapod (m), as converted from the ADC.
   kinematics::LegLengths lengths_m = kinematics::LegLengths::Zero();
   /// Whether each channel read a plausible value (an open wire reads at a rail: invalid).
-  std::array<bool, kinematics::kLegCount> valid{};
+  std::array<bool, kLegCount> valid{};
 };
 
 /// The potentiometers. Real-time safe: non-blocking, allocation-free, noexcept.

@@ -52,7 +52,7 @@ struct SimulatedPotentiometerConfig {
 struct SimulatedPlatformConfig {
   dynamics::PlatformModel model;  ///< actuated legs, masses, gravity
   SimulatedPotentiometerConfig potentiometers;
-  double peak_thrust_N = 0.0;
+  double peak_thrust_n = 0.0;
   double top_leg_speed_mps = 0.0;
   double velocity_loop_time_constant_s = 0.005;
   double encoder_resolution_m = 1e-6;
@@ -94,7 +94,7 @@ class SimulatedPlatform final : public LegDrives, public Potentiometers {
     return lengths_m_;
   }
   [[nodiscard]] kinematics::LegLengths TruePotentiometerLengths() const noexcept;
-  [[nodiscard]] const kinematics::Vector6d& drive_forces_N() const noexcept { return forces_N_; }
+  [[nodiscard]] const kinematics::Vector6d& drive_forces_n() const noexcept { return forces_n_; }
 
  private:
   struct LegFaults {
@@ -112,7 +112,7 @@ class SimulatedPlatform final : public LegDrives, public Potentiometers {
   kinematics::Vector6d twist_ = kinematics::Vector6d::Zero();  // [v_ABo_A; w_AB_A]
   kinematics::LegLengths lengths_m_;
   kinematics::Vector6d rates_mps_ = kinematics::Vector6d::Zero();
-  kinematics::Vector6d forces_N_ = kinematics::Vector6d::Zero();
+  kinematics::Vector6d forces_n_ = kinematics::Vector6d::Zero();
   kinematics::LegLengths power_up_lengths_m_;
   kinematics::Vector6d frozen_travel_m_ = kinematics::Vector6d::Zero();
   kinematics::Vector6d last_travel_m_ = kinematics::Vector6d::Zero();
