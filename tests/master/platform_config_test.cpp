@@ -101,13 +101,13 @@ TEST(PlatformConfig, DefaultHoldsTheThesisValues) {
   EXPECT_TRUE(pot.noise_enabled && pot.hysteresis_enabled && pot.dead_band_enabled);
 
   for (int axis = 0; axis < 3; ++axis) {
-    const AxisLimits& limits = config.envelope.axes[static_cast<std::size_t>(axis)];
+    const control::AxisLimits& limits = config.envelope.axes[static_cast<std::size_t>(axis)];
     EXPECT_EQ(limits.displacement, 0.125);
     EXPECT_EQ(limits.velocity, 0.3);
     EXPECT_NEAR(limits.acceleration, (axis == 2 ? 0.5 : 0.3) * 9.80665, 1e-12);
   }
   for (int axis = 3; axis < 6; ++axis) {
-    const AxisLimits& limits = config.envelope.axes[static_cast<std::size_t>(axis)];
+    const control::AxisLimits& limits = config.envelope.axes[static_cast<std::size_t>(axis)];
     EXPECT_NEAR(limits.displacement, 25.0 * std::numbers::pi / 180.0, 1e-15);
     EXPECT_NEAR(limits.velocity, 20.0 * std::numbers::pi / 180.0, 1e-15);
     EXPECT_NEAR(limits.acceleration, 60.0 * std::numbers::pi / 180.0, 1e-15);
