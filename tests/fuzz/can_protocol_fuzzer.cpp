@@ -26,6 +26,7 @@
 namespace {
 
 using namespace teleop::can;
+using teleop::WheelSpeeds;
 
 using MessageTypes =
     std::tuple<SteeringCommand, BrakeCommand, DriveCommand, SteeringFeedback, BrakeFeedback,

@@ -19,6 +19,8 @@
 namespace {
 
 using namespace teleop::can;  // a test program: brevity wins here
+using teleop::DriveDirection;
+using teleop::WheelSpeeds;
 
 using Signals = std::map<std::string, double>;
 
