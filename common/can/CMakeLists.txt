@@ -12,6 +12,7 @@ add_library(teleop::can ALIAS teleop_can)
 target_compile_features(teleop_can PUBLIC cxx_std_23)
 target_include_directories(teleop_can PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+# teleop::core PUBLIC: the typed messages carry its RangeReading.
 target_link_libraries(teleop_can PUBLIC teleop::core PRIVATE Threads::Threads)
 teleop_set_warnings(teleop_can)
 

@@ -4,32 +4,16 @@
 /// of vehicle_protocol.hpp turn these into frames and back; code that only reads or fills a
 /// message needs this header alone.
 
-#include <array>
 #include <cstdint>
+
+#include "teleop/can/vehicle_ecu.hpp"
+#include "teleop/core/vehicle_signals.hpp"
 
 namespace teleop::can {
 
-/// The nodes on the vehicle bus. The value is the node id used in the heartbeat (0x700 + id)
-/// and fault (0x080 + id) frame ids.
-enum class Ecu : std::uint8_t {
-  kSlave = 1,     ///< The slave computer: the commander of the actuator ECUs.
-  kSteering = 2,  ///< Steering motor controller on the rack and pinion.
-  kBrake = 3,     ///< Brake motor controller pulling the drum-brake cable.
-  kDrive = 4,     ///< Traction motor controller (accelerator, direction, battery).
-  kSensor = 5,    ///< Range sensors (forward laser, four ultrasonic) and wheel speeds.
-  kImu = 6,       ///< Inertial measurement unit.
-};
-inline constexpr std::array<Ecu, 6> kAllEcus{Ecu::kSlave, Ecu::kSteering, Ecu::kBrake,
-                                              Ecu::kDrive, Ecu::kSensor, Ecu::kImu};
-
-/// A range measurement. When `valid` is false there was no echo (nothing in range, or the
-/// sensor failed) and `range_m` is 0.
-struct RangeReading {
-  bool valid = false;
-  double range_m = 0.0;
-};
-
-enum class DriveDirection : std::uint8_t { kNeutral = 0, kForward = 1, kReverse = 2 };
+// The range frames carry teleop::RangeReading, the wheel-speed frame is teleop::WheelSpeeds
+// (each speed in [-8, 8] m/s) and the drive frames' direction is teleop::DriveDirection: the
+// vocabulary of teleop/core/vehicle_signals.hpp.
 
 /// SLAVE -> STEER: the road-wheel angle to hold (positive turns left).
 struct SteeringCommand {
@@ -84,14 +68,6 @@ struct BatteryStatus {
   double voltage_v = 0.0;        ///< [0, 70]
   double current_a = 0.0;        ///< [-300, 300], positive discharging
   double state_of_charge = 0.0;  ///< fraction, [0, 1]
-};
-
-/// SENSOR -> SLAVE: wheel speeds at the rolling radius, positive forward.
-struct WheelSpeeds {
-  double front_left_mps = 0.0;  ///< each [-8, 8]
-  double front_right_mps = 0.0;
-  double rear_left_mps = 0.0;
-  double rear_right_mps = 0.0;
 };
 
 /// IMU -> SLAVE: specific force of the IMU in the body frame V.
