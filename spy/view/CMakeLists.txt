@@ -14,9 +14,13 @@ target_compile_features(teleop_view_lib PRIVATE cxx_std_17)
 target_include_directories(teleop_view_lib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_definitions(teleop_view_lib PRIVATE ASIO_STANDALONE)
+# teleop::core (for SetupError) is linked without its usage requirements, which would raise the
+# library to core's C++23: its headers that this library includes are plain C++17.
+target_include_directories(teleop_view_lib PRIVATE
+  $<TARGET_PROPERTY:teleop_core,INTERFACE_INCLUDE_DIRECTORIES>)
 target_link_libraries(teleop_view_lib
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE teleop::core websocketpp::websocketpp Threads::Threads)
+  PRIVATE $<LINK_ONLY:teleop::core> websocketpp::websocketpp Threads::Threads)
 teleop_set_warnings(teleop_view_lib)
 
 # The platform for Foxglove's 3D panel (C++23 like the rest: it reads the message structs).

@@ -331,7 +331,7 @@ class OffsetEncoderDrives final : public hw::LegDrives {
   void Enable(bool on) noexcept override { inner_.Enable(on); }
   void Read(hw::LegDriveFeedbacks& out) noexcept override {
     inner_.Read(out);
-    for (int i = 0; i < kinematics::kLegCount; ++i) {
+    for (int i = 0; i < kLegCount; ++i) {
       out[static_cast<std::size_t>(i)].encoder_travel_m += offsets_m_[i];
     }
   }
@@ -368,7 +368,7 @@ TEST(PlatformController, HomingFindsTheLegLengthsWhereverTheEncodersStartedCount
   ASSERT_EQ(controller.status().mode, PlatformMode::kParked);
   ASSERT_EQ(controller.status().faults, kFaultNone);
   EXPECT_NEAR((plant.true_pose() - config.home).head<3>().norm(), 0.0, 0.5e-3);
-  EXPECT_LT((controller.status().encoder_legs_m - plant.true_leg_lengths_m()).cwiseAbs().maxCoeff(),
+  EXPECT_LT((controller.status().leg_length_encoder_m - plant.true_leg_lengths_m()).cwiseAbs().maxCoeff(),
             2e-3);
   controller.RequestEngage();
   target[1] += 0.02;
@@ -399,7 +399,7 @@ class LatchedTripDrives final : public hw::LegDrives {
 
  private:
   hw::LegDrives& inner_;
-  std::array<bool, kinematics::kLegCount> tripped_{};
+  std::array<bool, static_cast<std::size_t>(kLegCount)> tripped_{};
 };
 
 // Given a drive that tripped away from home and whose cause is gone, but which reports its trip
