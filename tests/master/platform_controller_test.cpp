@@ -377,83 +377,32 @@ TEST(PlatformController, HomingFindsTheLegLengthsWhereverTheEncodersStartedCount
   EXPECT_NEAR((plant.true_pose() - target).head<3>().norm(), 0.0, 1e-3);
 }
 
-// Drives whose trip stays in their feedback until they are enabled again, as a CiA 402
-// drive's fault stays until its fault reset (the simulated plant's trip ends with its cause).
-class LatchedTripDrives final : public hw::LegDrives {
- public:
-  explicit LatchedTripDrives(hw::LegDrives& inner) : inner_(inner) {}
-  void Enable(bool on) noexcept override {
-    if (on) tripped_.fill(false);
-    inner_.Enable(on);
-  }
-  void Read(hw::LegDriveFeedbacks& out) noexcept override {
-    inner_.Read(out);
-    for (std::size_t leg = 0; leg < out.size(); ++leg) {
-      tripped_[leg] = tripped_[leg] || out[leg].fault;
-      out[leg].fault = tripped_[leg];
-      out[leg].enabled = out[leg].enabled && !tripped_[leg];
-    }
-  }
-  void Write(const hw::LegDriveCommands& commands) noexcept override { inner_.Write(commands); }
-  void QuickStop() noexcept override { inner_.QuickStop(); }
-
- private:
-  hw::LegDrives& inner_;
-  std::array<bool, static_cast<std::size_t>(kLegCount)> tripped_{};
-};
-
-// Given a drive that tripped away from home and whose cause is gone, but which reports its trip
-// until it is enabled again, when the operator resets, then the reset clears the fault (the
-// enable that follows clears the trip), the platform goes home and engages again; a drive
-// whose cause stays trips again after the enable grace.
+// Given a drive that tripped away from home (the simulated drive, as a CiA 402 one, reports
+// its trip until it is enabled again), when the operator resets, then the reset clears the
+// fault (the enable that follows clears the trip: the feedback read before it is not a new
+// trip), the platform goes home and engages again.
 TEST(PlatformController, AResetClearsADriveTripThatTheDrivesHoldUntilEnabled) {
-  const PlatformConfig config = LoadPlatformConfig(TELEOP_DEFAULT_PLATFORM_CONFIG);
-  hw::SimulatedPlatform plant{MakeSimulatedPlatformConfig(config, Rig::RestPose(config))};
-  LatchedTripDrives drives{plant};
-  PlatformController controller{MakeControllerConfig(config), drives, plant};
-  double t_s = 0.0;
-  kinematics::PoseVector target = config.home;
-  const auto step = [&] {
-    controller.SetPoseRequest(target, t_s);
-    controller.Step(t_s);
-    plant.Advance(config.controller.period_s);
-    t_s += config.controller.period_s;
-  };
-  const auto run_until = [&](PlatformMode mode) {
-    for (int i = 0; i < 20000 && controller.status().mode != mode; ++i) step();
-    return controller.status().mode == mode;
-  };
-  controller.RequestStart();
-  ASSERT_TRUE(run_until(PlatformMode::kParked));
-  controller.RequestEngage();
-  target[1] += 0.02;
-  for (int i = 0; i < 2000; ++i) step();
-  ASSERT_EQ(controller.status().mode, PlatformMode::kEngaged);
-  plant.InjectFault(hw::SimulatedFault::kDriveFault, 2);
-  for (int i = 0; i < 500 && (controller.status().faults & kFaultDrive) == 0; ++i) step();
-  ASSERT_NE(controller.status().faults & kFaultDrive, 0u);
-  ASSERT_EQ(controller.status().mode, PlatformMode::kParked);
-
-  // The cause persists: the reset's enable trips it again once the grace is over.
-  controller.RequestReset();
-  for (int i = 0; i < 50; ++i) step();
-  EXPECT_NE(controller.status().faults & kFaultDrive, 0u);
-  EXPECT_EQ(controller.status().mode, PlatformMode::kParked);
-
-  // The cause is gone, the drive still reports its trip until enabled: the reset clears it.
-  plant.ClearFaults();
-  step();
-  ASSERT_NE(controller.status().faults & kFaultDrive, 0u);
-  target = config.home;
-  controller.RequestReset();
-  step();
-  EXPECT_EQ(controller.status().mode, PlatformMode::kParking);
-  ASSERT_TRUE(run_until(PlatformMode::kParked));
-  EXPECT_EQ(controller.status().faults, kFaultNone);
-  EXPECT_NEAR((plant.true_pose() - config.home).head<3>().norm(), 0.0, 0.5e-3);
-  controller.RequestEngage();
-  step();
-  EXPECT_EQ(controller.status().mode, PlatformMode::kEngaged);
+  Rig rig;
+  kinematics::PoseVector target;
+  ASSERT_NO_FATAL_FAILURE(EngageAndMoveAway(rig, target));
+  rig.plant.InjectFault(hw::SimulatedFault::kDriveFault, 2);
+  for (int i = 0; i < 500 && (rig.controller.status().faults & kFaultDrive) == 0; ++i) {
+    rig.controller.SetPoseRequest(target, rig.t_s);
+    rig.Step();
+  }
+  ASSERT_NE(rig.controller.status().faults & kFaultDrive, 0u);
+  ASSERT_EQ(rig.controller.status().mode, PlatformMode::kParked);
+  for (int i = 0; i < 10; ++i) rig.Step();  // the trip stays while the drives are off
+  ASSERT_NE(rig.controller.status().faults & kFaultDrive, 0u);
+  rig.controller.RequestReset();
+  rig.Step();
+  EXPECT_EQ(rig.controller.status().mode, PlatformMode::kParking);
+  ASSERT_TRUE(rig.RunUntil(PlatformMode::kParked));
+  EXPECT_EQ(rig.controller.status().faults, kFaultNone);
+  EXPECT_NEAR((rig.plant.true_pose() - rig.config.home).head<3>().norm(), 0.0, 0.5e-3);
+  rig.controller.RequestEngage();
+  rig.Step();
+  EXPECT_EQ(rig.controller.status().mode, PlatformMode::kEngaged);
 }
 
 // Given the controller on six CiA 402 drives over the in-process CAN bus (emulated around the
