@@ -133,10 +133,10 @@ case $mode in
     # lost link; the network's own 30 ms and 10 % would need 7 samples lost in a row. Here
     # the bounds are 0.5 s: the test shows DDS through real delay and loss, the loss test
     # the bounds themselves.
-    sed -e 's/^  link_loss_timeout_s: 0.100$/  link_loss_timeout_s: 0.5/' \
-      -e 's/^  max_command_age_s: 0.100$/  max_command_age_s: 0.5/' \
+    sed -E -e 's/^(  link_loss_timeout_s:) 0\.100( |$)/\1 0.5  \2/' \
+      -e 's/^(  max_command_age_s:) 0\.100( |$)/\1 0.5  \2/' \
       "$(dirname "$0")/../../deploy/config/slave.yaml" > "$work/slave.yaml"
-    [[ $(grep -cE "link_loss_timeout_s: 0.5$|max_command_age_s: 0.5$" "$work/slave.yaml") == 2 ]] ||
+    [[ $(grep -cE "^  (link_loss_timeout_s|max_command_age_s): 0\.5 " "$work/slave.yaml") == 2 ]] ||
       fail "slave.yaml no longer has the expected lines"
     slave_config=(--config "$work/slave.yaml")
     ;;
