@@ -91,9 +91,17 @@ for _ in $(seq 1 200); do
   sleep 0.05
 done
 if [[ $mode == netem ]]; then
-  ip netns exec "$m" ping -c 3 -i 0.2 -W 2 "$vehicle_ip" > "$work/ping.log" 2>&1 ||
-    ip netns exec "$m" ping -c 3 -i 0.2 -W 2 "$vehicle_ip" >> "$work/ping.log" 2>&1 ||
-    fail "no ping through the router: $(cat "$work/ping.log")"
+  # The guest that forwards is one slow virtual CPU beside other tests: it may stall for
+  # seconds after it says it is ready. Up to ten rounds of three pings (about 25 s at most).
+  : > "$work/ping.log"
+  pinged=false
+  for _ in $(seq 1 10); do
+    if ip netns exec "$m" ping -c 3 -i 0.2 -W 2 "$vehicle_ip" >> "$work/ping.log" 2>&1; then
+      pinged=true
+      break
+    fi
+  done
+  $pinged || fail "no ping through the router: $(cat "$work/ping.log")"
   echo "through the router: $(grep rtt "$work/ping.log" | tail -n 1)"
 fi
 
