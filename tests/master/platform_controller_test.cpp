@@ -294,11 +294,8 @@ void EngageAndMoveAway(Rig& rig, kinematics::PoseVector& target) {
   ASSERT_GT((rig.plant.true_pose() - rig.config.home).head<3>().norm(), 0.015);
 }
 
-// A fault that holds the platform where it is, away from home; then a reset and an engage in
-// the same cycle: the engage is refused (engaging starts from home only), the platform goes
-// home by itself, and there it engages again.
-TEST(PlatformController, AnEngageAwayFromHomeIsRefusedAndThePlatformGoesHomeFirst) {
-  Rig rig;
+// Engaged away from home, one drive trips: the drive fault latches and holds the platform there.
+void TripADriveAwayFromHome(Rig& rig) {
   kinematics::PoseVector target;
   ASSERT_NO_FATAL_FAILURE(EngageAndMoveAway(rig, target));
   rig.plant.InjectFault(hw::SimulatedFault::kDriveFault, 2);
@@ -308,8 +305,15 @@ TEST(PlatformController, AnEngageAwayFromHomeIsRefusedAndThePlatformGoesHomeFirs
   }
   ASSERT_NE(rig.controller.status().faults & kFaultDrive, 0u);
   ASSERT_EQ(rig.controller.status().mode, PlatformMode::kParked);
+}
+
+// A fault that holds the platform where it is, away from home; then a reset and an engage in
+// the same cycle: the engage is refused (engaging starts from home only), the platform goes
+// home by itself, and there it engages again.
+TEST(PlatformController, AnEngageAwayFromHomeIsRefusedAndThePlatformGoesHomeFirst) {
+  Rig rig;
+  ASSERT_NO_FATAL_FAILURE(TripADriveAwayFromHome(rig));
   ASSERT_GT((rig.plant.true_pose() - rig.config.home).head<3>().norm(), 0.015);
-  rig.plant.ClearFaults();  // the drive no longer reports its trip
   rig.controller.RequestReset();
   rig.controller.RequestEngage();
   rig.Step();
@@ -383,15 +387,7 @@ TEST(PlatformController, HomingFindsTheLegLengthsWhereverTheEncodersStartedCount
 // trip), the platform goes home and engages again.
 TEST(PlatformController, AResetClearsADriveTripThatTheDrivesHoldUntilEnabled) {
   Rig rig;
-  kinematics::PoseVector target;
-  ASSERT_NO_FATAL_FAILURE(EngageAndMoveAway(rig, target));
-  rig.plant.InjectFault(hw::SimulatedFault::kDriveFault, 2);
-  for (int i = 0; i < 500 && (rig.controller.status().faults & kFaultDrive) == 0; ++i) {
-    rig.controller.SetPoseRequest(target, rig.t_s);
-    rig.Step();
-  }
-  ASSERT_NE(rig.controller.status().faults & kFaultDrive, 0u);
-  ASSERT_EQ(rig.controller.status().mode, PlatformMode::kParked);
+  ASSERT_NO_FATAL_FAILURE(TripADriveAwayFromHome(rig));
   for (int i = 0; i < 10; ++i) rig.Step();  // the trip stays while the drives are off
   ASSERT_NE(rig.controller.status().faults & kFaultDrive, 0u);
   rig.controller.RequestReset();
