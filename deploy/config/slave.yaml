@@ -63,7 +63,7 @@ supervisor:
   obstacle_clear_hysteresis_m: 0.1  # m: how much further an obstacle must be before its stop ends
   max_command_age_s: 0.100       # s: an older driver-controls sample is not acted on
   max_command_lead_s: 0.020      # s: a sample stamped further in the future is not acted on
-  max_consecutive_e2e_errors: 3  # frames: E2E (counter, CRC) errors in a row from an ECU: CAN fault
+  max_consecutive_e2e_errors: 3  # frames: E2E (counter, CRC) errors in a row from an ECU: CAN fault (a good frame between takes back half an error)
   arm_max_throttle_fraction: 0.02  # throttle fraction: the safe first command's throttle at most
   arm_min_brake_fraction: 0.2    # brake fraction: the safe first command's brake at least
   hold_brake_fraction: 0.6       # brake fraction: held in standby and at standstill

@@ -290,7 +290,7 @@ int Run(const Options& options) {
                 "teleop-slave: end t=%.3f s mode=%s stop_cause=%s faults=%s speed_mps=%.3f "
                 "steering_rad=%.4f cable_m=%.4f rejected=%llu foreign_writers=%zu\n"
                 "teleop-slave: can frames_received=%llu usable=%llu e2e_errors=%llu "
-                "repeated=%llu wrong_sequence=%llu sent=%llu send_failures=%llu "
+                "repeated=%llu stale=%llu wrong_sequence=%llu sent=%llu send_failures=%llu "
                 "sent_at_once=%llu held_by_spacing=%llu\n"
                 "teleop-slave: loop cycles=%llu overruns=%llu cycle_max_s=%.6f wakes=%llu "
                 "log_dropped=%llu states_dropped=%llu\n",
@@ -305,6 +305,7 @@ int Run(const Options& options) {
                 static_cast<unsigned long long>(io.frames_usable),
                 static_cast<unsigned long long>(io.e2e_errors),
                 static_cast<unsigned long long>(io.e2e_repeated),
+                static_cast<unsigned long long>(io.e2e_stale),
                 static_cast<unsigned long long>(io.e2e_wrong_sequence),
                 static_cast<unsigned long long>(io.frames_sent),
                 static_cast<unsigned long long>(io.send_failures),

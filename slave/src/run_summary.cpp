@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "step_log.hpp"
+#include "teleop/can/vehicle_protocol.hpp"
 #include "teleop/core/quantile.hpp"
 
 namespace teleop::slave {
@@ -25,6 +26,17 @@ nlohmann::ordered_json ToJson(const LatencyStats& stats) {
           {"max_ms", stats.max_ms}};
 }
 
+// Each received message's frames, by the protocol's message name.
+nlohmann::ordered_json ByMessage(const VehicleIoCounters& io) {
+  nlohmann::ordered_json by_message = nlohmann::ordered_json::object();
+  for (const MessageInputCounts& counts : io.by_message) {
+    const can::MessageSpec* spec = can::FindMessage(counts.id);
+    by_message[spec != nullptr ? std::string(spec->name) : std::to_string(counts.id)] = {
+        {"received", counts.received}, {"used", counts.used}, {"crc", counts.crc}};
+  }
+  return by_message;
+}
+
 // The CAN input's counts: every frame the slave did not take as new data, by reason, and what
 // the controller reported about the bus.
 nlohmann::ordered_json ToJson(const CanInputCounts& can) {
@@ -39,11 +51,15 @@ nlohmann::ordered_json ToJson(const CanInputCounts& can) {
         {"wrong_length", io.e2e_wrong_length},
         {"invalid_counter", io.e2e_invalid_counter},
         {"counter_repeated", io.e2e_repeated},
-        {"counter_replayed", io.e2e_conflicts},
+        {"counter_conflict", io.e2e_conflicts},
+        {"counter_stale", io.e2e_stale},
         {"counter_jump", io.e2e_wrong_sequence},
         {"out_of_range", io.out_of_range},
         {"timeout", io.timeouts}}},
+      {"by_message", ByMessage(io)},
       {"resynchronisations", io.e2e_initial},
+      {"epoch_synchronising", io.e2e_synchronising},
+      {"epoch_synchronisations", io.epoch_synchronisations},
       {"unknown_ids", io.unknown_ids},
       {"not_for_slave", io.not_for_slave},
       {"frames_dropped_by_receiver", port.dropped_frames},

@@ -29,7 +29,7 @@ double Seconds(std::chrono::milliseconds value) noexcept {
 }  // namespace
 
 VehicleIo::VehicleIo(can::CanPort& port, const VehicleIoConfig& config)
-    : port_(port), config_(config) {
+    : port_(port), config_(config), sent_freshness_(can::RandomFirstEpoch()) {
   TELEOP_DEMAND(std::isfinite(config.startup_grace_s) && config.startup_grace_s >= 0.0,
                 "VehicleIoConfig::startup_grace_s must be finite and >= 0");
   TELEOP_DEMAND(std::isfinite(config.timeout_scale) && config.timeout_scale >= 1.0,
@@ -54,6 +54,7 @@ VehicleIo::VehicleIo(can::CanPort& port, const VehicleIoConfig& config)
     received_[i].ecu = spec->sender;
     received_[i].timeout_s = Seconds(spec->timeout) * config.timeout_scale;
     received_[i].e2e = can::MakeE2eReceiver(ids[i]);
+    counters_.by_message[i].id = ids[i];
   }
   const std::array<std::uint32_t, 4> sent_ids{id::kSteeringCommand, id::kBrakeCommand,
                                               id::kDriveCommand, id::Heartbeat(can::Ecu::kSlave)};
@@ -61,6 +62,7 @@ VehicleIo::VehicleIo(can::CanPort& port, const VehicleIoConfig& config)
     const can::MessageSpec* spec = can::FindMessage(sent_ids[i]);
     TELEOP_DEMAND(spec != nullptr, "VehicleIo: a sent id is not in the protocol table");
     sent_[i].id = sent_ids[i];
+    sent_[i].freshness_slot = i;
     sent_[i].cycle_s = Seconds(spec->cycle);
   }
   // Every frame is read, not only the slave's: what else is on the bus (unknown ids, a second
@@ -101,25 +103,36 @@ void VehicleIo::Read(double now_s) noexcept {
 template <class Message>
 bool VehicleIo::Accept(Received& entry, const can::CanFrame& frame, double now_s, Message& out,
                        bool* has) noexcept {
-  const can::Checked<Message> checked = can::DecodeChecked<Message>(frame, entry.e2e);
+  can::FreshnessReceiver& freshness = FreshnessOf(entry.ecu);
+  const bool was_synchronised = freshness.synchronised();
+  const can::Checked<Message> checked = can::DecodeChecked<Message>(frame, entry.e2e, freshness);
+  if (!was_synchronised && freshness.synchronised()) ++counters_.epoch_synchronisations;
+  MessageInputCounts& counts =
+      counters_.by_message[static_cast<std::size_t>(&entry - received_.data())];
+  ++counts.received;
   if (checked.usable()) {
+    ++counts.used;
     out = checked.message;
     if (has != nullptr) *has = true;
     entry.last_usable_s = now_s;
     entry.ever_usable = true;
-    entry.errors_in_a_row = 0;
+    entry.e2e_errors.Good();
     ++counters_.frames_usable;
     return true;
   }
-  // The first frame after a start, a timeout or a conflict only sets the counter's reference:
-  // neither new data nor an error.
+  // The first frame after a start, a timeout or a conflict only sets the counter's reference,
+  // and the frames that find the ECU's epoch only find it: neither new data nor an error.
   if (!checked.error && checked.e2e == can::E2eStatus::kInitial) {
     ++counters_.e2e_initial;
     return false;
   }
+  if (checked.e2e == can::E2eStatus::kSynchronising) {
+    ++counters_.e2e_synchronising;
+    return false;
+  }
   // Everything else counts against the sender: a corrupted frame, a stuck or replayed
-  // counter, a value out of its signal's range.
-  ++entry.errors_in_a_row;
+  // counter, a value out of its signal's range, a copy of an earlier frame.
+  entry.e2e_errors.Bad();
   if (checked.error == can::CodecError::kOutOfRange) {
     ++counters_.out_of_range;
     return false;
@@ -127,6 +140,7 @@ bool VehicleIo::Accept(Received& entry, const can::CanFrame& frame, double now_s
   switch (checked.e2e) {
     case can::E2eStatus::kRepeated: ++counters_.e2e_repeated; return false;
     case can::E2eStatus::kConflict: ++counters_.e2e_conflicts; return false;
+    case can::E2eStatus::kStale: ++counters_.e2e_stale; return false;
     case can::E2eStatus::kWrongSequence: ++counters_.e2e_wrong_sequence; return false;
     default: break;
   }
@@ -137,6 +151,7 @@ bool VehicleIo::Accept(Received& entry, const can::CanFrame& frame, double now_s
     ++counters_.e2e_invalid_counter;
   } else {
     ++counters_.e2e_wrong_crc;
+    ++counts.crc;
   }
   return false;
 }
@@ -195,14 +210,12 @@ void VehicleIo::Handle(const can::CanFrame& frame, double now_s) noexcept {
   }
   if (frame.id >= id::kHeartbeatBase) {
     can::Heartbeat heartbeat;
-    Accept(*entry, frame, now_s, heartbeat, nullptr);
-    if (entry->errors_in_a_row == 0) {
+    if (Accept(*entry, frame, now_s, heartbeat, nullptr)) {
       entry->ecu_reports_fatal = heartbeat.state == can::EcuState::kFault;
     }
   } else {
     can::FaultReport report;
-    Accept(*entry, frame, now_s, report, nullptr);
-    if (entry->errors_in_a_row == 0) {
+    if (Accept(*entry, frame, now_s, report, nullptr)) {
       entry->ecu_reports_fatal = report.severity == can::FaultSeverity::kFatal;
     }
   }
@@ -216,21 +229,37 @@ void VehicleIo::UpdateHealth(double now_s) noexcept {
       const double reference_s =
           entry.ever_usable ? entry.last_usable_s : start_s_ + config_.startup_grace_s;
       const bool timed_out = now_s - reference_s > entry.timeout_s;
-      if (timed_out && !entry.timed_out) ++counters_.timeouts;
+      if (timed_out && !entry.timed_out) {
+        ++counters_.timeouts;
+        // Without its heartbeat the ECU is gone: it may come back restarted, in another epoch.
+        if (entry.id == id::Heartbeat(entry.ecu)) Resynchronise(entry.ecu);
+      }
       entry.timed_out = timed_out;
       if (timed_out) ecu.feedback_timeout = true;
     }
-    ecu.consecutive_e2e_errors = std::max(ecu.consecutive_e2e_errors, entry.errors_in_a_row);
+    ecu.consecutive_e2e_errors = std::max(ecu.consecutive_e2e_errors, entry.e2e_errors.errors());
     if (entry.ecu_reports_fatal) ecu.reports_fault = true;
   }
   health.bus_off = bus_off_ || port_.bus_state() == can::CanBusState::kBusOff;
   health_ = health;
 }
 
+can::FreshnessReceiver& VehicleIo::FreshnessOf(can::Ecu ecu) noexcept {
+  return freshness_[static_cast<std::size_t>(ecu)];
+}
+
+void VehicleIo::Resynchronise(can::Ecu ecu) noexcept {
+  FreshnessOf(ecu).Resynchronise();
+  for (Received& entry : received_) {
+    if (entry.ecu == ecu) entry.e2e.Reset();
+  }
+}
+
 template <class Message>
 void VehicleIo::Send(Sent& entry, const Message& message) noexcept {
+  const can::FreshnessSender::Stamp stamp = sent_freshness_.Next(entry.freshness_slot);
   const std::expected<can::CanFrame, can::CodecError> frame =
-      can::Encode(message, entry.counter.Next());
+      can::Encode(message, stamp.counter, stamp.epoch);
   if (!frame) {
     ++counters_.encode_failures;
     return;

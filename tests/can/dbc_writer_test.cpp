@@ -88,7 +88,7 @@ TEST(DbcSignalNames, EveryFlagAndEnumerationHasAValueTable) {
 // encode to all-zero bits (apart from the CRC in byte 0).
 template <class Message>
 void ExpectDefaultsEncodeToZero() {
-  const auto frame = Encode(Message{}, 0);
+  const auto frame = Encode(Message{}, 0, 0);
   ASSERT_TRUE(frame.has_value());
   for (std::size_t i = 1; i < frame->dlc; ++i) {
     EXPECT_EQ(frame->data[i], 0U) << "message 0x" << std::hex << frame->id << " byte " << i;

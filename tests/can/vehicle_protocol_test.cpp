@@ -35,30 +35,33 @@ void ExpectBytes(const CanFrame& frame, std::uint32_t id,
 
 // ---- byte-exact vectors (CRCs computed independently with a bitwise python CRC-8) ------------
 
+// The sender's epoch of the vectors and of the receivers below.
+constexpr std::uint8_t kEpoch = 0x5A;
+
 TEST(VehicleProtocolBytes, SteeringCommandPositiveAngle) {
   // counter 5, enable -> byte 1 = 0x15; 0.1234 rad -> 1234 = 0x04D2; 1.5 rad/s -> 150 = 0x96.
-  const auto frame = Encode(SteeringCommand{true, 0.1234, 1.5}, 5);
+  const auto frame = Encode(SteeringCommand{true, 0.1234, 1.5}, 5, kEpoch);
   ASSERT_TRUE(frame.has_value());
-  ExpectBytes(*frame, 0x101, {0xD6, 0x15, 0xD2, 0x04, 0x96});
+  ExpectBytes(*frame, 0x101, {0xC6, 0x15, 0xD2, 0x04, 0x96});
 }
 
 TEST(VehicleProtocolBytes, SteeringCommandNegativeAngleIsTwosComplement) {
   // counter 14, disabled; -0.25 rad -> -2500 = 0xF63C.
-  const auto frame = Encode(SteeringCommand{false, -0.25, 0.0}, 14);
+  const auto frame = Encode(SteeringCommand{false, -0.25, 0.0}, 14, kEpoch);
   ASSERT_TRUE(frame.has_value());
-  ExpectBytes(*frame, 0x101, {0x93, 0x0E, 0x3C, 0xF6, 0x00});
+  ExpectBytes(*frame, 0x101, {0x83, 0x0E, 0x3C, 0xF6, 0x00});
 }
 
 TEST(VehicleProtocolBytes, WheelSpeedsTwelveBitFieldsCrossBytes) {
   // counter 3; FL 1.0 m/s -> 200 (bits 12..23), FR -1.0 -> -200 = 0xF38 (24..35),
   // RL 2.5 -> 500 = 0x1F4 (36..47), RR 0.
-  const auto frame = Encode(WheelSpeeds{1.0, -1.0, 2.5, 0.0}, 3);
+  const auto frame = Encode(WheelSpeeds{1.0, -1.0, 2.5, 0.0}, 3, kEpoch);
   ASSERT_TRUE(frame.has_value());
-  ExpectBytes(*frame, 0x185, {0xC9, 0x83, 0x0C, 0x38, 0x4F, 0x1F, 0x00, 0x00});
+  ExpectBytes(*frame, 0x185, {0x4D, 0x83, 0x0C, 0x38, 0x4F, 0x1F, 0x00, 0x00});
 }
 
 TEST(VehicleProtocolBytes, DecodeHandWrittenFrame) {
-  const auto decoded = Decode<SteeringCommand>(FrameOf(0x101, {0x93, 0x0E, 0x3C, 0xF6, 0x00}));
+  const auto decoded = Decode<SteeringCommand>(FrameOf(0x101, {0x83, 0x0E, 0x3C, 0xF6, 0x00}), kEpoch);
   ASSERT_TRUE(decoded.has_value());
   EXPECT_EQ(decoded->counter, 14);
   EXPECT_FALSE(decoded->message.enable);
@@ -70,7 +73,7 @@ TEST(VehicleProtocolBytes, DecodeHandWrittenFrame) {
 
 template <class Message>
 Message RoundTrip(const Message& message, std::uint8_t counter = 9) {
-  const auto frame = Encode(message, counter);
+  const auto frame = Encode(message, counter, kEpoch);
   EXPECT_TRUE(frame.has_value());
   if (!frame) {
     return {};
@@ -80,7 +83,7 @@ Message RoundTrip(const Message& message, std::uint8_t counter = 9) {
   if (spec != nullptr) {
     EXPECT_EQ(frame->dlc, spec->dlc);
   }
-  const auto decoded = Decode<Message>(*frame);
+  const auto decoded = Decode<Message>(*frame, kEpoch);
   EXPECT_TRUE(decoded.has_value());
   if (!decoded) {
     return {};
@@ -158,10 +161,10 @@ TEST(VehicleProtocolRoundTrip, Sensors) {
 
 TEST(VehicleProtocolRoundTrip, HeartbeatAndFaultCarryTheNodeInTheId) {
   for (const Ecu ecu : kAllEcus) {
-    const auto frame = Encode(Heartbeat{ecu, EcuState::kDegraded, 3601.0}, 0);
+    const auto frame = Encode(Heartbeat{ecu, EcuState::kDegraded, 3601.0}, 0, kEpoch);
     ASSERT_TRUE(frame.has_value());
     EXPECT_EQ(frame->id, 0x700U + static_cast<unsigned>(ecu));
-    const auto heartbeat = Decode<Heartbeat>(*frame);
+    const auto heartbeat = Decode<Heartbeat>(*frame, kEpoch);
     ASSERT_TRUE(heartbeat.has_value());
     EXPECT_EQ(heartbeat->message.ecu, ecu);
     EXPECT_EQ(heartbeat->message.state, EcuState::kDegraded);
@@ -169,10 +172,10 @@ TEST(VehicleProtocolRoundTrip, HeartbeatAndFaultCarryTheNodeInTheId) {
 
     const FaultReport report{ecu, FaultSeverity::kFatal,
                              fault_bit::kCommandTimeout | fault_bit::kOvercurrent, 0xBEEF};
-    const auto fault_frame = Encode(report, 1);
+    const auto fault_frame = Encode(report, 1, kEpoch);
     ASSERT_TRUE(fault_frame.has_value());
     EXPECT_EQ(fault_frame->id, 0x080U + static_cast<unsigned>(ecu));
-    const auto fault = Decode<FaultReport>(*fault_frame);
+    const auto fault = Decode<FaultReport>(*fault_frame, kEpoch);
     ASSERT_TRUE(fault.has_value());
     EXPECT_EQ(fault->message.ecu, ecu);
     EXPECT_EQ(fault->message.severity, FaultSeverity::kFatal);
@@ -184,129 +187,156 @@ TEST(VehicleProtocolRoundTrip, HeartbeatAndFaultCarryTheNodeInTheId) {
 // ---- rejections --------------------------------------------------------------------------------
 
 CanFrame GoodSteering(std::uint8_t counter = 5) {
-  return *Encode(SteeringCommand{true, 0.1234, 1.5}, counter);
+  return *Encode(SteeringCommand{true, 0.1234, 1.5}, counter, kEpoch);
 }
 
 TEST(VehicleProtocolDecode, CorruptedPayloadFailsTheCrc) {
   CanFrame frame = GoodSteering();
   frame.data[3] ^= 0x01;
-  EXPECT_EQ(Decode<SteeringCommand>(frame).error(), CodecError::kWrongCrc);
+  EXPECT_EQ(Decode<SteeringCommand>(frame, kEpoch).error(), CodecError::kWrongCrc);
 }
 
 TEST(VehicleProtocolDecode, CorruptedCrcByteFailsTheCrc) {
   CanFrame frame = GoodSteering();
   frame.data[0] ^= 0x80;
-  EXPECT_EQ(Decode<SteeringCommand>(frame).error(), CodecError::kWrongCrc);
+  EXPECT_EQ(Decode<SteeringCommand>(frame, kEpoch).error(), CodecError::kWrongCrc);
 }
 
 TEST(VehicleProtocolDecode, WrongDlcIsRejectedBeforeTheCrc) {
   CanFrame frame = GoodSteering();
   frame.dlc = 8;
-  EXPECT_EQ(Decode<SteeringCommand>(frame).error(), CodecError::kWrongDlc);
+  EXPECT_EQ(Decode<SteeringCommand>(frame, kEpoch).error(), CodecError::kWrongDlc);
   frame.dlc = 4;
-  EXPECT_EQ(Decode<SteeringCommand>(frame).error(), CodecError::kWrongDlc);
+  EXPECT_EQ(Decode<SteeringCommand>(frame, kEpoch).error(), CodecError::kWrongDlc);
 }
 
 TEST(VehicleProtocolDecode, WrongIdAndExtendedFramesAreRejected) {
   CanFrame frame = GoodSteering();
-  EXPECT_EQ(Decode<BrakeCommand>(frame).error(), CodecError::kWrongId);
+  EXPECT_EQ(Decode<BrakeCommand>(frame, kEpoch).error(), CodecError::kWrongId);
   frame.extended = true;
-  EXPECT_EQ(Decode<SteeringCommand>(frame).error(), CodecError::kWrongId);
+  EXPECT_EQ(Decode<SteeringCommand>(frame, kEpoch).error(), CodecError::kWrongId);
 }
 
 TEST(VehicleProtocolDecode, FrameMovedToAnotherIdFailsTheCrcThroughTheDataId) {
   // A steering command re-labelled as a drive command (both 5 bytes): the data ID differs.
   CanFrame frame = GoodSteering();
   frame.id = message_id::kDriveCommand;
-  EXPECT_EQ(Decode<DriveCommand>(frame).error(), CodecError::kWrongCrc);
+  EXPECT_EQ(Decode<DriveCommand>(frame, kEpoch).error(), CodecError::kWrongCrc);
 }
 
 TEST(VehicleProtocolDecode, CounterFifteenIsInvalidEvenWithAGoodCrc) {
   CanFrame frame = GoodSteering();
   frame.data[1] = static_cast<std::uint8_t>((frame.data[1] & 0xF0U) | 0x0FU);
-  frame.data[0] = E2eCrc(FindMessage(frame.id)->data_id, std::span(frame.data.data(), frame.dlc));
-  EXPECT_EQ(Decode<SteeringCommand>(frame).error(), CodecError::kInvalidCounter);
+  frame.data[0] = E2eCrc(FindMessage(frame.id)->data_id, kEpoch, std::span(frame.data.data(), frame.dlc));
+  EXPECT_EQ(Decode<SteeringCommand>(frame, kEpoch).error(), CodecError::kInvalidCounter);
 }
 
 TEST(VehicleProtocolDecode, RawValueOutsideTheRangeIsRejected) {
   // 0.6 rad (raw 6000 = 0x1770) is representable but above the command's 0.55 rad.
   CanFrame frame = FrameOf(0x101, {0x00, 0x15, 0x70, 0x17, 0x00});
-  frame.data[0] = E2eCrc(0x0A01, std::span(frame.data.data(), frame.dlc));
-  EXPECT_EQ(Decode<SteeringCommand>(frame).error(), CodecError::kOutOfRange);
+  frame.data[0] = E2eCrc(0x0A01, kEpoch, std::span(frame.data.data(), frame.dlc));
+  EXPECT_EQ(Decode<SteeringCommand>(frame, kEpoch).error(), CodecError::kOutOfRange);
   // An enumerated value with no meaning: direction 3.
-  CanFrame drive = *Encode(DriveCommand{true, DriveDirection::kForward, 0.1, 1.0}, 0);
+  CanFrame drive = *Encode(DriveCommand{true, DriveDirection::kForward, 0.1, 1.0}, 0, kEpoch);
   drive.data[1] = static_cast<std::uint8_t>(drive.data[1] | 0x60U);  // bits 13..14 = 3
-  drive.data[0] = E2eCrc(0x0A03, std::span(drive.data.data(), drive.dlc));
-  EXPECT_EQ(Decode<DriveCommand>(drive).error(), CodecError::kOutOfRange);
+  drive.data[0] = E2eCrc(0x0A03, kEpoch, std::span(drive.data.data(), drive.dlc));
+  EXPECT_EQ(Decode<DriveCommand>(drive, kEpoch).error(), CodecError::kOutOfRange);
 }
 
 TEST(VehicleProtocolEncode, OutOfRangeOrNonFiniteValuesAreNotEncoded) {
-  EXPECT_EQ(Encode(SteeringCommand{true, 0.56, 1.0}, 0).error(), CodecError::kOutOfRange);
-  EXPECT_EQ(Encode(SteeringCommand{true, std::nan(""), 1.0}, 0).error(), CodecError::kOutOfRange);
-  EXPECT_EQ(Encode(BrakeCommand{true, false, -0.001}, 0).error(), CodecError::kOutOfRange);
-  EXPECT_EQ(Encode(DriveCommand{true, static_cast<DriveDirection>(3), 0.0, 0.0}, 0).error(),
+  EXPECT_EQ(Encode(SteeringCommand{true, 0.56, 1.0}, 0, kEpoch).error(), CodecError::kOutOfRange);
+  EXPECT_EQ(Encode(SteeringCommand{true, std::nan(""), 1.0}, 0, kEpoch).error(), CodecError::kOutOfRange);
+  EXPECT_EQ(Encode(BrakeCommand{true, false, -0.001}, 0, kEpoch).error(), CodecError::kOutOfRange);
+  EXPECT_EQ(Encode(DriveCommand{true, static_cast<DriveDirection>(3), 0.0, 0.0}, 0, kEpoch).error(),
             CodecError::kOutOfRange);
-  EXPECT_EQ(Encode(WheelSpeeds{std::numeric_limits<double>::infinity(), 0, 0, 0}, 0).error(),
+  EXPECT_EQ(Encode(WheelSpeeds{std::numeric_limits<double>::infinity(), 0, 0, 0}, 0, kEpoch).error(),
             CodecError::kOutOfRange);
-  EXPECT_EQ(Encode(Heartbeat{static_cast<Ecu>(9), EcuState::kInit, 0.0}, 0).error(),
+  EXPECT_EQ(Encode(Heartbeat{static_cast<Ecu>(9), EcuState::kInit, 0.0}, 0, kEpoch).error(),
             CodecError::kWrongId);
-  EXPECT_EQ(Encode(SteeringCommand{}, 15).error(), CodecError::kInvalidCounter);
+  EXPECT_EQ(Encode(SteeringCommand{}, 15, kEpoch).error(), CodecError::kInvalidCounter);
 }
 
 // ---- decoding with the receiver's state -------------------------------------------------------
 
 TEST(VehicleProtocolChecked, SequenceOfGoodRepeatedReplayedAndCorruptFrames) {
   E2eReceiver receiver = MakeE2eReceiver(message_id::kSteeringCommand);
+  FreshnessReceiver freshness(kEpoch);
   // The first frame only sets the reference.
-  auto result = DecodeChecked<SteeringCommand>(GoodSteering(0), receiver);
+  auto result = DecodeChecked<SteeringCommand>(GoodSteering(0), receiver, freshness);
   EXPECT_EQ(result.e2e, E2eStatus::kInitial);
   EXPECT_FALSE(result.usable());
 
-  result = DecodeChecked<SteeringCommand>(GoodSteering(1), receiver);
+  result = DecodeChecked<SteeringCommand>(GoodSteering(1), receiver, freshness);
   EXPECT_EQ(result.e2e, E2eStatus::kOk);
   EXPECT_TRUE(result.usable());
   EXPECT_DOUBLE_EQ(result.message.road_wheel_angle_rad, 0.1234);
 
   // The same frame again (stuck sender or a replay of the last frame).
-  result = DecodeChecked<SteeringCommand>(GoodSteering(1), receiver);
+  result = DecodeChecked<SteeringCommand>(GoodSteering(1), receiver, freshness);
   EXPECT_EQ(result.e2e, E2eStatus::kRepeated);
   EXPECT_FALSE(result.usable());
 
   // The command's rule is exactly +1: a lost frame makes the next one a wrong sequence, on
   // which the receiver resynchronises.
-  result = DecodeChecked<SteeringCommand>(GoodSteering(3), receiver);
+  result = DecodeChecked<SteeringCommand>(GoodSteering(3), receiver, freshness);
   EXPECT_EQ(result.e2e, E2eStatus::kWrongSequence);
   EXPECT_FALSE(result.usable());
-  result = DecodeChecked<SteeringCommand>(GoodSteering(4), receiver);
+  result = DecodeChecked<SteeringCommand>(GoodSteering(4), receiver, freshness);
   EXPECT_EQ(result.e2e, E2eStatus::kOk);
   EXPECT_TRUE(result.usable());
 
-  // An old frame replayed.
-  result = DecodeChecked<SteeringCommand>(GoodSteering(0), receiver);
-  EXPECT_EQ(result.e2e, E2eStatus::kWrongSequence);
+  // An older frame of the epoch replayed: stale, and the reference stays.
+  result = DecodeChecked<SteeringCommand>(GoodSteering(0), receiver, freshness);
+  EXPECT_EQ(result.e2e, E2eStatus::kStale);
   EXPECT_FALSE(result.usable());
-  result = DecodeChecked<SteeringCommand>(GoodSteering(0), receiver);
-  EXPECT_EQ(result.e2e, E2eStatus::kRepeated);
 
   // A corrupted frame is an error and does not move the reference.
-  CanFrame corrupt = GoodSteering(1);
+  CanFrame corrupt = GoodSteering(5);
   corrupt.data[2] ^= 0x40;
-  result = DecodeChecked<SteeringCommand>(corrupt, receiver);
+  result = DecodeChecked<SteeringCommand>(corrupt, receiver, freshness);
   EXPECT_EQ(result.e2e, E2eStatus::kError);
   EXPECT_EQ(result.error, CodecError::kWrongCrc);
   EXPECT_FALSE(result.usable());
   EXPECT_EQ(receiver.errors_in_a_row(), 1U);
 
-  result = DecodeChecked<SteeringCommand>(GoodSteering(1), receiver);
+  result = DecodeChecked<SteeringCommand>(GoodSteering(5), receiver, freshness);
   EXPECT_EQ(result.e2e, E2eStatus::kOk);
   EXPECT_TRUE(result.usable());
+
+  // A frame of the previous epoch with the next counter fails the CRC; the same frame in the
+  // next epoch is new (the sender advanced) and the receiver follows.
+  const CanFrame previous_epoch =
+      *Encode(SteeringCommand{true, 0.1234, 1.5}, 6, static_cast<std::uint8_t>(kEpoch - 1));
+  result = DecodeChecked<SteeringCommand>(previous_epoch, receiver, freshness);
+  EXPECT_EQ(result.error, CodecError::kWrongCrc);
+  const CanFrame next_epoch =
+      *Encode(SteeringCommand{true, 0.1234, 1.5}, 6, static_cast<std::uint8_t>(kEpoch + 1));
+  result = DecodeChecked<SteeringCommand>(next_epoch, receiver, freshness);
+  EXPECT_EQ(result.e2e, E2eStatus::kOk);
+  EXPECT_EQ(freshness.epoch(), static_cast<std::uint8_t>(kEpoch + 1));
+}
+
+TEST(VehicleProtocolChecked, FramesBeforeTheEpochIsFoundAreSynchronisingNotErrors) {
+  E2eReceiver receiver = MakeE2eReceiver(message_id::kSteeringCommand);
+  FreshnessReceiver freshness;
+  for (std::uint8_t counter = 0; counter < 3; ++counter) {
+    const auto result = DecodeChecked<SteeringCommand>(GoodSteering(counter), receiver, freshness);
+    EXPECT_EQ(result.e2e, E2eStatus::kSynchronising);
+    EXPECT_FALSE(result.error);
+    EXPECT_EQ(receiver.errors_in_a_row(), 0U);
+  }
+  EXPECT_EQ(DecodeChecked<SteeringCommand>(GoodSteering(3), receiver, freshness).e2e,
+            E2eStatus::kInitial);
+  EXPECT_EQ(freshness.epoch(), kEpoch);
+  EXPECT_TRUE(DecodeChecked<SteeringCommand>(GoodSteering(4), receiver, freshness).usable());
 }
 
 TEST(VehicleProtocolChecked, WrongDlcIsAnErrorForTheReceiver) {
   E2eReceiver receiver = MakeE2eReceiver(message_id::kSteeringCommand);
+  FreshnessReceiver freshness(kEpoch);
   CanFrame frame = GoodSteering(0);
   frame.dlc = 6;
-  const auto result = DecodeChecked<SteeringCommand>(frame, receiver);
+  const auto result = DecodeChecked<SteeringCommand>(frame, receiver, freshness);
   EXPECT_EQ(result.e2e, E2eStatus::kError);
   EXPECT_EQ(result.error, CodecError::kWrongDlc);
   EXPECT_EQ(receiver.errors_in_a_row(), 1U);
@@ -314,35 +344,38 @@ TEST(VehicleProtocolChecked, WrongDlcIsAnErrorForTheReceiver) {
 
 TEST(VehicleProtocolChecked, OutOfRangeValueIsUnusableButAdvancesTheCounter) {
   E2eReceiver receiver = MakeE2eReceiver(message_id::kSteeringCommand);
-  (void)DecodeChecked<SteeringCommand>(GoodSteering(4), receiver);
+  FreshnessReceiver freshness(kEpoch);
+  (void)DecodeChecked<SteeringCommand>(GoodSteering(4), receiver, freshness);
   CanFrame frame = FrameOf(0x101, {0x00, 0x15, 0x70, 0x17, 0x00});  // counter 5, 0.6 rad
-  frame.data[0] = E2eCrc(0x0A01, std::span(frame.data.data(), frame.dlc));
-  const auto result = DecodeChecked<SteeringCommand>(frame, receiver);
+  frame.data[0] = E2eCrc(0x0A01, kEpoch, std::span(frame.data.data(), frame.dlc));
+  const auto result = DecodeChecked<SteeringCommand>(frame, receiver, freshness);
   EXPECT_EQ(result.error, CodecError::kOutOfRange);
   EXPECT_EQ(result.e2e, E2eStatus::kOk);
   EXPECT_FALSE(result.usable());
-  EXPECT_EQ(DecodeChecked<SteeringCommand>(GoodSteering(6), receiver).e2e, E2eStatus::kOk);
+  EXPECT_EQ(DecodeChecked<SteeringCommand>(GoodSteering(6), receiver, freshness).e2e, E2eStatus::kOk);
 }
 
 TEST(VehicleProtocolChecked, WrongIdLeavesTheReceiverUntouched) {
   E2eReceiver receiver = MakeE2eReceiver(message_id::kBrakeCommand);
-  const auto result = DecodeChecked<BrakeCommand>(GoodSteering(0), receiver);
+  FreshnessReceiver freshness(kEpoch);
+  const auto result = DecodeChecked<BrakeCommand>(GoodSteering(0), receiver, freshness);
   EXPECT_EQ(result.error, CodecError::kWrongId);
   EXPECT_EQ(receiver.errors_in_a_row(), 0U);
 }
 
 TEST(VehicleProtocolChecked, TheLastCounterWithOtherDataIsAConflict) {
   E2eReceiver receiver = MakeE2eReceiver(message_id::kSteeringCommand);
-  (void)DecodeChecked<SteeringCommand>(GoodSteering(4), receiver);
-  ASSERT_TRUE(DecodeChecked<SteeringCommand>(GoodSteering(5), receiver).usable());
+  FreshnessReceiver freshness(kEpoch);
+  (void)DecodeChecked<SteeringCommand>(GoodSteering(4), receiver, freshness);
+  ASSERT_TRUE(DecodeChecked<SteeringCommand>(GoodSteering(5), receiver, freshness).usable());
   SteeringCommand other;
   other.enable = true;
   other.road_wheel_angle_rad = -0.2;
-  const auto replayed = Encode(other, 5);
+  const auto replayed = Encode(other, 5, kEpoch);
   ASSERT_TRUE(replayed);
-  EXPECT_EQ(DecodeChecked<SteeringCommand>(*replayed, receiver).e2e, E2eStatus::kConflict);
-  EXPECT_EQ(DecodeChecked<SteeringCommand>(GoodSteering(6), receiver).e2e, E2eStatus::kInitial);
-  EXPECT_TRUE(DecodeChecked<SteeringCommand>(GoodSteering(7), receiver).usable());
+  EXPECT_EQ(DecodeChecked<SteeringCommand>(*replayed, receiver, freshness).e2e, E2eStatus::kConflict);
+  EXPECT_EQ(DecodeChecked<SteeringCommand>(GoodSteering(6), receiver, freshness).e2e, E2eStatus::kInitial);
+  EXPECT_TRUE(DecodeChecked<SteeringCommand>(GoodSteering(7), receiver, freshness).usable());
 }
 
 // ---- the counter rule of each message ----------------------------------------------------------
@@ -432,10 +465,11 @@ TEST(VehicleProtocolCounterRule, EachMessageAcceptsItsLargestStepAndRejectsOneMo
   }
 }
 
-TEST(VehicleProtocolCounterRule, ReplayedCapturesOfEveryMessageAreTakenOnlyWithTheNextCounter) {
+TEST(VehicleProtocolCounterRule, TheCounterAloneWouldTakeAReplayWithTheNextCounter) {
   // Given a receiver synchronised on counter 7, a replayed frame of each older counter value
-  // (a capture 1..14 frames old) is new data only when it carries exactly the next counter (or
-  // within the loss allowance): at most max_delta of the 15 values, never a repeat or older.
+  // (a capture 1..14 frames old) passes the counter check when it carries exactly the next
+  // counter (or within the loss allowance): max_delta of the 15 values. This is why the CRC
+  // also covers the sender's epoch (next test).
   for (const CounterRuleCase& rule : kCounterRules) {
     int taken = 0;
     for (std::uint8_t replayed = 0; replayed < kAliveCounterModulo; ++replayed) {
@@ -446,6 +480,69 @@ TEST(VehicleProtocolCounterRule, ReplayedCapturesOfEveryMessageAreTakenOnlyWithT
     }
     EXPECT_EQ(taken, rule.max_delta) << rule.id;
   }
+}
+
+// A sender of one message through its node's FreshnessSender, and a receiver that found the
+// node's epoch from the frames.
+template <class Message>
+struct Link {
+  Link(std::uint8_t first_epoch, std::uint32_t id)
+      : sender(first_epoch), receiver(MakeE2eReceiver(id)) {}
+  CanFrame Send(const Message& message) {
+    const FreshnessSender::Stamp stamp = sender.Next(0);
+    return *Encode(message, stamp.counter, stamp.epoch);
+  }
+  Checked<Message> Receive(const CanFrame& frame) {
+    return DecodeChecked<Message>(frame, receiver, freshness);
+  }
+  FreshnessSender sender;
+  E2eReceiver receiver;
+  FreshnessReceiver freshness;
+};
+
+template <class Message>
+void ExpectNoReplayTaken(const Message& message, std::uint8_t first_epoch) {
+  Link<Message> link(first_epoch, Encode(message, 0, 0)->id);
+  // Captures: every frame of the first three epochs, each with its own value.
+  std::vector<CanFrame> captured;
+  for (int i = 0; i < 45; ++i) captured.push_back(link.Send(message));
+  // 150 epochs later the receiver starts and finds the epoch; the replays below are then 150
+  // to 157 epochs old (a copy 255 or 256 epochs old is the CRC's limit: e2e_test.cpp).
+  for (int i = 0; i < 15 * 150; ++i) (void)link.Send(message);
+  int usable = 0;
+  for (int i = 0; i < 6; ++i) usable += link.Receive(link.Send(message)).usable() ? 1 : 0;
+  ASSERT_TRUE(link.freshness.synchronised());
+  ASSERT_GE(usable, 1);
+  // Each capture is replayed once at each of the 15 counter positions, before the genuine
+  // frame, and so are copies of the frames of the current epoch: none is new data, and the
+  // genuine frame after each is.
+  int replays = 0;
+  int taken = 0;
+  std::vector<CanFrame> this_epoch;
+  for (int position = 0; position < 15 * 4; ++position) {
+    for (const CanFrame& old : captured) {
+      ++replays;
+      taken += link.Receive(old).usable() ? 1 : 0;
+    }
+    for (const CanFrame& recent : this_epoch) {
+      ++replays;
+      taken += link.Receive(recent).usable() ? 1 : 0;
+    }
+    const CanFrame genuine = link.Send(message);
+    const auto checked = link.Receive(genuine);
+    EXPECT_TRUE(checked.usable() || checked.e2e == E2eStatus::kInitial)
+        << "genuine frame at position " << position << ": " << ToString(checked.e2e);
+    this_epoch.push_back(genuine);
+    if (this_epoch.size() > 14) this_epoch.erase(this_epoch.begin());
+  }
+  EXPECT_GT(replays, 2700);
+  EXPECT_EQ(taken, 0) << "replays taken as new data";
+}
+
+TEST(VehicleProtocolReplay, NoCopyOfAnEarlierFrameIsNewDataForAnyCounterRule) {
+  ExpectNoReplayTaken(SteeringCommand{true, 0.1, 1.0}, 17);   // exactly +1
+  ExpectNoReplayTaken(BatteryStatus{48.0, 2.0, 0.8}, 250);   // +2, and the epoch wraps
+  ExpectNoReplayTaken(FaultReport{Ecu::kBrake, FaultSeverity::kFatal, 1U, 7}, 0);
 }
 
 TEST(VehicleProtocolCounterRule, TheDbcCommentStatesEachMessagesRule) {
@@ -540,12 +637,12 @@ TEST(VehicleProtocolTable, VehicleLimitsFitTheSignals) {
   const double motor_radps = 2800.0 * 2.0 * 3.141592653589793 / 60.0;
   const double top_speed_mps = motor_radps / 12.3 * 0.229;
   EXPECT_NEAR(top_speed_mps, 5.46, 0.01);
-  ASSERT_TRUE(Encode(WheelSpeeds{top_speed_mps, top_speed_mps, top_speed_mps, top_speed_mps}, 0));
-  ASSERT_TRUE(Encode(DriveFeedback{true, false, DriveDirection::kForward, motor_radps, 46.0}, 0));
+  ASSERT_TRUE(Encode(WheelSpeeds{top_speed_mps, top_speed_mps, top_speed_mps, top_speed_mps}, 0, kEpoch));
+  ASSERT_TRUE(Encode(DriveFeedback{true, false, DriveDirection::kForward, motor_radps, 46.0}, 0, kEpoch));
   const double max_angle_rad = std::atan(1.605 / 2.7);
-  ASSERT_TRUE(Encode(SteeringCommand{true, max_angle_rad, 1.0}, 0));
-  ASSERT_TRUE(Encode(SteeringCommand{true, -max_angle_rad, 1.0}, 0));
-  ASSERT_TRUE(Encode(BatteryStatus{48.0, 21.0, 1.0}, 0));
+  ASSERT_TRUE(Encode(SteeringCommand{true, max_angle_rad, 1.0}, 0, kEpoch));
+  ASSERT_TRUE(Encode(SteeringCommand{true, -max_angle_rad, 1.0}, 0, kEpoch));
+  ASSERT_TRUE(Encode(BatteryStatus{48.0, 21.0, 1.0}, 0, kEpoch));
 }
 
 TEST(VehicleProtocolTable, BusLoadAtFiveHundredKilobitIsUnderFortyPercent) {

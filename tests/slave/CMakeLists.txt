@@ -20,7 +20,7 @@ target_compile_definitions(slave_vehicle_tests PRIVATE
 # A fresh command between cycles: at once, within the per-id spacing; the refresh; the IMU.
 teleop_add_gtest(slave_command_path_tests
   SOURCES slave_command_path_test.cpp
-  LIBS teleop::slave_lib teleop::vehicle_sim teleop::vehicle)
+  LIBS teleop::slave_lib teleop::vehicle_sim teleop::vehicle teleop::test_can_decode)
 target_compile_definitions(slave_command_path_tests PRIVATE
   TELEOP_SLAVE_YAML="${PROJECT_SOURCE_DIR}/deploy/config/slave.yaml")
 # Its own binary: the allocation counter replaces the global operator new.
@@ -45,7 +45,8 @@ add_test(NAME slave.scenario_options
 # teleop-slave --summary through the real binary (its simulated vehicle, no DDS).
 teleop_add_gtest(slave_summary_tests
   SOURCES slave_summary_test.cpp
-  LIBS teleop::can nlohmann_json::nlohmann_json teleop::test_subprocess teleop::test_scratch_dir)
+  LIBS teleop::can nlohmann_json::nlohmann_json teleop::test_subprocess teleop::test_scratch_dir
+       teleop::test_can_decode)
 target_compile_definitions(slave_summary_tests PRIVATE
   TELEOP_SLAVE_BINARY="$<TARGET_FILE:teleop-slave>")
 add_dependencies(slave_summary_tests teleop-slave)

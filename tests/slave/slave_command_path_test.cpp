@@ -15,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include "can_decode.hpp"
 #include "teleop/can/in_process_can_bus.hpp"
 #include "teleop/can/vehicle_protocol.hpp"
 #include "teleop/slave/driver_controls_source.hpp"
@@ -155,7 +156,7 @@ class Rig {
 };
 
 double CablePosition(const Frame& f) {
-  const auto decoded = can::Decode<can::BrakeCommand>(f.frame);
+  const auto decoded = test::DecodeInAnyEpoch<can::BrakeCommand>(f.frame);
   return decoded ? decoded->message.cable_position_m : -1.0;
 }
 
@@ -297,7 +298,7 @@ TEST(SlaveCommandPath, BetweenCyclesAReplayedCommandSendsNothingAndAnEmergencySt
   const std::vector<Frame> brake = rig.FramesOf(id::kBrakeCommand, stop_at_s);
   ASSERT_FALSE(brake.empty());
   EXPECT_DOUBLE_EQ(brake.front().t_s, stop_at_s);
-  const auto decoded = can::Decode<can::BrakeCommand>(brake.front().frame);
+  const auto decoded = test::DecodeInAnyEpoch<can::BrakeCommand>(brake.front().frame);
   ASSERT_TRUE(decoded);
   EXPECT_TRUE(decoded->message.emergency_brake);
 }

@@ -22,8 +22,9 @@
 #include <regex>
 #include <set>
 
-#include "subprocess.hpp"
+#include "can_decode.hpp"
 #include "scratch_dir.hpp"
+#include "subprocess.hpp"
 #include "teleop/can/vehicle_protocol.hpp"
 
 namespace {
@@ -187,10 +188,19 @@ TEST(SlaveSummary, NamesAFaultStopAndItsFault) {
   const nlohmann::json& can = summary["can_inputs"];
   EXPECT_GE(can["e2e_rejected"]["timeout"].get<int>(), 1) << can.dump();
   EXPECT_EQ(can["e2e_rejected"]["crc"], 0) << can.dump();
-  EXPECT_EQ(can["e2e_rejected"]["counter_replayed"], 0) << can.dump();
+  EXPECT_EQ(can["e2e_rejected"]["counter_conflict"], 0) << can.dump();
   EXPECT_EQ(can["unknown_ids"], 0) << can.dump();
   EXPECT_EQ(can["error_frames"]["total"], 0) << can.dump();
   EXPECT_GT(can["frames_used"].get<int>(), 1000) << can.dump();
+  // Per message: the brake feedback stopped at 3 s, the wheel speeds went on; every ECU's
+  // epoch was found once, from the first frames.
+  const nlohmann::json& by_message = can["by_message"];
+  ASSERT_EQ(by_message.size(), 19U) << by_message.dump();
+  EXPECT_GT(by_message["WheelSpeeds"]["used"].get<int>(), 400) << by_message.dump();
+  EXPECT_EQ(by_message["WheelSpeeds"]["crc"], 0) << by_message.dump();
+  EXPECT_LT(by_message["BrakeFeedback"]["used"].get<int>(),
+            by_message["WheelSpeeds"]["used"].get<int>()) << by_message.dump();
+  EXPECT_EQ(can["epoch_synchronisations"], 5) << can.dump();
 }
 
 }  // namespace
@@ -267,7 +277,7 @@ TEST(SlaveLogs, TheCanLogHoldsEveryFrameInCandumpsFormatAndTheCsvTheWallClock) {
     ids.insert(logged->frame.id);
     if (logged->frame.id == teleop::can::message_id::kSteeringCommand) {
       ++steering_commands;
-      EXPECT_TRUE(teleop::can::Decode<teleop::can::SteeringCommand>(logged->frame).has_value())
+      EXPECT_TRUE(teleop::test::DecodeInAnyEpoch<teleop::can::SteeringCommand>(logged->frame).has_value())
           << line;
     }
   }

@@ -434,9 +434,9 @@ TEST(SlaveVehicle, AStuckCounterIsAFaultStop) {
   ASSERT_TRUE(fault_s);
   EXPECT_NE(rig.last().supervisor.latched_faults & fault::E2eErrors(can::Ecu::kSensor), 0U);
   // A stuck counter over changing wheel speeds: a repeat when the bytes stay, a conflict when
-  // they change; three of them latch the fault.
+  // they change, then a counter already seen in the epoch; three of them latch the fault.
   const VehicleIoCounters& counters = rig.controller().io().counters();
-  EXPECT_GE(counters.e2e_repeated + counters.e2e_conflicts, 3U);
+  EXPECT_GE(counters.e2e_repeated + counters.e2e_conflicts + counters.e2e_stale, 3U);
 }
 
 TEST(SlaveVehicle, ReplayedFramesAreAFaultStop) {
@@ -499,14 +499,16 @@ TEST(SlaveVehicle, ACaptureReplayedBesideTheSensorIsNotTakenAndIsAFaultStop) {
     if (rig.last().measured.wheel_speeds.front_left_mps < 0.5) ++standing_still_taken;
     if (rig.last().supervisor.mode == SupervisorMode::kFaultStop) fault_s = rig.now_s();
   }
-  // Then no replayed speed was taken as the vehicle's, and the conflicting frames latched an
-  // E2E fault of the sensor ECU within the replay's first 100 ms: a fault stop.
+  // Then no replayed speed was taken as the vehicle's: each copy failed its CRC, its epoch long
+  // over. The failures between the genuine frames added up to an E2E fault of the sensor ECU
+  // within the replay's first 100 ms: a fault stop.
   EXPECT_EQ(standing_still_taken, 0);
   ASSERT_TRUE(fault_s);
   EXPECT_LT(*fault_s, 3.1);
   EXPECT_NE(rig.last().supervisor.latched_faults & fault::E2eErrors(can::Ecu::kSensor), 0U);
   const VehicleIoCounters& counters = rig.controller().io().counters();
-  EXPECT_GT(counters.e2e_conflicts + counters.e2e_wrong_sequence, 2U);
+  EXPECT_GE(counters.e2e_wrong_crc, 5U);
+  EXPECT_EQ(counters.e2e_conflicts + counters.e2e_wrong_sequence + counters.e2e_stale, 0U);
   EXPECT_TRUE(rig.last().commands.brake.emergency_brake);
 }
 
@@ -521,7 +523,7 @@ TEST(SlaveVehicle, UnknownIdsAndASecondCommanderAreCountedAndIgnored) {
   can::CanFrame extended = unknown;
   extended.id = 0x185;  // the wheel speeds' id, but extended: another frame altogether
   extended.extended = true;
-  const auto command = can::Encode(can::SteeringCommand{true, 0.5, 2.0}, 0);
+  const auto command = can::Encode(can::SteeringCommand{true, 0.5, 2.0}, 0, 0);
   ASSERT_TRUE(command);
   for (int i = 0; i < 50; ++i) {
     ASSERT_EQ(rig.other().Send(unknown), can::CanStatus::kOk);
@@ -688,9 +690,9 @@ class Commander {
     drive.direction = DriveDirection::kForward;
     drive.accelerator = braking ? 0.0 : 0.3;
     drive.speed_limit_mps = 5.5;
-    Send(steering, steering_counter_);
-    Send(brake, brake_counter_);
-    Send(drive, drive_counter_);
+    Send(steering, 0);
+    Send(brake, 1);
+    Send(drive, 2);
   }
 
   // The last frames sent, once more: what a replaying attacker or a stuck sender sends.
@@ -700,17 +702,16 @@ class Commander {
 
  private:
   template <class Message>
-  void Send(const Message& message, can::AliveCounter& counter) {
-    const auto frame = can::Encode(message, counter.Next());
+  void Send(const Message& message, std::size_t freshness_slot) {
+    const can::FreshnessSender::Stamp stamp = freshness_.Next(freshness_slot);
+    const auto frame = can::Encode(message, stamp.counter, stamp.epoch);
     ASSERT_TRUE(frame.has_value());
     ASSERT_EQ(port_.Send(*frame), can::CanStatus::kOk);
     last_[next_last_++ % last_.size()] = *frame;
   }
 
   can::InProcessCanPort& port_;
-  can::AliveCounter steering_counter_;
-  can::AliveCounter brake_counter_;
-  can::AliveCounter drive_counter_;
+  can::FreshnessSender freshness_{0};
   std::array<can::CanFrame, 3> last_{};
   std::size_t next_last_ = 0;
 };
@@ -809,8 +810,14 @@ TEST(VehicleEmulatorEcus, EachEcuGoesToItsSafeStateWithinItsTimeoutAndFollowsVal
   // When valid commands come again (their counters go on from the last valid frame), from the
   // next step on which the commander sends.
   const double resumed_s = kPeriod_s * static_cast<double>(step + step % 2);
-  step_to(resumed_s, true);
-  // Then each ECU follows them from that frame on, as a real ECU does.
+  step_to(resumed_s + 0.01, true);
+  // Then the ECUs, which forgot the commander's epoch when it fell silent (it may have
+  // restarted in another), find it from the first four frames and take the next frame of each
+  // command as its counter's reference: nothing is followed before ...
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_TRUE(emulator.command_state(i).timed_out) << i;
+  EXPECT_EQ(emulator.applied_inputs().throttle, 0.0);
+  // ... and each ECU follows them from the third frame on.
+  step_to(resumed_s + 0.02, true);
   for (std::size_t i = 0; i < 3; ++i) EXPECT_FALSE(emulator.command_state(i).timed_out) << i;
   EXPECT_NEAR(emulator.applied_inputs().throttle, 0.3, 1e-9);
   EXPECT_EQ(emulator.applied_inputs().direction, DriveDirection::kForward);

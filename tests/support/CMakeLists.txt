@@ -49,3 +49,9 @@ if(TELEOP_BUILD_TESTS)
   teleop_add_gtest(support_tests SOURCES allocation_counter_test.cpp
     LIBS teleop::test_allocation_counter)
 endif()
+
+# Decoding a frame of a node whose epoch a test does not know.
+add_library(teleop_test_can_decode INTERFACE)
+add_library(teleop::test_can_decode ALIAS teleop_test_can_decode)
+target_include_directories(teleop_test_can_decode INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(teleop_test_can_decode INTERFACE teleop::can)

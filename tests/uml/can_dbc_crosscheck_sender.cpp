@@ -113,7 +113,8 @@ class Run {
   // Encodes, sends, decodes our own frame and logs what we read.
   template <class Message>
   void Send(const Message& message) {
-    const auto frame = Encode(message, counter_.Next());
+    const FreshnessSender::Stamp stamp = freshness_.Next(0);
+    const auto frame = Encode(message, stamp.counter, stamp.epoch);
     if (!frame) {
       throw std::runtime_error("cannot encode: " + std::string(ToString(frame.error())));
     }
@@ -124,12 +125,13 @@ class Run {
     if (status != CanStatus::kOk) {
       throw std::runtime_error("send: " + std::string(ToString(status)));
     }
-    const auto decoded = Decode<Message>(*frame);
+    const auto decoded = Decode<Message>(*frame, stamp.epoch);
     if (!decoded) {
       throw std::runtime_error("cannot decode our own frame");
     }
     log_ << "{\"id\": " << frame->id << ", \"alive_counter\": " << unsigned{decoded->counter}
-         << ", \"crc\": " << unsigned{frame->data[0]} << ", \"signals\": {";
+         << ", \"epoch\": " << unsigned{stamp.epoch} << ", \"crc\": " << unsigned{frame->data[0]}
+         << ", \"signals\": {";
     const char* separator = "";
     for (const auto& [name, value] : Named(decoded->message)) {
       log_ << separator << "\"" << name << "\": " << std::setprecision(17) << value;
@@ -144,7 +146,9 @@ class Run {
  private:
   SocketCanPort port_;
   std::ofstream log_;
-  AliveCounter counter_;  // one counter for the run is enough: each message's is checked alone
+  // One counter for the run is enough: each message's frame is checked alone. The epoch starts
+  // near the wrap, so that the run crosses it.
+  FreshnessSender freshness_{250};
   int sent_ = 0;
 };
 

@@ -8,11 +8,11 @@
 #    no reaction) and error frames (cansend of CAN_ERR_FLAG frames, which vcan delivers to
 #    sockets that ask for them: warning, passive, a protocol/ACK error, active again; counted,
 #    no reaction);
-# 2. canplayer replays the capture: the replayed frames collide with the sensor's (the same
-#    counters with other bytes, or counters out of sequence) and the sensor's stream is an E2E
-#    fault stop;
-# 3. a flood of random standard ids (counted; the few that hit a protocol id fail their CRC)
-#    and bus-off (latched) and the controller's restart.
+# 2. canplayer replays the capture beside the sensor: every replayed frame fails its CRC (its
+#    epoch is over, whatever its counter), none is taken, and the failures between the
+#    sensor's good frames add up to an E2E fault stop;
+# 3. a flood of random standard ids other than the wheel speeds' (counted; the few that hit a
+#    protocol id fail their length or CRC), bus-off (latched) and the controller's restart.
 # The summary's counts are checked at the end.
 # The slave and the emulator end with SIGTERM after the steps (or by themselves after a
 # bounded --duration); waits are bounded polls; cangen and canplayer end by
@@ -95,9 +95,22 @@ grep -qF "mode fault_stop" "$work/run.slave.out" && fail "a fault stop before th
 canplayer -I "$work/replay.log"
 wait_for_line "$work/run.slave.out" "mode fault_stop" 200 || fail "the replay did not stop the vehicle"
 # 3. Random standard ids: about 24 in 2048 are the protocol's and carry random bytes (a wrong
-# length or CRC, never new data). Then CAN_ERR_BUSOFF (0x040) and CAN_ERR_RESTARTED (0x100).
+# length or CRC, never new data). Not the wheel speeds' id, so that its CRC failures are the
+# replay's alone. Then CAN_ERR_BUSOFF (0x040) and CAN_ERR_RESTARTED (0x100).
 standard_count=500
-cangen "$bus" -g 1 -n "$standard_count" -I r -L 8 -D r
+python3 -c '
+import random, sys
+bus, count, path = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+with open(path, "w") as log:
+    written = 0
+    while written < count:
+        frame_id = random.randrange(0x800)
+        if frame_id == 0x185:
+            continue
+        log.write("(%d.000000) %s %03X#%s\n" % (written, bus, frame_id, random.randbytes(8).hex().upper()))
+        written += 1
+' "$bus" "$standard_count" "$work/flood.log"
+canplayer -t -g 1 -I "$work/flood.log"
 cansend "$bus" 20000040#0000000000000000
 wait_for_line "$work/run.slave.out" "bus_off" 200 || fail "bus-off was not latched"
 cansend "$bus" 20000100#0000000000000000
@@ -105,15 +118,15 @@ sleep 0.5  # for the slave to read it before SIGTERM
 finish_run run
 grep -F "teleop-slave: end" "$work/run.slave.out" | grep -qF "mode=fault_stop stop_cause=fault" ||
   fail "no fault stop"
-# (Which replayed frames were taken is not asserted here: canplayer, catching up after a guest
-# stall, may send two captured frames back to back, and the second of them follows the first by
-# exactly one; common/can/README.md says so. The in-process SlaveVehicle test replays at the
-# sensor's pace and asserts that no replayed speed is taken.)
+# Every replayed frame failed its CRC: the wheel speeds' CRC failures are exactly the replay's
+# frames (the sensor's own frames pass on vcan, and no flood frame has that id), so none of
+# them was taken as new data.
 expect run \
   "s['stops'][0]['cause'] == 'fault' and s['stops'][0]['faults'] == 'e2e:sensor'" \
     "the first stop is not the sensor's E2E fault" \
-  "c['e2e_rejected']['counter_replayed'] + c['e2e_rejected']['counter_jump'] + c['e2e_rejected']['counter_repeated'] >= 3" \
-    "the replayed frames are not counted" \
+  "c['by_message']['WheelSpeeds']['crc'] == $captured" \
+    "not every one of the $captured replayed frames failed its CRC" \
+  "c['by_message']['WheelSpeeds']['used'] > 100" "the sensor's own wheel speeds were not used" \
   "'bus_off' in s['faults_latched_during_run']" "bus-off was not latched" \
   "$extended_count + $standard_count * 0.97 <= c['unknown_ids'] <= $extended_count + $standard_count" \
     "the flood's unknown ids are not counted" \
@@ -124,4 +137,4 @@ expect run \
     "bus-off and restart error frames" \
   "c['bus_state_changes'] == {'warning': 1, 'passive': 1, 'bus_off': 1, 'restarted': 1}" \
     "the bus state changes"
-echo "can inputs on $bus: flood, error frames and replay: ok"
+echo "can inputs on $bus: flood, error frames and replay ($captured replayed frames, none taken): ok"

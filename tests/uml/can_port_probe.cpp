@@ -120,12 +120,14 @@ int main(int argc, char** argv) {
       const std::chrono::milliseconds timeout{std::stol(argv[4])};
       teleop::can::E2eReceiver receiver =
           teleop::can::MakeE2eReceiver(teleop::can::message_id::kSteeringCommand);
+      // cansend's hand-made frames carry their CRCs in epoch 0.
+      teleop::can::FreshnessReceiver freshness(0);
       std::cout << "ready" << std::endl;
       for (int i = 0; i < count; ++i) {
         CanFrame frame;
         if (!ReceiveFrame(port, frame, timeout)) return 1;
         const auto checked =
-            teleop::can::DecodeChecked<teleop::can::SteeringCommand>(frame, receiver);
+            teleop::can::DecodeChecked<teleop::can::SteeringCommand>(frame, receiver, freshness);
         std::cout << teleop::can::ToCandumpString(frame)
                   << " e2e=" << teleop::can::ToString(checked.e2e) << " error="
                   << (checked.error ? teleop::can::ToString(*checked.error) : "none")

@@ -41,23 +41,24 @@ echo "SocketCanPort -> candump: 456#0102AB 1ABCDEF0#FF 000#"
 grep -qF "$bus 123#DEADBEEF" "$work/candump.log" || fail "candump missed cansend's frame"
 
 # Frames injected with cansend reach the E2E check through the kernel: a good steering command
-# (counter 5), the same frame replayed at once, the next one (counter 6), a corrupted CRC,
-# an old frame replayed later, and a truncated frame.
+# (counter 5, its CRC in epoch 0, the probe's), the same frame replayed at once, the next one
+# (counter 6), a corrupted CRC, an older frame of the epoch replayed later, and a truncated
+# frame.
 coproc CHECK { "$probe" steering "$bus" 6 10000; }
 exec {check_out}<&"${CHECK[0]}"
 check_pid=$CHECK_PID
 read -r -t 30 line <&"$check_out" || fail "the steering probe did not start"
 [[ $line == ready ]] || fail "steering probe said '$line'"
-for frame in 101#D615D20496 101#D615D20496 101#6C16D20496 101#0016D20496 101#D615D20496 \
-             101#D615D204; do
+for frame in 101#1415D20496 101#1415D20496 101#AE16D20496 101#0016D20496 101#1415D20496 \
+             101#1415D204; do
   cansend "$bus" "$frame"
 done
-expected=("101#D615D20496 e2e=initial error=none"
-          "101#D615D20496 e2e=repeated error=none"
-          "101#6C16D20496 e2e=ok error=none"
+expected=("101#1415D20496 e2e=initial error=none"
+          "101#1415D20496 e2e=repeated error=none"
+          "101#AE16D20496 e2e=ok error=none"
           "101#0016D20496 e2e=error error=wrong CRC"
-          "101#D615D20496 e2e=wrong-sequence error=none"
-          "101#D615D204 e2e=error error=wrong dlc")
+          "101#1415D20496 e2e=stale error=none"
+          "101#1415D204 e2e=error error=wrong dlc")
 for want in "${expected[@]}"; do
   read -r -t 30 line <&"$check_out" || fail "the steering probe gave no line for '$want'"
   [[ $line == "$want" ]] || fail "steering probe said '$line', expected '$want'"

@@ -2,7 +2,8 @@
 """Decodes a candump log of the vehicle bus with deploy/can/vehicle.dbc through independent
 libraries (python3-can reads the log, python3-canmatrix reads the DBC and decodes) and compares
 every signal with the sender's own log (JSON lines, see can_dbc_crosscheck_sender.cpp).
-Also recomputes each frame's CRC-8 SAE J1850 from the DBC's TeleopDataId attribute.
+Also recomputes each frame's CRC-8 SAE J1850 from the DBC's TeleopDataId attribute and the
+sender's epoch (logged by the sender: it is never on the bus).
 
     dbc_crosscheck.py VEHICLE_DBC CANDUMP_LOG OWN_LOG
 """
@@ -47,7 +48,8 @@ def main(dbc_path, candump_path, own_path):
             failures.append(f"{where}: dlc {len(message.data)}, the DBC says {frame.size}")
             continue
         data_id = int(frame.attribute("TeleopDataId", db))
-        crc = crc8_sae_j1850(bytes([data_id & 0xFF, data_id >> 8]) + bytes(message.data[1:]))
+        crc = crc8_sae_j1850(bytes([data_id & 0xFF, data_id >> 8, expected["epoch"]])
+                             + bytes(message.data[1:]))
         decoded = frame.decode(bytes(message.data))
         # Signal names are unique across the DBC: "<Message>_<signal>".
         crc_name, counter_name = f"{frame.name}_crc", f"{frame.name}_alive_counter"

@@ -84,24 +84,35 @@ end_line link_loss | grep -qF "mode=stopping stop_cause=link_loss faults=none" |
 grep -qE "teleop-vehicle-sim: end .* speed_mps=-?0\.0[0-4]" "$work/link_loss.sim.out" ||
   fail "link_loss: the vehicle did not stop"
 
-# 3. Corrupt frames: three steering fault reports with a wrong CRC (the steering ECU sends
-# none while healthy, so nothing good comes between them) -> an E2E fault stop.
+# 3. Corrupt frames: four steering fault reports made by hand (the steering ECU sends none
+# while healthy, so nothing good comes between them). In all but one of the 256 epochs the
+# CRC fails; in that one the first sets the counter's reference and the next three repeat it.
+# Either way -> an E2E fault stop.
 start_run corrupt 8
 wait_for_line "$work/corrupt.slave.out" "mode driving" 800 || fail "corrupt: never armed"
-for _ in 1 2 3; do cansend "$bus" 082#0000000000000000; done
+for _ in 1 2 3 4; do cansend "$bus" 082#0000000000000000; done
 finish_run corrupt
 end_line corrupt | grep -qF "mode=fault_stop stop_cause=fault faults=e2e:steering" ||
   fail "corrupt: no E2E fault stop"
 
-# 4. Replayed frames: a valid steering fault report (no fault, counter 0), then the same frame
-# three times more: repeated counters -> an E2E fault stop.
+# 4. Replayed frames: the steering ECU's last heartbeat, captured by candump, sent six times
+# more: copies of a frame of its epoch (repeated or stale) or of an epoch now over (a CRC
+# failure), none of them new data, and more than the good heartbeats between them -> an E2E
+# fault stop.
+start_candump "$bus" "$work/replay.candump.log"
 start_run replay 8
 wait_for_line "$work/replay.slave.out" "mode driving" 800 || fail "replay: never armed"
-for _ in 1 2 3 4; do cansend "$bus" 082#AB00000000000000; done
+kill "$candump_pid"; wait "$candump_pid" 2> /dev/null || true; candump_pid=
+heartbeat=$(grep -F " $bus 702#" "$work/replay.candump.log" | tail -n 1 | cut -d' ' -f3)
+[[ -n $heartbeat ]] || fail "replay: candump recorded no steering heartbeat"
+for _ in 1 2 3 4 5 6; do cansend "$bus" "$heartbeat"; done
 finish_run replay
 end_line replay | grep -qF "mode=fault_stop stop_cause=fault faults=e2e:steering" ||
   fail "replay: no E2E fault stop"
-# At least the three replays (a run of 14 frames lost to a stall can alias to a repeat too).
-repeats=$(sed -n 's/.* repeated=\([0-9]*\) .*/\1/p' "$work/replay.slave.out")
-[[ -n $repeats && $repeats -ge 3 ]] || fail "replay: the slave counted ${repeats:-no} repeats, not 3"
+# Each copy counted: as a CRC failure, a repeat or a stale counter.
+read -r errors repeats stale <<< "$(sed -n \
+  's/.* e2e_errors=\([0-9]*\) repeated=\([0-9]*\) stale=\([0-9]*\) .*/\1 \2 \3/p' \
+  "$work/replay.slave.out")"
+[[ -n $errors && $((errors + repeats + stale)) -ge 6 ]] ||
+  fail "replay: the slave counted ${errors:-no} errors, ${repeats:-no} repeats and ${stale:-no} stale frames, not 6"
 echo "slave and vehicle emulator on $bus: ok"

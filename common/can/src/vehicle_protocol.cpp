@@ -395,7 +395,7 @@ std::uint64_t LoadLittleEndian(const CanFrame& frame) noexcept {
 }
 
 std::expected<CanFrame, CodecError> Pack(const MessageSpec& spec, const Values& values,
-                                         std::uint8_t counter) noexcept {
+                                         std::uint8_t counter, std::uint8_t epoch) noexcept {
   if (counter > kAliveCounterMax) {
     return std::unexpected(CodecError::kInvalidCounter);
   }
@@ -414,21 +414,23 @@ std::expected<CanFrame, CodecError> Pack(const MessageSpec& spec, const Values& 
   for (std::size_t i = 0; i < spec.dlc; ++i) {
     frame.data[i] = static_cast<std::uint8_t>((bits >> (8U * i)) & 0xFFU);
   }
-  frame.data[0] = E2eCrc(spec.data_id, std::span(frame.data.data(), spec.dlc));
+  frame.data[0] = E2eCrc(spec.data_id, epoch, std::span(frame.data.data(), spec.dlc));
   return frame;
 }
 
 // Checks and unpacks; `counter` is set as soon as the CRC has passed, so that a frame with an
-// implausible value still advances the receiver.
+// implausible value still advances the receiver. The CRC is checked in `epoch` when it is
+// given; without, the caller has checked it.
 std::optional<CodecError> Unpack(const MessageSpec& spec, const CanFrame& frame, Values& values,
-                                 std::optional<std::uint8_t>& counter) noexcept {
+                                 std::optional<std::uint8_t>& counter,
+                                 std::optional<std::uint8_t> epoch) noexcept {
   if (frame.extended || frame.id != spec.id) {
     return CodecError::kWrongId;
   }
   if (frame.dlc != spec.dlc) {
     return CodecError::kWrongDlc;
   }
-  if (frame.data[0] != E2eCrc(spec.data_id, std::span(frame.data.data(), spec.dlc))) {
+  if (epoch && frame.data[0] != E2eCrc(spec.data_id, *epoch, std::span(frame.data.data(), spec.dlc))) {
     return CodecError::kWrongCrc;
   }
   const auto raw_counter = static_cast<std::uint8_t>(frame.data[1] & 0x0FU);
@@ -736,8 +738,9 @@ std::string CounterRuleText(const MessageSpec& message) {
             std::to_string(message.timeout.count()) + " ms timeout)";
   }
   text += "; the same counter with the same bytes is a repeat, with other bytes a conflict (the "
-          "stream is dropped until two frames follow each other), a larger jump or an older "
-          "counter is a wrong sequence (resynchronised, not used); none of them is new data.";
+          "stream is dropped until two frames follow each other), a counter already seen in the "
+          "epoch is stale, a larger jump is a wrong sequence (resynchronised, not used), a copy "
+          "of a frame of an earlier epoch fails the CRC; none of them is new data.";
   return text;
 }
 
@@ -770,44 +773,75 @@ std::string_view ToString(CodecError error) noexcept {
 }
 
 template <VehicleMessage Message>
-std::expected<CanFrame, CodecError> Encode(const Message& message, std::uint8_t counter) noexcept {
+std::expected<CanFrame, CodecError> Encode(const Message& message, std::uint8_t counter,
+                                           std::uint8_t epoch) noexcept {
   const MessageSpec* spec = MessageFields<Message>::Spec(message);
   if (spec == nullptr) {
     return std::unexpected(CodecError::kWrongId);  // a node id outside the Ecu enumeration
   }
-  return Pack(*spec, MessageFields<Message>::ToValues(message), counter);
+  return Pack(*spec, MessageFields<Message>::ToValues(message), counter, epoch);
 }
 
 template <VehicleMessage Message>
-std::expected<Decoded<Message>, CodecError> Decode(const CanFrame& frame) noexcept {
+std::expected<Decoded<Message>, CodecError> Decode(const CanFrame& frame,
+                                                   std::uint8_t epoch) noexcept {
   const MessageSpec* spec = MessageFields<Message>::Accepts(frame.id) ? FindMessage(frame.id) : nullptr;
   if (spec == nullptr || frame.extended) {
     return std::unexpected(CodecError::kWrongId);
   }
   Values values{};
   std::optional<std::uint8_t> counter;
-  if (const std::optional<CodecError> error = Unpack(*spec, frame, values, counter)) {
+  if (const std::optional<CodecError> error = Unpack(*spec, frame, values, counter, epoch)) {
     return std::unexpected(*error);
   }
   return Decoded<Message>{MessageFields<Message>::FromValues(*spec, values), *counter};
 }
 
 template <VehicleMessage Message>
-Checked<Message> DecodeChecked(const CanFrame& frame, E2eReceiver& receiver) noexcept {
+Checked<Message> DecodeChecked(const CanFrame& frame, E2eReceiver& receiver,
+                               FreshnessReceiver& freshness) noexcept {
   Checked<Message> result;
   const MessageSpec* spec = MessageFields<Message>::Accepts(frame.id) ? FindMessage(frame.id) : nullptr;
   if (spec == nullptr || frame.extended) {
     result.error = CodecError::kWrongId;
     return result;
   }
-  Values values{};
-  std::optional<std::uint8_t> counter;
-  result.error = Unpack(*spec, frame, values, counter);
-  if (!counter) {
+  if (frame.dlc != spec->dlc) {
+    result.error = CodecError::kWrongDlc;
     result.e2e = receiver.RecordError();
     return result;
   }
-  result.e2e = receiver.Check(*counter, LoadLittleEndian(frame));
+  const auto counter = static_cast<std::uint8_t>(frame.data[1] & 0x0FU);
+  if (counter > kAliveCounterMax) {
+    result.error = CodecError::kInvalidCounter;
+    result.e2e = receiver.RecordError();
+    return result;
+  }
+  switch (freshness.Resolve(spec->data_id, std::span(frame.data.data(), spec->dlc), counter,
+                            receiver)) {
+    case FreshnessReceiver::Verdict::kSynchronising:
+      result.e2e = E2eStatus::kSynchronising;
+      return result;
+    case FreshnessReceiver::Verdict::kNoEpoch:
+      result.error = CodecError::kWrongCrc;
+      result.e2e = receiver.RecordError();
+      return result;
+    case FreshnessReceiver::Verdict::kSeenInEpoch:
+      // A copy of a frame of this epoch: the last one (a repeat, or a conflict when the bytes
+      // differ) goes to the counter check, an older one is stale.
+      if (!receiver.IsLastCounter(counter)) {
+        result.e2e = E2eStatus::kStale;
+        return result;
+      }
+      break;
+    case FreshnessReceiver::Verdict::kInEpoch:
+      break;
+  }
+  receiver.MarkSeen(freshness.epoch(), counter);
+  Values values{};
+  std::optional<std::uint8_t> unpacked_counter;
+  result.error = Unpack(*spec, frame, values, unpacked_counter, std::nullopt);
+  result.e2e = receiver.Check(counter, LoadLittleEndian(frame));
   if (!result.error) {
     result.message = MessageFields<Message>::FromValues(*spec, values);
   }
@@ -815,10 +849,12 @@ Checked<Message> DecodeChecked(const CanFrame& frame, E2eReceiver& receiver) noe
 }
 
 #define TELEOP_CAN_INSTANTIATE(Message)                                                       \
-  template std::expected<CanFrame, CodecError> Encode<Message>(const Message&,                \
+  template std::expected<CanFrame, CodecError> Encode<Message>(const Message&, std::uint8_t,  \
                                                                std::uint8_t) noexcept;        \
-  template std::expected<Decoded<Message>, CodecError> Decode<Message>(const CanFrame&) noexcept; \
-  template Checked<Message> DecodeChecked<Message>(const CanFrame&, E2eReceiver&) noexcept;
+  template std::expected<Decoded<Message>, CodecError> Decode<Message>(const CanFrame&,       \
+                                                                       std::uint8_t) noexcept; \
+  template Checked<Message> DecodeChecked<Message>(const CanFrame&, E2eReceiver&,              \
+                                                   FreshnessReceiver&) noexcept;
 
 TELEOP_CAN_INSTANTIATE(SteeringCommand)
 TELEOP_CAN_INSTANTIATE(BrakeCommand)

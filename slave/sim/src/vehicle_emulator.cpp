@@ -127,6 +127,12 @@ VehicleEmulator::VehicleEmulator(const EmulatorOptions& options, const vehicle::
       command_e2e_{can::MakeE2eReceiver(id::kSteeringCommand),
                    can::MakeE2eReceiver(id::kBrakeCommand),
                    can::MakeE2eReceiver(id::kDriveCommand)},
+      freshness_{can::FreshnessSender(0), can::FreshnessSender(0),
+                 can::FreshnessSender(can::RandomFirstEpoch()),
+                 can::FreshnessSender(can::RandomFirstEpoch()),
+                 can::FreshnessSender(can::RandomFirstEpoch()),
+                 can::FreshnessSender(can::RandomFirstEpoch()),
+                 can::FreshnessSender(can::RandomFirstEpoch())},
       imu_noise_(options.seed * 3 + 1),
       wheel_noise_(options.seed * 3 + 2),
       range_noise_(options.seed * 3 + 3) {
@@ -150,10 +156,12 @@ VehicleEmulator::VehicleEmulator(const EmulatorOptions& options, const vehicle::
     TELEOP_DEMAND(spec != nullptr, "VehicleEmulator: a sent id is not in the protocol table");
     tx_[i].id = tx_ids[i];
     tx_[i].cycle_s = Seconds(spec->cycle);
+    AssignFreshnessSlot(tx_[i]);
   }
   for (std::size_t i = 0; i < fault_reports_.size(); ++i) {
     fault_reports_[i].tx.id = id::Fault(kReportingEcus[i]);
     fault_reports_[i].tx.cycle_s = Seconds(can::FindMessage(fault_reports_[i].tx.id)->cycle);
+    AssignFreshnessSlot(fault_reports_[i].tx);
   }
   const std::array<can::CanFilter, 5> filters{
       can::CanFilter::Standard(id::kSteeringCommand), can::CanFilter::Standard(id::kBrakeCommand),
@@ -165,6 +173,25 @@ VehicleEmulator::VehicleEmulator(const EmulatorOptions& options, const vehicle::
     throw can::CanSetupError("cannot set the emulator's receive filters on " +
                              std::string(port_.name()));
   }
+}
+
+void VehicleEmulator::AssignFreshnessSlot(Tx& tx) {
+  tx.ecu = can::FindMessage(tx.id)->sender;
+  std::size_t slot = 0;
+  for (const Tx& other : tx_) {
+    if (&other != &tx && other.id != 0 && other.ecu == tx.ecu && other.freshness_slot >= slot) {
+      slot = other.freshness_slot + 1;
+    }
+  }
+  for (const FaultReportState& report : fault_reports_) {
+    const Tx& other = report.tx;
+    if (&other != &tx && other.id != 0 && other.ecu == tx.ecu && other.freshness_slot >= slot) {
+      slot = other.freshness_slot + 1;
+    }
+  }
+  TELEOP_DEMAND(slot < can::FreshnessSender::kMaxMessages,
+                "VehicleEmulator: a node sends more messages than its FreshnessSender numbers");
+  tx.freshness_slot = slot;
 }
 
 void VehicleEmulator::AddFault(const InjectedFault& fault) {
@@ -194,29 +221,33 @@ void VehicleEmulator::ReadCommands(double now_s) noexcept {
     if (status != can::CanStatus::kOk) break;
     std::size_t actuator = kActuators;
     bool usable = false;
-    // The first frame after a start only sets the counter's reference: neither used nor an
-    // error.
+    // The first frame after a start only sets the counter's reference, and the frames that
+    // find the slave's epoch only find it: neither used nor an error.
     bool initial = false;
     const auto note = [&initial](const auto& checked) {
-      initial = !checked.error && checked.e2e == can::E2eStatus::kInitial;
+      initial = !checked.error && (checked.e2e == can::E2eStatus::kInitial ||
+                                   checked.e2e == can::E2eStatus::kSynchronising);
       return checked.usable();
     };
     switch (frame.id) {
       case id::kSteeringCommand: {
         actuator = kSteering;
-        const auto checked = can::DecodeChecked<can::SteeringCommand>(frame, command_e2e_[kSteering]);
+        const auto checked = can::DecodeChecked<can::SteeringCommand>(frame, command_e2e_[kSteering],
+                                                                        slave_freshness_);
         if ((usable = note(checked))) steering_command_ = checked.message;
         break;
       }
       case id::kBrakeCommand: {
         actuator = kBrake;
-        const auto checked = can::DecodeChecked<can::BrakeCommand>(frame, command_e2e_[kBrake]);
+        const auto checked = can::DecodeChecked<can::BrakeCommand>(frame, command_e2e_[kBrake],
+                                                                     slave_freshness_);
         if ((usable = note(checked))) brake_command_ = checked.message;
         break;
       }
       case id::kDriveCommand: {
         actuator = kDrive;
-        const auto checked = can::DecodeChecked<can::DriveCommand>(frame, command_e2e_[kDrive]);
+        const auto checked = can::DecodeChecked<can::DriveCommand>(frame, command_e2e_[kDrive],
+                                                                     slave_freshness_);
         if ((usable = note(checked))) drive_command_ = checked.message;
         break;
       }
@@ -230,13 +261,13 @@ void VehicleEmulator::ReadCommands(double now_s) noexcept {
       ++counters_.commands_usable;
       ecu.ever_usable = true;
       ecu.last_usable_s = now_s;
-      ecu.errors_in_a_row = 0;
+      ecu.e2e_errors.Good();
     } else {
       ++counters_.command_errors;
-      ++ecu.errors_in_a_row;
+      ecu.e2e_errors.Bad();
       // A commander whose frames keep failing their check cannot be trusted any more: the
       // ECU latches a fatal fault and stays in its safe state until it is powered up again.
-      if (ecu.errors_in_a_row >= options_.max_consecutive_command_errors) ecu.e2e_fault = true;
+      if (ecu.e2e_errors.errors() >= options_.max_consecutive_command_errors) ecu.e2e_fault = true;
     }
   }
 }
@@ -244,7 +275,13 @@ void VehicleEmulator::ReadCommands(double now_s) noexcept {
 void VehicleEmulator::UpdateCommandHealth(double now_s) noexcept {
   for (std::size_t i = 0; i < kActuators; ++i) {
     EcuCommandState& ecu = commands_[i];
+    const bool was_timed_out = ecu.timed_out;
     ecu.timed_out = ecu.ever_usable && now_s - ecu.last_usable_s > command_timeout_s_[i];
+    if (ecu.timed_out && !was_timed_out) {
+      // The slave went quiet: it may come back restarted, in another epoch.
+      slave_freshness_.Resynchronise();
+      for (can::E2eReceiver& receiver : command_e2e_) receiver.Reset();
+    }
     FaultReportState& report = fault_reports_[i];
     std::uint32_t active = 0;
     if (ecu.timed_out) active |= can::fault_bit::kCommandTimeout;
@@ -303,13 +340,15 @@ template <class Message>
 void VehicleEmulator::Send(Tx& tx, const Message& message, double t_s) noexcept {
   if (Active(FaultKind::kStopFrame, tx.id, t_s)) return;
   const bool stuck = tx.sent_once && Active(FaultKind::kStuckCounter, tx.id, t_s);
-  const std::uint8_t counter = stuck ? tx.last_counter : tx.counter.Next();
-  std::expected<can::CanFrame, can::CodecError> frame = can::Encode(message, counter);
+  const can::FreshnessSender::Stamp stamp =
+      stuck ? tx.last_stamp : freshness_[static_cast<std::size_t>(tx.ecu)].Next(tx.freshness_slot);
+  std::expected<can::CanFrame, can::CodecError> frame =
+      can::Encode(message, stamp.counter, stamp.epoch);
   if (!frame) {
     ++counters_.send_failures;
     return;
   }
-  tx.last_counter = counter;
+  tx.last_stamp = stamp;
   tx.sent_once = true;
   if (Active(FaultKind::kCorruptCrc, tx.id, t_s)) frame->data[0] ^= 0x5AU;
   if (port_.Send(*frame) == can::CanStatus::kOk) {

@@ -29,6 +29,7 @@
 ///   distance at the current speed plus a margin -> maximum brake whatever the throttle,
 ///   until the way is clear and the throttle has been released.
 /// - CAN faults (a feedback timeout, `max_consecutive_e2e_errors` counter/CRC errors in a row,
+///   where a good frame between takes back half an error (can::E2eErrorScore),
 ///   bus-off, an actuator not following its setpoint, an ECU reporting a fatal fault), a
 ///   non-finite speed or a clock going backwards -> fault stop with maximum brake, latched.
 /// - Latched stops (emergency, fault) clear only on an explicit reset request at standstill

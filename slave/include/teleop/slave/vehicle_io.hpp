@@ -82,6 +82,17 @@ struct VehicleIoConfig {
   double command_min_spacing_s = 0.001;
 };
 
+/// The messages the slave receives.
+inline constexpr std::size_t kSlaveReceivedMessages = 19;
+
+/// What became of one received message's frames.
+struct MessageInputCounts {
+  std::uint32_t id = 0;
+  std::uint64_t received = 0;  ///< frames of the id with the message's length or not
+  std::uint64_t used = 0;      ///< taken as new data
+  std::uint64_t crc = 0;       ///< failed the CRC in every epoch they may carry
+};
+
 /// Counters since construction, for the log, the run's summary and tests.
 struct VehicleIoCounters {
   std::uint64_t frames_received = 0;
@@ -93,9 +104,16 @@ struct VehicleIoCounters {
   std::uint64_t e2e_wrong_crc = 0;
   std::uint64_t e2e_invalid_counter = 0;  ///< counter 15
   std::uint64_t e2e_repeated = 0;  ///< the last frame again (stuck sender or replay)
-  std::uint64_t e2e_conflicts = 0;  ///< the last counter with other bytes (a replay beside the sender)
+  std::uint64_t e2e_conflicts = 0;  ///< the last counter with other bytes (a second sender)
+  /// A counter already seen in the ECU's epoch: a copy of an earlier frame of the epoch. (A
+  /// copy of a frame of an earlier epoch fails its CRC: e2e_wrong_crc.)
+  std::uint64_t e2e_stale = 0;
   std::uint64_t e2e_wrong_sequence = 0;  ///< a counter jump beyond the message's rule, or back
   std::uint64_t e2e_initial = 0;  ///< first frames after start, a timeout or a conflict (not used)
+  /// Frames read while their ECU's epoch was still being found (after start or a timeout).
+  std::uint64_t e2e_synchronising = 0;
+  /// Times an ECU's epoch was found: once per ECU at start, again after each timeout.
+  std::uint64_t epoch_synchronisations = 0;
   std::uint64_t timeouts = 0;  ///< times a monitored message went quiet for its timeout
   std::uint64_t out_of_range = 0;
   /// Frames whose id is not in the protocol table (or extended frames): another bus's traffic,
@@ -109,6 +127,8 @@ struct VehicleIoCounters {
   std::uint64_t encode_failures = 0;  ///< a command value outside its signal's range
   std::uint64_t command_frames_at_once = 0;  ///< actuator frames sent by WriteCommands
   std::uint64_t command_frames_held = 0;     ///< fresh frames the spacing held back a while
+  /// Per received message, in VehicleIo's receive order.
+  std::array<MessageInputCounts, kSlaveReceivedMessages> by_message{};
 };
 
 /// The slave's CAN layer. Holds a reference to `port`, which must outlive it.
@@ -139,7 +159,7 @@ class VehicleIo {
   [[nodiscard]] const VehicleIoCounters& counters() const noexcept { return counters_; }
 
   /// Index of a message in the receive table (kReceivedCount entries), for tests.
-  static constexpr std::size_t kReceivedCount = 19;
+  static constexpr std::size_t kReceivedCount = kSlaveReceivedMessages;
 
  private:
   struct Received {
@@ -149,15 +169,15 @@ class VehicleIo {
     can::E2eReceiver e2e{1};
     double last_usable_s = 0.0;
     bool ever_usable = false;
-    std::uint32_t errors_in_a_row = 0;
+    can::E2eErrorScore e2e_errors;
     bool ecu_reports_fatal = false;  ///< from this heartbeat or fault report
     bool timed_out = false;
   };
   struct Sent {
     std::uint32_t id = 0;
+    std::size_t freshness_slot = 0;  ///< the message's number in the slave's FreshnessSender
     double cycle_s = 0.0;
     double next_due_s = 0.0;
-    can::AliveCounter counter;
     bool ever_sent = false;
     double last_sent_s = 0.0;
     bool pending = false;  ///< a fresh command the spacing has held back
@@ -169,6 +189,9 @@ class VehicleIo {
   bool Accept(Received& entry, const can::CanFrame& frame, double now_s, Message& out,
               bool* has) noexcept;
   void UpdateHealth(double now_s) noexcept;
+  [[nodiscard]] can::FreshnessReceiver& FreshnessOf(can::Ecu ecu) noexcept;
+  /// Forgets `ecu`'s epoch and its messages' counter references.
+  void Resynchronise(can::Ecu ecu) noexcept;
   template <class Message>
   void SendDue(Sent& entry, double now_s, const Message& message) noexcept;
   template <class Message>
@@ -180,7 +203,10 @@ class VehicleIo {
   can::CanPort& port_;
   VehicleIoConfig config_;
   std::array<Received, kReceivedCount> received_{};
+  /// Each ECU's epoch as this receiver follows it, by node id.
+  std::array<can::FreshnessReceiver, 7> freshness_{};
   std::array<Sent, 4> sent_{};
+  can::FreshnessSender sent_freshness_;
   MeasuredVehicle measured_;
   CanHealth health_;
   VehicleIoCounters counters_;

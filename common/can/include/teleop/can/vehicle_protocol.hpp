@@ -12,7 +12,8 @@
 /// bit numbering: bit 0 is the least significant bit of byte 0, a signal's start bit is its
 /// least significant bit); signed signals are two's complement. Every message is protected
 /// end to end as described in e2e.hpp: byte 0 is the CRC-8 SAE J1850 over the message's data
-/// ID and bytes 1..dlc-1, the low nibble of byte 1 is the alive counter (0..14). The body
+/// ID, the sending node's freshness epoch and bytes 1..dlc-1, the low nibble of byte 1 is the
+/// alive counter (0..14). The body
 /// frame V of the IMU signals is the vehicle's: x forward, y left, z up.
 ///
 /// All functions here are pure and real-time safe (no allocation, no exceptions).
@@ -40,7 +41,7 @@ inline constexpr std::uint32_t kVehicleBusBitrate_bps = 500'000;
 /// The protocol's version, the DBC's VERSION: the major number changes when a frame's layout
 /// or scaling changes (old and new nodes cannot talk), the minor one when only names, value
 /// tables or attributes do.
-inline constexpr std::string_view kVehicleProtocolVersion = "1.2";
+inline constexpr std::string_view kVehicleProtocolVersion = "2.0";
 
 /// The node's name in the DBC ("SLAVE", "STEER", ...).
 [[nodiscard]] std::string_view DbcNodeName(Ecu ecu) noexcept;
@@ -190,15 +191,19 @@ concept VehicleMessage =
     std::same_as<Message, LaserRange> || std::same_as<Message, UltrasonicRanges> ||
     std::same_as<Message, Heartbeat> || std::same_as<Message, FaultReport>;
 
-/// Builds the frame of `message` with alive counter `counter` (0..14) and its CRC.
+/// Builds the frame of `message` with alive counter `counter` (0..14) and its CRC in the
+/// sender's epoch `epoch` (both from the node's FreshnessSender).
 /// kOutOfRange for a value outside its signal's range or not finite, kInvalidCounter.
 template <VehicleMessage Message>
 [[nodiscard]] std::expected<CanFrame, CodecError> Encode(const Message& message,
-                                                         std::uint8_t counter) noexcept;
+                                                         std::uint8_t counter,
+                                                         std::uint8_t epoch) noexcept;
 
-/// Reads a frame as `Message`: checks id, dlc, CRC, counter value and every value's range.
+/// Reads a frame as `Message` of a known epoch: checks id, dlc, CRC, counter value and every
+/// value's range. For tools and tests; a receiver follows the epoch with DecodeChecked.
 template <VehicleMessage Message>
-[[nodiscard]] std::expected<Decoded<Message>, CodecError> Decode(const CanFrame& frame) noexcept;
+[[nodiscard]] std::expected<Decoded<Message>, CodecError> Decode(const CanFrame& frame,
+                                                                 std::uint8_t epoch) noexcept;
 
 /// The outcome of DecodeChecked: the codec's verdict and the E2E receiver's.
 template <class Message>
@@ -212,9 +217,12 @@ struct Checked {
   [[nodiscard]] bool usable() const noexcept { return !error && IsUsable(e2e); }
 };
 
-/// Decode() followed by the receiver's counter check. A frame with a wrong length, CRC or
-/// counter value counts as kError for `receiver`; one with a wrong id leaves it untouched.
+/// Decode() in the epoch `freshness` (the sending node's) finds for the frame, followed by the
+/// receiver's counter check. A frame with a wrong length, CRC or counter value counts as
+/// kError for `receiver`; one with a wrong id leaves it untouched; while `freshness` is still
+/// synchronising the frame is kSynchronising.
 template <VehicleMessage Message>
-[[nodiscard]] Checked<Message> DecodeChecked(const CanFrame& frame, E2eReceiver& receiver) noexcept;
+[[nodiscard]] Checked<Message> DecodeChecked(const CanFrame& frame, E2eReceiver& receiver,
+                                             FreshnessReceiver& freshness) noexcept;
 
 }  // namespace teleop::can

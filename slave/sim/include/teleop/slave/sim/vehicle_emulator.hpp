@@ -8,7 +8,8 @@
 ///
 /// The ECUs' own reactions, as a drive-by-wire ECU's (OSCC, Dataspeed): an actuator ECU whose
 /// command times out (after it had one) or fails E2E `max_consecutive_command_errors` times in
-/// a row goes to its safe state (steering holds where it is, the drive cuts its throttle and
+/// a row (can::E2eErrorScore: good frames between take back half an error each) goes to its
+/// safe state (steering holds where it is, the drive cuts its throttle and
 /// selects neutral, the brake pulls the cable fully) and reports it; an E2E failure is fatal
 /// and latched, a timeout is degraded and clears with the next good command (the slave's
 /// supervisor, not the ECU, is what keeps the vehicle from driving off again without a re-arm).
@@ -91,7 +92,7 @@ struct EmulatorCounters {
 struct EcuCommandState {
   bool ever_usable = false;
   double last_usable_s = 0.0;
-  std::uint32_t errors_in_a_row = 0;
+  can::E2eErrorScore e2e_errors;
   bool timed_out = false;
   bool e2e_fault = false;  ///< latched
 };
@@ -130,10 +131,11 @@ class VehicleEmulator {
  private:
   struct Tx {
     std::uint32_t id = 0;
+    can::Ecu ecu = can::Ecu::kSteering;  ///< the sending node
+    std::size_t freshness_slot = 0;      ///< the message's number in its node's FreshnessSender
     double cycle_s = 0.0;
     double next_due_s = 0.0;
-    can::AliveCounter counter;
-    std::uint8_t last_counter = 0;
+    can::FreshnessSender::Stamp last_stamp;
     bool sent_once = false;
   };
   struct FaultReportState {
@@ -147,6 +149,8 @@ class VehicleEmulator {
   static constexpr std::size_t kActuators = 3;
 
   void ReadCommands(double now_s) noexcept;
+  /// Numbers `tx` within its node's messages, for its FreshnessSender.
+  void AssignFreshnessSlot(Tx& tx);
   void UpdateCommandHealth(double now_s) noexcept;
   vehicle::ActuatorInputs Inputs(const vehicle::ScriptState& script) const noexcept;
   void SendDue(double now_s, const vehicle::SensorFaults& sensor_faults) noexcept;
@@ -169,10 +173,13 @@ class VehicleEmulator {
   can::DriveCommand drive_command_;
   std::array<EcuCommandState, kActuators> commands_{};
   std::array<can::E2eReceiver, kActuators> command_e2e_;
+  can::FreshnessReceiver slave_freshness_;  ///< the slave's epoch, as the ECUs follow it
   std::array<double, kActuators> command_timeout_s_{};
 
   std::array<Tx, kTxCount> tx_{};
   std::array<FaultReportState, 5> fault_reports_{};  // steering, brake, drive, sensor, imu
+  /// Each ECU's freshness, by node id (index 0 and the slave's unused).
+  std::array<can::FreshnessSender, 7> freshness_;
   vehicle::ActuatorInputs inputs_;
   can::ImuAngularRate imu_rate_;
   vehicle::NoiseSource imu_noise_;
