@@ -34,3 +34,8 @@ add_test(NAME deploy.setup_errors
     $<TARGET_FILE:teleop-view> $<TARGET_FILE:teleop-estop> $<TARGET_FILE:teleop-drive-emulator>
     $<TARGET_FILE:teleop-vehicle-sim> $<TARGET_FILE:teleop-can-dbc>)
 set_tests_properties(deploy.setup_errors PROPERTIES TIMEOUT 120)
+# The mutation check's list still applies to the sources: each mutant's text occurs exactly
+# once in its file (the check itself runs on purpose: deploy/mutants.sh).
+add_test(NAME deploy.mutants_apply
+  COMMAND bash ${PROJECT_SOURCE_DIR}/deploy/mutants.sh --check)
+set_tests_properties(deploy.mutants_apply PROPERTIES TIMEOUT 60)
