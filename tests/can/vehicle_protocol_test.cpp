@@ -6,7 +6,9 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <expected>
 #include <limits>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -31,6 +33,14 @@ void ExpectBytes(const CanFrame& frame, std::uint32_t id,
   const CanFrame expected = FrameOf(id, bytes);
   EXPECT_TRUE(SameContent(frame, expected))
       << "got " << ToCandumpString(frame) << ", expected " << ToCandumpString(expected);
+}
+
+// The error of a codec's result, or nullopt when it succeeded (calling error() on a value
+// would be undefined, and could happen to compare equal).
+template <class T>
+std::optional<CodecError> ErrorOf(const std::expected<T, CodecError>& result) {
+  if (result.has_value()) return std::nullopt;
+  return result.error();
 }
 
 // ---- byte-exact vectors (CRCs computed independently with a bitwise python CRC-8) ------------
@@ -193,67 +203,67 @@ CanFrame GoodSteering(std::uint8_t counter = 5) {
 TEST(VehicleProtocolDecode, CorruptedPayloadFailsTheCrc) {
   CanFrame frame = GoodSteering();
   frame.data[3] ^= 0x01;
-  EXPECT_EQ(Decode<SteeringCommand>(frame, kEpoch).error(), CodecError::kWrongCrc);
+  EXPECT_EQ(ErrorOf(Decode<SteeringCommand>(frame, kEpoch)), CodecError::kWrongCrc);
 }
 
 TEST(VehicleProtocolDecode, CorruptedCrcByteFailsTheCrc) {
   CanFrame frame = GoodSteering();
   frame.data[0] ^= 0x80;
-  EXPECT_EQ(Decode<SteeringCommand>(frame, kEpoch).error(), CodecError::kWrongCrc);
+  EXPECT_EQ(ErrorOf(Decode<SteeringCommand>(frame, kEpoch)), CodecError::kWrongCrc);
 }
 
 TEST(VehicleProtocolDecode, WrongDlcIsRejectedBeforeTheCrc) {
   CanFrame frame = GoodSteering();
   frame.dlc = 8;
-  EXPECT_EQ(Decode<SteeringCommand>(frame, kEpoch).error(), CodecError::kWrongDlc);
+  EXPECT_EQ(ErrorOf(Decode<SteeringCommand>(frame, kEpoch)), CodecError::kWrongDlc);
   frame.dlc = 4;
-  EXPECT_EQ(Decode<SteeringCommand>(frame, kEpoch).error(), CodecError::kWrongDlc);
+  EXPECT_EQ(ErrorOf(Decode<SteeringCommand>(frame, kEpoch)), CodecError::kWrongDlc);
 }
 
 TEST(VehicleProtocolDecode, WrongIdAndExtendedFramesAreRejected) {
   CanFrame frame = GoodSteering();
-  EXPECT_EQ(Decode<BrakeCommand>(frame, kEpoch).error(), CodecError::kWrongId);
+  EXPECT_EQ(ErrorOf(Decode<BrakeCommand>(frame, kEpoch)), CodecError::kWrongId);
   frame.extended = true;
-  EXPECT_EQ(Decode<SteeringCommand>(frame, kEpoch).error(), CodecError::kWrongId);
+  EXPECT_EQ(ErrorOf(Decode<SteeringCommand>(frame, kEpoch)), CodecError::kWrongId);
 }
 
 TEST(VehicleProtocolDecode, FrameMovedToAnotherIdFailsTheCrcThroughTheDataId) {
   // A steering command re-labelled as a drive command (both 5 bytes): the data ID differs.
   CanFrame frame = GoodSteering();
   frame.id = message_id::kDriveCommand;
-  EXPECT_EQ(Decode<DriveCommand>(frame, kEpoch).error(), CodecError::kWrongCrc);
+  EXPECT_EQ(ErrorOf(Decode<DriveCommand>(frame, kEpoch)), CodecError::kWrongCrc);
 }
 
 TEST(VehicleProtocolDecode, CounterFifteenIsInvalidEvenWithAGoodCrc) {
   CanFrame frame = GoodSteering();
   frame.data[1] = static_cast<std::uint8_t>((frame.data[1] & 0xF0U) | 0x0FU);
   frame.data[0] = E2eCrc(FindMessage(frame.id)->data_id, kEpoch, std::span(frame.data.data(), frame.dlc));
-  EXPECT_EQ(Decode<SteeringCommand>(frame, kEpoch).error(), CodecError::kInvalidCounter);
+  EXPECT_EQ(ErrorOf(Decode<SteeringCommand>(frame, kEpoch)), CodecError::kInvalidCounter);
 }
 
 TEST(VehicleProtocolDecode, RawValueOutsideTheRangeIsRejected) {
   // 0.6 rad (raw 6000 = 0x1770) is representable but above the command's 0.55 rad.
   CanFrame frame = FrameOf(0x101, {0x00, 0x15, 0x70, 0x17, 0x00});
   frame.data[0] = E2eCrc(0x0A01, kEpoch, std::span(frame.data.data(), frame.dlc));
-  EXPECT_EQ(Decode<SteeringCommand>(frame, kEpoch).error(), CodecError::kOutOfRange);
+  EXPECT_EQ(ErrorOf(Decode<SteeringCommand>(frame, kEpoch)), CodecError::kOutOfRange);
   // An enumerated value with no meaning: direction 3.
   CanFrame drive = *Encode(DriveCommand{true, DriveDirection::kForward, 0.1, 1.0}, 0, kEpoch);
   drive.data[1] = static_cast<std::uint8_t>(drive.data[1] | 0x60U);  // bits 13..14 = 3
   drive.data[0] = E2eCrc(0x0A03, kEpoch, std::span(drive.data.data(), drive.dlc));
-  EXPECT_EQ(Decode<DriveCommand>(drive, kEpoch).error(), CodecError::kOutOfRange);
+  EXPECT_EQ(ErrorOf(Decode<DriveCommand>(drive, kEpoch)), CodecError::kOutOfRange);
 }
 
 TEST(VehicleProtocolEncode, OutOfRangeOrNonFiniteValuesAreNotEncoded) {
-  EXPECT_EQ(Encode(SteeringCommand{true, 0.56, 1.0}, 0, kEpoch).error(), CodecError::kOutOfRange);
-  EXPECT_EQ(Encode(SteeringCommand{true, std::nan(""), 1.0}, 0, kEpoch).error(), CodecError::kOutOfRange);
-  EXPECT_EQ(Encode(BrakeCommand{true, false, -0.001}, 0, kEpoch).error(), CodecError::kOutOfRange);
-  EXPECT_EQ(Encode(DriveCommand{true, static_cast<DriveDirection>(3), 0.0, 0.0}, 0, kEpoch).error(),
+  EXPECT_EQ(ErrorOf(Encode(SteeringCommand{true, 0.56, 1.0}, 0, kEpoch)), CodecError::kOutOfRange);
+  EXPECT_EQ(ErrorOf(Encode(SteeringCommand{true, std::nan(""), 1.0}, 0, kEpoch)), CodecError::kOutOfRange);
+  EXPECT_EQ(ErrorOf(Encode(BrakeCommand{true, false, -0.001}, 0, kEpoch)), CodecError::kOutOfRange);
+  EXPECT_EQ(ErrorOf(Encode(DriveCommand{true, static_cast<DriveDirection>(3), 0.0, 0.0}, 0, kEpoch)),
             CodecError::kOutOfRange);
-  EXPECT_EQ(Encode(WheelSpeeds{std::numeric_limits<double>::infinity(), 0, 0, 0}, 0, kEpoch).error(),
+  EXPECT_EQ(ErrorOf(Encode(WheelSpeeds{std::numeric_limits<double>::infinity(), 0, 0, 0}, 0, kEpoch)),
             CodecError::kOutOfRange);
-  EXPECT_EQ(Encode(Heartbeat{static_cast<Ecu>(9), EcuState::kInit, 0.0}, 0, kEpoch).error(),
+  EXPECT_EQ(ErrorOf(Encode(Heartbeat{static_cast<Ecu>(9), EcuState::kInit, 0.0}, 0, kEpoch)),
             CodecError::kWrongId);
-  EXPECT_EQ(Encode(SteeringCommand{}, 15, kEpoch).error(), CodecError::kInvalidCounter);
+  EXPECT_EQ(ErrorOf(Encode(SteeringCommand{}, 15, kEpoch)), CodecError::kInvalidCounter);
 }
 
 // ---- decoding with the receiver's state -------------------------------------------------------

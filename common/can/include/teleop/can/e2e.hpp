@@ -13,11 +13,12 @@
 ///    the message's 16-bit data ID, low byte first then high byte, then the sender's 8-bit
 ///    freshness epoch, then d[1] .. d[dlc-1]: every payload byte except the CRC byte itself,
 ///    including the counter.
-///  - The epoch is never sent either: it is the implicit upper part of the counter (see
-///    FreshnessSender). Together the epoch and the counter never repeat within 256 epochs, so
-///    a copy of an earlier frame fails the CRC wherever the counter alone would take it.
 ///  - The data ID is a constant per message (see vehicle_protocol.hpp) that is never sent: a
 ///    frame that reaches the wrong decoder, or was built for another message, fails the CRC.
+///  - The epoch is never sent either: it is the implicit upper part of the counter (see
+///    FreshnessSender). A message's (epoch, counter) pair comes back only after 256 epochs, so
+///    a copy of a frame up to 254 epochs old fails the CRC or carries a counter already seen
+///    in its epoch (FreshnessReceiver), where the counter alone would take one in 15.
 /// The layout (CRC at byte 0, counter nibble at bits 8..11, data ID mode "both bytes", counter
 /// 0..14) is profile 1's; the CRC parameters are the standard CRC-8 SAE J1850 ones stated above.
 /// The implicit epoch is this protocol's own, after AUTOSAR SecOC's truncated freshness value
