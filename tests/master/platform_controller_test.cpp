@@ -307,6 +307,18 @@ void TripADriveAwayFromHome(Rig& rig) {
   ASSERT_EQ(rig.controller.status().mode, PlatformMode::kParked);
 }
 
+// After a reset away from home: the platform goes home (parking), is parked there without a
+// fault, and engages again at the next request.
+void ExpectGoesHomeFaultFreeAndEngagesAgain(Rig& rig) {
+  EXPECT_EQ(rig.controller.status().mode, PlatformMode::kParking);
+  ASSERT_TRUE(rig.RunUntil(PlatformMode::kParked));
+  EXPECT_EQ(rig.controller.status().faults, kFaultNone);
+  EXPECT_NEAR((rig.plant.true_pose() - rig.config.home).head<3>().norm(), 0.0, 0.5e-3);
+  rig.controller.RequestEngage();
+  rig.Step();
+  EXPECT_EQ(rig.controller.status().mode, PlatformMode::kEngaged);
+}
+
 // A fault that holds the platform where it is, away from home; then a reset and an engage in
 // the same cycle: the engage is refused (engaging starts from home only), the platform goes
 // home by itself, and there it engages again.
@@ -317,13 +329,7 @@ TEST(PlatformController, AnEngageAwayFromHomeIsRefusedAndThePlatformGoesHomeFirs
   rig.controller.RequestReset();
   rig.controller.RequestEngage();
   rig.Step();
-  EXPECT_EQ(rig.controller.status().mode, PlatformMode::kParking);
-  ASSERT_TRUE(rig.RunUntil(PlatformMode::kParked));
-  EXPECT_EQ(rig.controller.status().faults, kFaultNone);
-  EXPECT_NEAR((rig.plant.true_pose() - rig.config.home).head<3>().norm(), 0.0, 0.5e-3);
-  rig.controller.RequestEngage();
-  rig.Step();
-  EXPECT_EQ(rig.controller.status().mode, PlatformMode::kEngaged);
+  ASSERT_NO_FATAL_FAILURE(ExpectGoesHomeFaultFreeAndEngagesAgain(rig));
 }
 
 // The simulated drives with encoders that did not start counting at zero: each leg's count
@@ -392,13 +398,7 @@ TEST(PlatformController, AResetClearsADriveTripThatTheDrivesHoldUntilEnabled) {
   ASSERT_NE(rig.controller.status().faults & kFaultDrive, 0u);
   rig.controller.RequestReset();
   rig.Step();
-  EXPECT_EQ(rig.controller.status().mode, PlatformMode::kParking);
-  ASSERT_TRUE(rig.RunUntil(PlatformMode::kParked));
-  EXPECT_EQ(rig.controller.status().faults, kFaultNone);
-  EXPECT_NEAR((rig.plant.true_pose() - rig.config.home).head<3>().norm(), 0.0, 0.5e-3);
-  rig.controller.RequestEngage();
-  rig.Step();
-  EXPECT_EQ(rig.controller.status().mode, PlatformMode::kEngaged);
+  ASSERT_NO_FATAL_FAILURE(ExpectGoesHomeFaultFreeAndEngagesAgain(rig));
 }
 
 // Given the controller on six CiA 402 drives over the in-process CAN bus (emulated around the

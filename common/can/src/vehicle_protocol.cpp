@@ -418,26 +418,31 @@ std::expected<CanFrame, CodecError> Pack(const MessageSpec& spec, const Values& 
   return frame;
 }
 
-// Checks and unpacks; `counter` is set as soon as the CRC has passed, so that a frame with an
-// implausible value still advances the receiver. The CRC is checked in `epoch` when it is
-// given; without, the caller has checked it.
-std::optional<CodecError> Unpack(const MessageSpec& spec, const CanFrame& frame, Values& values,
-                                 std::optional<std::uint8_t>& counter,
-                                 std::optional<std::uint8_t> epoch) noexcept {
-  if (frame.extended || frame.id != spec.id) {
-    return CodecError::kWrongId;
-  }
+// The alive counter of a frame (the low nibble of byte 1).
+std::uint8_t CounterOf(const CanFrame& frame) noexcept {
+  return static_cast<std::uint8_t>(frame.data[1] & 0x0FU);
+}
+
+// The checks of a frame of `spec` in a known epoch that come before its values: its length,
+// its CRC and its counter's value.
+std::optional<CodecError> CheckFrame(const MessageSpec& spec, const CanFrame& frame,
+                                     std::uint8_t epoch) noexcept {
   if (frame.dlc != spec.dlc) {
     return CodecError::kWrongDlc;
   }
-  if (epoch && frame.data[0] != E2eCrc(spec.data_id, *epoch, std::span(frame.data.data(), spec.dlc))) {
+  if (frame.data[0] != E2eCrc(spec.data_id, epoch, std::span(frame.data.data(), spec.dlc))) {
     return CodecError::kWrongCrc;
   }
-  const auto raw_counter = static_cast<std::uint8_t>(frame.data[1] & 0x0FU);
-  if (raw_counter > kAliveCounterMax) {
+  if (CounterOf(frame) > kAliveCounterMax) {
     return CodecError::kInvalidCounter;
   }
-  counter = raw_counter;
+  return std::nullopt;
+}
+
+// The physical values of a frame that passed its checks; kOutOfRange for a raw value outside
+// its signal's range.
+std::optional<CodecError> UnpackValues(const MessageSpec& spec, const CanFrame& frame,
+                                       Values& values) noexcept {
   const std::uint64_t bits = LoadLittleEndian(frame);
   for (std::size_t i = kFirstValue; i < spec.signals.size(); ++i) {
     const SignalSpec& signal = spec.signals[i];
@@ -790,11 +795,12 @@ std::expected<Decoded<Message>, CodecError> Decode(const CanFrame& frame,
     return std::unexpected(CodecError::kWrongId);
   }
   Values values{};
-  std::optional<std::uint8_t> counter;
-  if (const std::optional<CodecError> error = Unpack(*spec, frame, values, counter, epoch)) {
+  std::optional<CodecError> error = CheckFrame(*spec, frame, epoch);
+  if (!error) error = UnpackValues(*spec, frame, values);
+  if (error) {
     return std::unexpected(*error);
   }
-  return Decoded<Message>{MessageFields<Message>::FromValues(*spec, values), *counter};
+  return Decoded<Message>{MessageFields<Message>::FromValues(*spec, values), CounterOf(frame)};
 }
 
 template <VehicleMessage Message>
@@ -811,7 +817,7 @@ Checked<Message> DecodeChecked(const CanFrame& frame, E2eReceiver& receiver,
     result.e2e = receiver.RecordError();
     return result;
   }
-  const auto counter = static_cast<std::uint8_t>(frame.data[1] & 0x0FU);
+  const std::uint8_t counter = CounterOf(frame);
   if (counter > kAliveCounterMax) {
     result.error = CodecError::kInvalidCounter;
     result.e2e = receiver.RecordError();
@@ -839,8 +845,7 @@ Checked<Message> DecodeChecked(const CanFrame& frame, E2eReceiver& receiver,
   }
   receiver.MarkSeen(freshness.epoch(), counter);
   Values values{};
-  std::optional<std::uint8_t> unpacked_counter;
-  result.error = Unpack(*spec, frame, values, unpacked_counter, std::nullopt);
+  result.error = UnpackValues(*spec, frame, values);
   result.e2e = receiver.Check(counter, LoadLittleEndian(frame));
   if (!result.error) {
     result.message = MessageFields<Message>::FromValues(*spec, values);

@@ -151,17 +151,25 @@ VehicleEmulator::VehicleEmulator(const EmulatorOptions& options, const vehicle::
       id::kUltrasonicRanges, id::Heartbeat(can::Ecu::kSteering), id::Heartbeat(can::Ecu::kBrake),
       id::Heartbeat(can::Ecu::kDrive), id::Heartbeat(can::Ecu::kSensor),
       id::Heartbeat(can::Ecu::kImu)};
+  // Each node numbers its messages for its FreshnessSender in the order they are set up here.
+  std::array<std::size_t, 7> next_freshness_slot{};
+  const auto assign_freshness_slot = [&next_freshness_slot](Tx& tx) {
+    tx.ecu = can::FindMessage(tx.id)->sender;
+    tx.freshness_slot = next_freshness_slot[static_cast<std::size_t>(tx.ecu)]++;
+    TELEOP_DEMAND(tx.freshness_slot < can::FreshnessSender::kMaxMessages,
+                  "VehicleEmulator: a node sends more messages than its FreshnessSender numbers");
+  };
   for (std::size_t i = 0; i < kTxCount; ++i) {
     const can::MessageSpec* spec = can::FindMessage(tx_ids[i]);
     TELEOP_DEMAND(spec != nullptr, "VehicleEmulator: a sent id is not in the protocol table");
     tx_[i].id = tx_ids[i];
     tx_[i].cycle_s = Seconds(spec->cycle);
-    AssignFreshnessSlot(tx_[i]);
+    assign_freshness_slot(tx_[i]);
   }
   for (std::size_t i = 0; i < fault_reports_.size(); ++i) {
     fault_reports_[i].tx.id = id::Fault(kReportingEcus[i]);
     fault_reports_[i].tx.cycle_s = Seconds(can::FindMessage(fault_reports_[i].tx.id)->cycle);
-    AssignFreshnessSlot(fault_reports_[i].tx);
+    assign_freshness_slot(fault_reports_[i].tx);
   }
   const std::array<can::CanFilter, 5> filters{
       can::CanFilter::Standard(id::kSteeringCommand), can::CanFilter::Standard(id::kBrakeCommand),
@@ -173,25 +181,6 @@ VehicleEmulator::VehicleEmulator(const EmulatorOptions& options, const vehicle::
     throw can::CanSetupError("cannot set the emulator's receive filters on " +
                              std::string(port_.name()));
   }
-}
-
-void VehicleEmulator::AssignFreshnessSlot(Tx& tx) {
-  tx.ecu = can::FindMessage(tx.id)->sender;
-  std::size_t slot = 0;
-  for (const Tx& other : tx_) {
-    if (&other != &tx && other.id != 0 && other.ecu == tx.ecu && other.freshness_slot >= slot) {
-      slot = other.freshness_slot + 1;
-    }
-  }
-  for (const FaultReportState& report : fault_reports_) {
-    const Tx& other = report.tx;
-    if (&other != &tx && other.id != 0 && other.ecu == tx.ecu && other.freshness_slot >= slot) {
-      slot = other.freshness_slot + 1;
-    }
-  }
-  TELEOP_DEMAND(slot < can::FreshnessSender::kMaxMessages,
-                "VehicleEmulator: a node sends more messages than its FreshnessSender numbers");
-  tx.freshness_slot = slot;
 }
 
 void VehicleEmulator::AddFault(const InjectedFault& fault) {

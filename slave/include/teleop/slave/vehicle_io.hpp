@@ -110,9 +110,11 @@ struct VehicleIoCounters {
   std::uint64_t e2e_stale = 0;
   std::uint64_t e2e_wrong_sequence = 0;  ///< a counter jump beyond the message's rule, or back
   std::uint64_t e2e_initial = 0;  ///< first frames after start, a timeout or a conflict (not used)
-  /// Frames read while their ECU's epoch was still being found (after start or a timeout).
+  /// Frames read while their ECU's epoch was still being found (after start, or after its
+  /// heartbeat timed out).
   std::uint64_t e2e_synchronising = 0;
-  /// Times an ECU's epoch was found: once per ECU at start, again after each timeout.
+  /// Times an ECU's epoch was found: once per ECU at start, again after each timeout of its
+  /// heartbeat.
   std::uint64_t epoch_synchronisations = 0;
   std::uint64_t timeouts = 0;  ///< times a monitored message went quiet for its timeout
   std::uint64_t out_of_range = 0;
@@ -190,7 +192,7 @@ class VehicleIo {
               bool* has) noexcept;
   void UpdateHealth(double now_s) noexcept;
   [[nodiscard]] can::FreshnessReceiver& FreshnessOf(can::Ecu ecu) noexcept;
-  /// Forgets `ecu`'s epoch and its messages' counter references.
+  /// Forgets `ecu`'s epoch and its messages' counter references (its heartbeat timed out).
   void Resynchronise(can::Ecu ecu) noexcept;
   template <class Message>
   void SendDue(Sent& entry, double now_s, const Message& message) noexcept;

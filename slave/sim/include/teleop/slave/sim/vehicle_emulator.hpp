@@ -149,8 +149,6 @@ class VehicleEmulator {
   static constexpr std::size_t kActuators = 3;
 
   void ReadCommands(double now_s) noexcept;
-  /// Numbers `tx` within its node's messages, for its FreshnessSender.
-  void AssignFreshnessSlot(Tx& tx);
   void UpdateCommandHealth(double now_s) noexcept;
   vehicle::ActuatorInputs Inputs(const vehicle::ScriptState& script) const noexcept;
   void SendDue(double now_s, const vehicle::SensorFaults& sensor_faults) noexcept;
